@@ -1,0 +1,10 @@
+# cramq_core: Status/Result, time and the Term value type, shared by every component.
+add_library(cramq_core
+  status.cpp
+  term.cpp
+  time.cpp)
+add_library(cramq::core ALIAS cramq_core)
+target_include_directories(cramq_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cramq_core PUBLIC Eigen3::Eigen PRIVATE cramq_warnings)

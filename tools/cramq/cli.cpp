@@ -1,0 +1,57 @@
+#include "cli.h"
+
+#include <exception>
+#include <vector>
+
+#include "commands.h"
+#include "exit_codes.h"
+
+namespace cramq::cli {
+
+int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CLI::App app{"cramq: record, import and query robot plan execution logs"};
+  app.require_subcommand(0, 1);
+  app.set_version_flag("--version", std::string("cramq ") + CRAMQ_VERSION);
+
+  std::vector<Command> commands;
+  // -- setup calls: one line each --
+  commands.push_back(setup_version_info(app));
+
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  if (!reversed.empty()) reversed.pop_back();  // the program name
+  try {
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    out << app.help();
+    return kExitOk;
+  } catch (const CLI::CallForAllHelp&) {
+    out << app.help("", CLI::AppFormatMode::All);
+    return kExitOk;
+  } catch (const CLI::CallForVersion&) {
+    out << "cramq " << CRAMQ_VERSION << "\n";
+    return kExitOk;
+  } catch (const CLI::ParseError& e) {
+    // Help of a subcommand arrives here too (CLI11 raises CallForHelp from the subcommand's parse).
+    if (e.get_exit_code() == 0) {
+      out << e.what();
+      return kExitOk;
+    }
+    err << "cramq: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  for (const Command& command : commands) {
+    if (command.app->parsed()) {
+      try {
+        return command.run(out, err);
+      } catch (const std::exception& e) {
+        // Library code does not throw; reaching this is a bug, but it still gets one clear line.
+        err << "cramq " << command.app->get_name() << ": internal error: " << e.what() << "\n";
+        return kExitFailure;
+      }
+    }
+  }
+  out << app.help();
+  return kExitOk;
+}
+
+}  // namespace cramq::cli

@@ -1,0 +1,11 @@
+// Every subcommand's setup function; cli.cpp wires them in this order (the order of `cramq --help`).
+#pragma once
+
+#include "command.h"
+
+namespace cramq::cli {
+
+// -- commands: one line each --
+Command setup_version_info(CLI::App& app);
+
+}  // namespace cramq::cli
