@@ -1,0 +1,71 @@
+// cramq::store::Database — one open SQLite episode database (schema: src/store/schema.sql,
+// documented in docs/schema.md).
+//
+// The database is a rebuildable index of the logs, which stay the source of truth. Every connection is
+// put in WAL mode (readers run while an import writes) with a busy timeout, so that two importer
+// processes writing into one file both succeed: the second waits for the first's transaction.
+// Ownership: a Database owns its sqlite3 connection and closes it in the destructor. handle() stays
+// valid for the Database's lifetime; do not sqlite3_close() it. One Database per thread (SQLite's
+// connection rules); open several for several threads. Never throws, never prints.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "cramq/core/status.h"
+
+struct sqlite3;
+
+namespace cramq::store {
+
+// The schema version this cramq writes and reads (PRAGMA user_version).
+inline constexpr int kSchemaVersion = 1;
+// The database file the CLI uses when -d is not given.
+inline constexpr const char* kDefaultDatabaseName = "episodes.db";
+
+// The full text of src/store/schema.sql (embedded at build time): every CREATE TABLE / CREATE INDEX.
+const char* schema_sql();
+
+enum class OpenMode {
+  kReadOnly,   // the file must exist and have a known schema version; writes fail
+  kReadWrite,  // the file must exist and have a known schema version
+  kCreate,     // like kReadWrite, but a missing or empty file gets the schema (version kSchemaVersion)
+};
+
+class Database {
+ public:
+  // Opens `path`. Errors:
+  //  - NotFound: the file does not exist (kReadOnly, kReadWrite);
+  //  - NotSupported: user_version is newer than kSchemaVersion ("database schema version 7 is newer
+  //    than this cramq (1); use a newer cramq or re-import the logs into a new file");
+  //  - InvalidArgument: the file is not a cramq database (an SQLite file with tables but user_version
+  //    0, or not an SQLite file at all);
+  //  - IOError: SQLite could not open or lock the file.
+  // Every message starts with the path.
+  static Result<std::unique_ptr<Database>> open(const std::string& path, OpenMode mode);
+
+  // A fresh database in a new file under the system temporary directory, deleted (with its -wal and
+  // -shm files) when the Database is destroyed. For querying logs without an explicit database.
+  static Result<std::unique_ptr<Database>> create_temporary();
+
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  sqlite3* handle() const { return db_; }
+  const std::string& path() const { return path_; }
+  bool read_only() const { return read_only_; }
+
+  // Runs one or more SQL statements that return no rows we need (DDL, PRAGMA, BEGIN/COMMIT).
+  // Error messages carry SQLite's message and the path.
+  Status exec(const std::string& sql);
+
+ private:
+  Database(sqlite3* db, std::string path, bool read_only, bool delete_on_close);
+  sqlite3* db_ = nullptr;
+  std::string path_;
+  bool read_only_ = false;
+  bool delete_on_close_ = false;
+};
+
+}  // namespace cramq::store

@@ -1,0 +1,66 @@
+// cramq::store importer — one episode log into the tables of docs/schema.md.
+//
+// Each log is imported in one SQLite transaction (BEGIN IMMEDIATE ... COMMIT): the episode lands whole
+// or not at all, whatever fails in between (a SQLite error, a log that turns out unreadable). An
+// episode is identified by its log's UUID: importing a UUID already present is a no-op
+// (already_present = true) unless `replace` is set, in which case the old episode's rows are deleted
+// and the log imported again, in the same transaction. Terms are hash-consed across episodes and never
+// deleted. Damage in the log (torn tail, dropped chunks) is not an error: what the Reader salvaged is
+// imported, the episode is marked truncated or damaged, and a warning says so. Errors are returned only
+// when nothing can be imported (NotFound, Corruption "not a cramq log", NotSupported, IOError) or the
+// database refused the transaction; the database is then unchanged.
+// Thread-safety: as Database (one importer per connection at a time). Never throws, never prints.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cramq/core/status.h"
+#include "cramq/log/reader.h"
+#include "cramq/store/database.h"
+
+namespace cramq::store {
+
+struct ImportProgress {
+  std::string log_path;
+  std::uint64_t events = 0;       // event records imported so far from this log
+  std::uint64_t bytes_done = 0;   // estimate of the log's bytes consumed so far
+  std::uint64_t bytes_total = 0;  // the log's size in bytes
+  double elapsed_seconds = 0.0;   // since this log's import began
+};
+
+struct ImportOptions {
+  // Delete an episode of the same UUID and import the log again (otherwise: a no-op).
+  bool replace = false;
+  // Called every few hundred thousand events and once at the end of each log, on the importing
+  // thread. May be empty.
+  std::function<void(const ImportProgress&)> progress;
+};
+
+struct ImportOutcome {
+  std::string uuid;              // 8-4-4-4-12 lowercase hex
+  std::int64_t episode = 0;      // episodes.episode
+  bool already_present = false;  // the UUID was in the database and replace was not set: nothing done
+  log::Integrity integrity = log::Integrity::kComplete;
+  std::uint64_t events = 0;           // event records imported (for already_present: the stored count)
+  std::vector<std::string> warnings;  // one line each: salvage, an occasion end without begin, ...
+};
+
+// Imports one log file. Messages start with the log path.
+Result<ImportOutcome> import_log(Database& db, const std::string& log_path, const ImportOptions& opts = {});
+
+// The log files named by `path`: the file itself, or every regular `*.cramlog` file directly inside a
+// directory, sorted by name. NotFound when `path` does not exist; an empty list for a directory with
+// no logs.
+Result<std::vector<std::string>> list_logs(const std::string& path);
+
+// For `cramq query LOG...`: a temporary database (Database::create_temporary, deleted on close) with
+// every log in `logs` imported. The first log that cannot be imported at all is the error (its path in
+// the message). Outcomes (warnings for truncated logs) go to `outcomes` when given.
+Result<std::unique_ptr<Database>> import_to_temporary(const std::vector<std::string>& logs,
+                                                      std::vector<ImportOutcome>* outcomes = nullptr);
+
+}  // namespace cramq::store
