@@ -1,0 +1,158 @@
+// QueryEngine: Datalog over an episodes database (docs/query-language.md).
+//
+// The engine compiles a Datalog program (rules, inline facts, at most one query) to one SQL statement
+// (plus, for recursion SQLite's recursive CTE cannot express, an iteration over temp tables) and runs
+// it on a read-only SQLite connection. Used by `cramq query`, `cramq check` and `cramq repl`.
+//
+// Contracts:
+// - Nothing here throws, prints or exits. Errors come back as a non-ok Status; compile errors also
+//   come back as a structured list of Diagnostic (every error found in one run, not just the first),
+//   and the Status message is the concatenation of their `rendered` text.
+// - A QueryEngine owns one SQLite connection; it is not thread-safe (use one engine per thread).
+// - The database is opened read-only (SQLITE_OPEN_READONLY, SQLITE_DBCONFIG_DEFENSIVE, an authorizer
+//   that allows reads of the main schema and writes only to the `temp` schema).
+// - Rules loaded with load_rules()/load_file() and the library rules stay for the engine's lifetime;
+//   each run() sees them plus the program it is given.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cramq/core/status.h"
+
+namespace cramq::datalog {
+
+// One compiler message. line and col are 1-based; col counts bytes. `length` is the span's width
+// in bytes (>= 1), used for the caret line.
+struct Diagnostic {
+  enum class Severity { kError, kWarning, kNote };
+  Severity severity = Severity::kError;
+  std::string file;  // the source name given to run(), or the rule file's path
+  int line = 0;
+  int col = 0;
+  int length = 1;
+  std::string code;                // stable code, e.g. "E003" (docs/query-language.md lists them)
+  std::string message;             // one line, no location prefix
+  std::vector<std::string> notes;  // "did you mean `TaskGoal`?", the cycle of a stratification error
+  // `file:line:col: error[E003]: message`, the source line, a caret under the span, then the notes.
+  std::string rendered;
+};
+
+// What an answer value is; decides how it is rendered.
+enum class ValueKind {
+  kNull,     // no value (e.g. a task that never ended has no TaskEnd)
+  kEpisode,  // an episode id; text = the episode's name
+  kTerm,     // a terms.term id (or a term only in the program); text = the paper's notation
+  kTime,     // int64 ns since the episode start; text = format_time (`12.345s`)
+  kNumber,   // the result of arithmetic or an aggregate; text = the number
+  kTask,     // tasks.task; text = `Task#<id>`
+  kFailure,  // failures.failure; text = `Failure#<id>`
+  kPose,     // a pose sample (poses.pose) or a pose term; text = `Pose(x, y, z, qw, qx, qy, qz)`
+};
+
+struct Value {
+  ValueKind kind = ValueKind::kNull;
+  std::string text;     // rendered in the paper's notation
+  std::int64_t id = 0;  // the raw integer: term id, task id, time in ns, episode id, ...
+  double number = 0.0;  // kNumber (also set for kTime, in ns)
+};
+
+struct QueryResult {
+  // The first column is always "episode" (every answer row names its episode); then the query's
+  // variables in order of first appearance, or the printed predicate's columns.
+  std::vector<std::string> columns;
+  std::vector<std::vector<Value>> rows;  // sorted by the rendered text, column by column
+  bool truncated = false;                // true when RunOptions::limit cut rows off
+  std::vector<Diagnostic> warnings;
+};
+
+// A predicate visible to a program: built-in, from the library, from load_rules(), or from the
+// program itself.
+struct PredicateInfo {
+  std::string name;
+  int arity = 0;
+  bool builtin = false;
+  std::string doc;   // one line: the built-in's description, or the `%` comment above the first rule
+  std::string file;  // where it is defined (empty for built-ins)
+  int line = 0;
+};
+
+struct FactsFile {
+  std::string predicate;  // the relation name, Capitalized
+  std::string
+      path;  // CSV, one row per fact; fields parse as Datalog constants (atoms, numbers, strings, terms)
+};
+
+struct EngineOptions {
+  // Directories searched (in order) by `include "name"` and, if load_library, whose *.dl files are
+  // loaded at open. Empty: the default, `lib/` of the source tree this cramq was built from, then
+  // `${prefix}/share/cramq/lib`.
+  std::vector<std::string> library_dirs;
+  bool load_library = true;
+  std::vector<FactsFile> facts;  // user relations loaded from CSV
+  double timeout_seconds = 0.0;  // per run(); 0 = no limit. Exceeding it is StatusCode::kTimeout.
+};
+
+struct RunOptions {
+  // Print this predicate (all its rows) instead of the program's query. The program may then
+  // contain no query.
+  std::optional<std::string> predicate;
+  std::size_t limit = 0;  // 0 = all rows
+};
+
+class QueryEngine {
+ public:
+  // Opens `db_path` read-only. NotFound if it does not exist; InvalidArgument if it is not a cramq
+  // database; library rule files with errors fail the open with their diagnostics.
+  static Result<std::unique_ptr<QueryEngine>> open(const std::string& db_path, const EngineOptions& options);
+  ~QueryEngine();
+  QueryEngine(const QueryEngine&) = delete;
+  QueryEngine& operator=(const QueryEngine&) = delete;
+
+  // Compiles and runs `program`; `source_name` names it in diagnostics (e.g. "<query>" or a path).
+  // Compile errors: InvalidArgument, with every diagnostic in `diagnostics` if given.
+  Result<QueryResult> run(std::string_view program, std::string_view source_name, const RunOptions& options,
+                          std::vector<Diagnostic>* diagnostics = nullptr);
+
+  // The SQL that run() would execute (the iteration driver's statements first, one per line group),
+  // with `?N` placeholders and, after it, the bound parameter values as an SQL comment.
+  Result<std::string> compile_sql(std::string_view program, std::string_view source_name,
+                                  const RunOptions& options, std::vector<Diagnostic>* diagnostics = nullptr);
+  // SQLite's EXPLAIN QUERY PLAN of the final statement, one line per plan node, indented by depth.
+  Result<std::string> explain(std::string_view program, std::string_view source_name,
+                              const RunOptions& options, std::vector<Diagnostic>* diagnostics = nullptr);
+  // The text output of one compiler pass (see pass_names()).
+  Result<std::string> dump_after(std::string_view pass, std::string_view program,
+                                 std::string_view source_name, const RunOptions& options,
+                                 std::vector<Diagnostic>* diagnostics = nullptr);
+  // The pipeline's passes in order: "lex", "parse", "resolve", "check", "lower".
+  static std::vector<std::string> pass_names();
+
+  // Only checks `program` (with the loaded rules); returns every diagnostic (empty = fine).
+  std::vector<Diagnostic> check(std::string_view program, std::string_view source_name);
+
+  // Adds rules and facts for the engine's lifetime (the repl's `load`, `cramq check -f rules.dl`).
+  // The text must not contain a query. Nothing is added if it has errors.
+  Status load_rules(std::string_view text, std::string_view source_name,
+                    std::vector<Diagnostic>* diagnostics = nullptr);
+  Status load_file(const std::string& path, std::vector<Diagnostic>* diagnostics = nullptr);
+
+  // Every predicate visible to `program` (built-ins, library, loaded rules, the program's own),
+  // sorted by name. `cramq check` runs those whose name ends in "Error".
+  Result<std::vector<PredicateInfo>> predicates(std::string_view program = {},
+                                                std::string_view source_name = {});
+
+ private:
+  struct Impl;
+  explicit QueryEngine(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Renders diagnostics (their `rendered` text) one after the other.
+std::string render_diagnostics(const std::vector<Diagnostic>& diagnostics);
+
+}  // namespace cramq::datalog
