@@ -1,0 +1,10 @@
+# cramq_store: the SQLite schema, the database handle and the importer (log -> tables).
+# schema.sql is embedded into the library at configure time; editing it re-runs CMake.
+file(READ "${CMAKE_CURRENT_SOURCE_DIR}/schema.sql" CRAMQ_SCHEMA_SQL)
+configure_file(schema_sql.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/schema_sql.cpp" @ONLY)
+
+add_library(cramq_store
+  database.cpp
+  "${CMAKE_CURRENT_BINARY_DIR}/schema_sql.cpp")
+add_library(cramq::store ALIAS cramq_store)
+target_link_libraries(cramq_store PUBLIC cramq_core SQLite::SQLite3 PRIVATE cramq_warnings)

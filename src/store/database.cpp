@@ -1,0 +1,205 @@
+#include "cramq/store/database.h"
+
+#include <sqlite3.h>
+#include <stdlib.h>  // mkstemps
+#include <unistd.h>  // close
+
+#include <filesystem>
+#include <string>
+#include <system_error>
+
+namespace cramq::store {
+
+namespace {
+
+// Writers wait this long for another process's import transaction before giving up. An import of a
+// large episode holds the write lock for its whole transaction (that is what makes it atomic), so the
+// wait must cover the longest import, not a short contention window.
+constexpr int kWriterBusyTimeoutMs = 10 * 60 * 1000;
+constexpr int kReaderBusyTimeoutMs = 30 * 1000;
+
+Status sqlite_status(sqlite3* db, int rc, const std::string& path, const std::string& what) {
+  const char* message = db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+  std::string text = path + ": " + what + ": " + message;
+  switch (rc & 0xff) {
+    case SQLITE_NOTADB:
+      return Status::invalid_argument(path + ": not a cramq database (not an SQLite file)");
+    case SQLITE_CORRUPT:
+      return Status::corruption(text);
+    case SQLITE_CANTOPEN:
+      return Status::not_found(text);
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+    case SQLITE_IOERR:
+    case SQLITE_FULL:
+    case SQLITE_READONLY:
+    case SQLITE_PERM:
+      return Status::io_error(text);
+    default:
+      return Status::internal(text);
+  }
+}
+
+// Runs a query whose first column of its first row is an integer.
+Result<std::int64_t> query_int(sqlite3* db, const char* sql, const std::string& path) {
+  sqlite3_stmt* stmt = nullptr;
+  int rc = sqlite3_prepare_v2(db, sql, -1, &stmt, nullptr);
+  if (rc != SQLITE_OK) return sqlite_status(db, rc, path, sql);
+  rc = sqlite3_step(stmt);
+  std::int64_t value = 0;
+  if (rc == SQLITE_ROW) {
+    value = sqlite3_column_int64(stmt, 0);
+  } else if (rc != SQLITE_DONE) {
+    Status status = sqlite_status(db, rc, path, sql);
+    sqlite3_finalize(stmt);
+    return status;
+  }
+  sqlite3_finalize(stmt);
+  return value;
+}
+
+Status exec_sql(sqlite3* db, const std::string& sql, const std::string& path) {
+  char* error = nullptr;
+  int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error);
+  if (rc == SQLITE_OK) return Status::ok();
+  std::string message = error != nullptr ? error : sqlite3_errstr(rc);
+  sqlite3_free(error);
+  if ((rc & 0xff) == SQLITE_NOTADB) {
+    return Status::invalid_argument(path + ": not a cramq database (not an SQLite file)");
+  }
+  Status status = sqlite_status(db, rc, path, "SQL failed");
+  return Status(status.code(), path + ": " + message);
+}
+
+// Creates the schema when the file has none, under the write lock so that two processes creating the
+// same new file do not both run the DDL. Returns the user_version found (or written).
+Result<std::int64_t> ensure_schema(sqlite3* db, const std::string& path) {
+  CRAMQ_RETURN_IF_ERROR(exec_sql(db, "BEGIN IMMEDIATE", path));
+  auto rollback = [&](Status status) {
+    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    return status;
+  };
+  Result<std::int64_t> version = query_int(db, "PRAGMA user_version", path);
+  if (!version) return rollback(version.status());
+  Result<std::int64_t> objects = query_int(db, "SELECT count(*) FROM sqlite_master", path);
+  if (!objects) return rollback(objects.status());
+  if (*version == 0 && *objects == 0) {
+    Status status = exec_sql(db, schema_sql(), path);
+    if (!status) return rollback(status);
+    status = exec_sql(db, "PRAGMA user_version = " + std::to_string(kSchemaVersion), path);
+    if (!status) return rollback(status);
+    *version = kSchemaVersion;
+  }
+  CRAMQ_RETURN_IF_ERROR(exec_sql(db, "COMMIT", path));
+  return version;
+}
+
+Status check_version(sqlite3* db, std::int64_t version, const std::string& path) {
+  if (version > kSchemaVersion) {
+    return Status::not_supported(path + ": database schema version " + std::to_string(version) +
+                                 " is newer than this cramq (" + std::to_string(kSchemaVersion) +
+                                 "); use a newer cramq or re-import the logs into a new file");
+  }
+  if (version == kSchemaVersion) return Status::ok();
+  if (version == 0) {
+    Result<std::int64_t> objects = query_int(db, "SELECT count(*) FROM sqlite_master", path);
+    if (!objects) return objects.status();
+    if (*objects == 0) {
+      return Status::invalid_argument(path +
+                                      ": empty database, not a cramq database; create one with "
+                                      "`cramq import LOG -d " +
+                                      path + "`");
+    }
+    return Status::invalid_argument(path +
+                                    ": not a cramq database (an SQLite file without a cramq "
+                                    "schema version); use another file name");
+  }
+  return Status::not_supported(path + ": database schema version " + std::to_string(version) +
+                               " is older than this cramq (" + std::to_string(kSchemaVersion) +
+                               ") and cannot be upgraded; re-import the logs into a new file");
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Database>> Database::open(const std::string& path, OpenMode mode) {
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(path, ec);
+  if (mode != OpenMode::kCreate && !exists) {
+    return Status::not_found(path + ": no such database file");
+  }
+  if (exists && std::filesystem::is_directory(path, ec)) {
+    return Status::invalid_argument(path + ": is a directory, not a database file");
+  }
+  int flags = SQLITE_OPEN_NOMUTEX;
+  switch (mode) {
+    case OpenMode::kReadOnly:
+      flags |= SQLITE_OPEN_READONLY;
+      break;
+    case OpenMode::kReadWrite:
+      flags |= SQLITE_OPEN_READWRITE;
+      break;
+    case OpenMode::kCreate:
+      flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+      break;
+  }
+  sqlite3* raw = nullptr;
+  int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
+  if (rc != SQLITE_OK) {
+    Status status = sqlite_status(raw, rc, path, "cannot open");
+    sqlite3_close(raw);
+    return status;
+  }
+  const bool read_only = mode == OpenMode::kReadOnly;
+  std::unique_ptr<Database> db(new Database(raw, path, read_only, false));
+  sqlite3_extended_result_codes(raw, 1);
+  sqlite3_busy_timeout(raw, read_only ? kReaderBusyTimeoutMs : kWriterBusyTimeoutMs);
+
+  Result<std::int64_t> version = query_int(raw, "PRAGMA user_version", path);
+  if (!version) return version.status();
+  if (mode == OpenMode::kCreate && *version == 0) {
+    version = ensure_schema(raw, path);
+    if (!version) return version.status();
+  }
+  CRAMQ_RETURN_IF_ERROR(check_version(raw, *version, path));
+  if (!read_only) {
+    // WAL: queries keep reading while an import writes; NORMAL sync is durable at checkpoints and
+    // never corrupts in WAL mode, which is right for a database rebuildable from its logs.
+    CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL"));
+  }
+  CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA cache_size = -65536; PRAGMA temp_store = MEMORY"));
+  return db;
+}
+
+Result<std::unique_ptr<Database>> Database::create_temporary() {
+  std::error_code ec;
+  std::filesystem::path dir = std::filesystem::temp_directory_path(ec);
+  if (ec) dir = "/tmp";
+  std::string pattern = (dir / "cramq-XXXXXX.db").string();
+  int fd = mkstemps(pattern.data(), 3);
+  if (fd < 0) return Status::io_error(pattern + ": cannot create a temporary database file");
+  ::close(fd);
+  Result<std::unique_ptr<Database>> db = open(pattern, OpenMode::kCreate);
+  if (!db) {
+    std::filesystem::remove(pattern, ec);
+    return db.status();
+  }
+  (*db)->delete_on_close_ = true;
+  return db;
+}
+
+Database::Database(sqlite3* db, std::string path, bool read_only, bool delete_on_close)
+    : db_(db), path_(std::move(path)), read_only_(read_only), delete_on_close_(delete_on_close) {}
+
+Database::~Database() {
+  sqlite3_close_v2(db_);
+  if (delete_on_close_) {
+    std::error_code ec;
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(path_ + suffix, ec);
+  }
+}
+
+Status Database::exec(const std::string& sql) {
+  return exec_sql(db_, sql, path_);
+}
+
+}  // namespace cramq::store
