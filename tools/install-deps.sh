@@ -6,6 +6,7 @@ packages=(
   libsqlite3-dev sqlite3 libeigen3-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
   libzstd-dev libreadline-dev
   python3 libxml2-utils
+  swi-prolog-nox  # the SWI-Prolog peer of tests/prolog and bench/race
 )
 missing=()
 for p in "${packages[@]}"; do
