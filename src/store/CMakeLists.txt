@@ -5,6 +5,13 @@ configure_file(schema_sql.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/schema_sql.cpp" @O
 
 add_library(cramq_store
   database.cpp
+  derived.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/schema_sql.cpp")
 add_library(cramq::store ALIAS cramq_store)
-target_link_libraries(cramq_store PUBLIC cramq_core SQLite::SQLite3 PRIVATE cramq_warnings)
+target_link_libraries(cramq_store PUBLIC cramq_core SQLite::SQLite3
+  PRIVATE nlohmann_json::nlohmann_json cramq_warnings)
+# The importer reads logs; until the log library exists in the tree only the database part builds.
+if(TARGET cramq_log)
+  target_sources(cramq_store PRIVATE importer.cpp term_interner.cpp)
+  target_link_libraries(cramq_store PUBLIC cramq_log)
+endif()
