@@ -1,0 +1,12 @@
+# cramq_report: check, diff and timeline over cramq databases (it never reads a log file itself).
+add_library(cramq_report
+  sqlite_statement.cpp
+  episode_loader.cpp
+  diff_groups.cpp
+  diff_compare.cpp
+  diff_batch.cpp
+  diff_format.cpp)
+add_library(cramq::report ALIAS cramq_report)
+target_link_libraries(cramq_report
+  PUBLIC cramq_core
+  PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json cramq_warnings)
