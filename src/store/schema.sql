@@ -113,6 +113,7 @@ CREATE TABLE fluents (
   t_end   INTEGER NOT NULL,
   PRIMARY KEY (episode, fluent, t_begin)
 ) WITHOUT ROWID;
+CREATE INDEX fluents_by_value ON fluents (value, episode);
 
 CREATE TABLE designators (
   designator INTEGER PRIMARY KEY,    -- = terms.term of the designator's reference term
@@ -151,6 +152,9 @@ CREATE TABLE designator_newest (
   t_end      INTEGER NOT NULL,
   PRIMARY KEY (designator, t_begin)
 ) WITHOUT ROWID;
+-- DesignatorPropertyAt(d, p, t) with p bound and d free goes property -> description -> designators whose
+-- newest it is.
+CREATE INDEX designator_newest_by_newest ON designator_newest (newest, t_begin);
 
 -- DesignatorEqual: every pair in one equate chain (reflexive, symmetric), with the time both were equal.
 CREATE TABLE designator_chain (
