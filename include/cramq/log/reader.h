@@ -39,10 +39,10 @@ struct ReadStats {
   std::uint64_t chunks_read = 0;
   std::uint64_t chunks_dropped = 0;
   std::uint64_t bytes_dropped = 0;
-  std::uint64_t records = 0;           // all records yielded, definitions included
-  std::uint64_t events = 0;            // event records yielded
-  std::uint64_t events_dropped = 0;    // yielded nothing because an id they use was lost
-  std::uint64_t unknown_records = 0;   // skipped: type unknown to this reader
+  std::uint64_t records = 0;          // all records yielded, definitions included
+  std::uint64_t events = 0;           // event records yielded
+  std::uint64_t events_dropped = 0;   // yielded nothing because an id they use was lost
+  std::uint64_t unknown_records = 0;  // skipped: type unknown to this reader
   std::uint64_t bytes_uncompressed = 0;
   std::uint64_t file_bytes = 0;
   bool has_summary = false;
@@ -56,6 +56,10 @@ class Reader {
   // NotSupported (newer major version). `reporter` may be null (reports are then only counted) and
   // must outlive the reader.
   static Result<std::unique_ptr<Reader>> open(const std::string& path, Reporter* reporter = nullptr);
+  // The same over bytes in memory (tests, fuzzing); `name` appears in messages in place of a path.
+  static Result<std::unique_ptr<Reader>> open_bytes(std::vector<std::uint8_t> bytes,
+                                                    Reporter* reporter = nullptr,
+                                                    const std::string& name = "<memory>");
   virtual ~Reader() = default;
 
   virtual const EpisodeHeader& header() const = 0;

@@ -90,7 +90,7 @@ struct FailureAttribute {
 };
 struct Failure {
   FailureId failure;
-  TaskId task;     // the task that raised it
+  TaskId task;          // the task that raised it
   SymbolId class_name;  // "ObjectNotFound", "ManipulationFailed", ...
   std::vector<FailureAttribute> attributes;
   TimeNs t;

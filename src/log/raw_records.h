@@ -1,0 +1,90 @@
+// The writer's in-memory record layout: what a producer copies into its ThreadBuffer on the hot path
+// and the background thread decodes again to encode the file format. Not part of the file format;
+// fixed-size structs so that the hot path is a handful of stores and one memcpy. Internal to cramq_log.
+#pragma once
+
+#include <cstdint>
+#include <type_traits>
+
+#include "cramq/log/format.h"
+#include "cramq/log/records.h"
+
+namespace cramq::log::detail {
+
+struct RawHeader {
+  std::uint32_t type;  // format::RecordType
+  std::uint32_t size;  // bytes of the whole raw record, this header included
+};
+
+struct RawTaskBegin {
+  TaskId task;
+  TaskId parent;
+  TimeNs t;
+  SymbolId name;
+  TermId goal;
+};
+struct RawTaskStatus {
+  TaskId task;
+  TimeNs t;
+  std::uint8_t status;
+};
+struct RawTaskEnd {
+  TaskId task;
+  TimeNs t;
+  TermId result;
+  std::uint8_t outcome;
+};
+struct RawFailure {  // followed by `count` FailureAttribute
+  FailureId failure;
+  TaskId task;
+  TimeNs t;
+  SymbolId class_name;
+  std::uint32_t count;
+};
+struct RawFluent {
+  TimeNs t;
+  SymbolId fluent;
+  TermId value;
+};
+struct RawDesignatorCreate {  // followed by `count` TermId
+  DesignatorId designator;
+  TimeNs t;
+  std::uint32_t count;
+  std::uint8_t type;
+};
+struct RawDesignatorProperty {
+  DesignatorId designator;
+  TimeNs t;
+  TermId property;
+  std::uint8_t asserted;
+};
+struct RawDesignatorEquate {
+  DesignatorId designator;
+  DesignatorId previous;
+  TimeNs t;
+};
+struct RawDesignatorResolve {
+  DesignatorId designator;
+  TimeNs t;
+  TermId value;
+};
+struct RawTermEvent {  // occasion begin / end, event
+  TimeNs t;
+  TermId term;
+};
+struct RawPose {
+  TimeNs t;
+  double v[format::kPoseComponents];  // x y z qw qx qy qz
+  SymbolId frame;
+};
+struct RawAnnotation {  // followed by `length` bytes of text
+  TimeNs t;
+  SymbolId key;
+  std::uint32_t length;
+};
+
+static_assert(std::is_trivially_copyable_v<FailureAttribute> && sizeof(FailureAttribute) == 8);
+static_assert(sizeof(RawHeader) == 8);
+static_assert(sizeof(RawPose) == 72);
+
+}  // namespace cramq::log::detail
