@@ -314,6 +314,7 @@ Result<ImportOutcome> EpisodeImport::run() {
     }
     // Keep the episode's id, so that its designator terms (keyed by episode) are reused.
     episode_ = outcome.episode;
+    outcome.replaced = true;
     status = delete_episode(episode_);
     if (!status) return fail(status);
   } else {
@@ -373,15 +374,11 @@ void EpisodeImport::report_progress(bool final) {
   ImportProgress progress;
   progress.log_path = path_;
   progress.events = events_;
-  progress.bytes_total = file_bytes_;
-  // The reader does not expose its file position; the bytes of chunks it has decoded, scaled by the
-  // file's compression ratio so far, are a close estimate. The final call is exact.
-  const log::ReadStats& stats = reader_->stats();
-  if (final) {
-    progress.bytes_done = file_bytes_;
-  } else if (stats.file_bytes > 0 && stats.chunks_read > 0) {
-    progress.bytes_done = std::min<std::uint64_t>(file_bytes_, stats.file_bytes);
-  }
+  progress.file_bytes = file_bytes_;
+  // The reader does not expose its file position; decoded bytes, with the compression ratio of logs
+  // already imported, let the caller estimate it.
+  progress.bytes_decoded = reader_->stats().bytes_uncompressed;
+  progress.finished = final;
   progress.elapsed_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   options_.progress(progress);

@@ -26,10 +26,11 @@ namespace cramq::store {
 
 struct ImportProgress {
   std::string log_path;
-  std::uint64_t events = 0;       // event records imported so far from this log
-  std::uint64_t bytes_done = 0;   // estimate of the log's bytes consumed so far
-  std::uint64_t bytes_total = 0;  // the log's size in bytes
-  double elapsed_seconds = 0.0;   // since this log's import began
+  std::uint64_t events = 0;         // event records imported so far from this log
+  std::uint64_t bytes_decoded = 0;  // uncompressed chunk payload bytes read so far (ReadStats)
+  std::uint64_t file_bytes = 0;     // the log's size on disk
+  double elapsed_seconds = 0.0;     // since this log's import began
+  bool finished = false;            // the last call for this log (after COMMIT)
 };
 
 struct ImportOptions {
@@ -44,6 +45,7 @@ struct ImportOutcome {
   std::string uuid;              // 8-4-4-4-12 lowercase hex
   std::int64_t episode = 0;      // episodes.episode
   bool already_present = false;  // the UUID was in the database and replace was not set: nothing done
+  bool replaced = false;         // the UUID was in the database and its episode was imported again
   log::Integrity integrity = log::Integrity::kComplete;
   std::uint64_t events = 0;           // event records imported (for already_present: the stored count)
   std::vector<std::string> warnings;  // one line each: salvage, an occasion end without begin, ...

@@ -1,0 +1,25 @@
+// `cramq import LOG|DIR... [-d episodes.db] [--replace]`: episode logs into the database.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "command.h"
+
+namespace cramq::cli {
+
+struct ImportOptions {
+  std::vector<std::string> inputs;       // log files and directories (their *.cramlog files)
+  std::string database = "episodes.db";  // store::kDefaultDatabaseName
+  bool replace = false;                  // re-import episodes whose UUID is already present
+  bool progress = false;                 // draw a progress bar on `err` (setup: only when stderr is a tty)
+};
+
+// One line per log on `out` ("imported", "already present", "replaced"), warnings and errors on `err`,
+// and a summary line. Exit: 0 when every log is in the database (truncated ones included, with a
+// warning); 2 when any input was missing, unreadable or damaged (the others are still imported); 3
+// when the database failed (I/O, lock timeout).
+int run_import(const ImportOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace cramq::cli
