@@ -3,9 +3,7 @@ add_library(cramq_cli STATIC
   cli.cpp
   version_command.cpp
   # -- command sources: one line each --
-  record_command.cpp
   import_command.cpp
-  diff_command.cpp
   export_command.cpp
 )
 target_include_directories(cramq_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
