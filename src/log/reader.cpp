@@ -390,22 +390,16 @@ class ReaderImpl final : public Reader {
     std::uint8_t t[format::kTrailerSize];
     auto k = static_cast<std::size_t>(std::min<std::uint64_t>(remaining, sizeof t));
     CRAMQ_RETURN_IF_ERROR(source_->read(pos_, t, k));
-    bool offset_ok = k >= 8 && detail::load_u64(t) == h.offset;
-    bool magic_ok =
-        k == sizeof t && std::equal(format::kTrailerMagic.begin(), format::kTrailerMagic.end(), t + 8);
-    if (k == sizeof t && offset_ok && magic_ok) {
+    // The trailer's offset is for readers that seek to the summary; reading sequentially the magic is
+    // enough (after damage that moved bytes the offset is stale, but the chunks are still good).
+    if (k == sizeof t && std::equal(format::kTrailerMagic.begin(), format::kTrailerMagic.end(), t + 8)) {
       pos_ += sizeof t;
       return Status::ok();
     }
-    if (k < sizeof t) {
-      std::uint8_t expect[format::kTrailerSize];
-      detail::store_u64(expect, h.offset);
-      std::copy(format::kTrailerMagic.begin(), format::kTrailerMagic.end(), expect + 8);
-      if (std::equal(t, t + k, expect)) {
-        stats_.has_summary = false;
-        truncated(pos_, "file ends inside the trailer");
-        return finish_at_end();
-      }
+    if (k < sizeof t && (k <= 8 || std::equal(t + 8, t + k, format::kTrailerMagic.begin()))) {
+      stats_.has_summary = false;
+      truncated(pos_, "file ends inside the trailer");
+      return finish_at_end();
     }
     return Status::ok();  // not a trailer: the next advance() decides what these bytes are
   }
