@@ -4,3 +4,10 @@ cramq_add_test(NAME log_tests
   LABELS log)
 # The damage tests build bytes with the library's own CRC and field helpers.
 target_include_directories(log_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/log)
+
+# The C API from a C program.
+add_executable(log_c_api_test c_api_test.c)
+target_link_libraries(log_c_api_test PRIVATE cramq_log_c cramq_warnings)
+set_target_properties(log_c_api_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+add_test(NAME LogCApi.CProgramLogsAndVerifiesAnEpisode COMMAND log_c_api_test ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(LogCApi.CProgramLogsAndVerifiesAnEpisode PROPERTIES LABELS log)
