@@ -1,0 +1,2 @@
+# Benchmarks (results and commands in docs/performance.md): one folder each; add your line below.
+add_subdirectory(race)
