@@ -29,10 +29,15 @@ constexpr std::size_t kMaxReportLines = 5;
 class CollectingReporter : public log::Reporter {
  public:
   void corruption(std::uint64_t offset, std::uint64_t bytes, const std::string& reason) override {
-    add("byte " + std::to_string(offset) + ": " + reason + " (" + std::to_string(bytes) + " bytes skipped)");
+    // The reader's reasons usually carry the offset already.
+    std::string where =
+        reason.find("byte ") == std::string::npos ? "byte " + std::to_string(offset) + ": " : "";
+    add(where + reason + " (" + std::to_string(bytes) + " bytes skipped)");
   }
   void truncated(std::uint64_t offset, const std::string& reason) override {
-    add("truncated at byte " + std::to_string(offset) + ": " + reason);
+    std::string where =
+        reason.find("byte ") == std::string::npos ? "byte " + std::to_string(offset) + ": " : "";
+    add(where + reason);
   }
   const std::vector<std::string>& lines() const { return lines_; }
   std::uint64_t dropped_lines() const { return dropped_; }
@@ -350,8 +355,12 @@ Result<ImportOutcome> EpisodeImport::run() {
   if (stats.integrity != log::Integrity::kComplete) {
     std::string line = std::string(log::integrity_name(stats.integrity)) + ": ";
     if (stats.integrity == log::Integrity::kDamaged) {
-      line += std::to_string(stats.chunks_dropped) + " chunk(s), " + std::to_string(stats.bytes_dropped) +
-              " bytes and " + std::to_string(stats.events_dropped) + " event(s) dropped; ";
+      line += std::to_string(stats.bytes_dropped) + " unreadable bytes skipped";
+      if (stats.chunks_dropped > 0) line += " (" + std::to_string(stats.chunks_dropped) + " chunks)";
+      if (stats.events_dropped > 0) {
+        line += ", " + std::to_string(stats.events_dropped) + " events lost with definitions they use";
+      }
+      line += "; ";
     }
     line += "imported the " + std::to_string(events_) + " events salvaged; episode marked " +
             log::integrity_name(stats.integrity);

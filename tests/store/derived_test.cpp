@@ -133,8 +133,8 @@ TEST(DesignatorChains, EquateMakesTheNewerTheNewestOfTheWholeChain) {
   std::set<std::tuple<std::size_t, std::size_t, TimeNs, TimeNs>> newest;
   for (const NewestRow& r : c.newest) newest.emplace(r.designator, r.newest, r.begin, r.end);
   std::set<std::tuple<std::size_t, std::size_t, TimeNs, TimeNs>> want = {
-      {0, 0, 0, 15},  {0, 1, 15, 30}, {0, 2, 30, kOpenEnd}, {1, 1, 10, 30},
-      {1, 2, 30, kOpenEnd}, {2, 2, 20, kOpenEnd}};
+      {0, 0, 0, 15},  {0, 1, 15, 30},       {0, 2, 30, kOpenEnd},
+      {1, 1, 10, 30}, {1, 2, 30, kOpenEnd}, {2, 2, 20, kOpenEnd}};
   EXPECT_EQ(newest, want);
 }
 
