@@ -52,6 +52,7 @@ enum class ValueKind {
   kTask,     // tasks.task; text = `Task#<id>`
   kFailure,  // failures.failure; text = `Failure#<id>`
   kPose,     // a pose sample (poses.pose) or a pose term; text = `Pose(x, y, z, qw, qx, qy, qz)`
+  kString,   // a text value that is not a term (EpisodeName); text = the text itself
 };
 
 struct Value {

@@ -1,0 +1,20 @@
+# cramq_datalog: the query language, Datalog compiled to SQL (docs/query-language.md).
+add_library(cramq_datalog
+  builtins.cpp
+  check.cpp
+  compiler.cpp
+  diagnostics.cpp
+  engine.cpp
+  lexer.cpp
+  lower.cpp
+  lower_builtins.cpp
+  parser.cpp
+  pose_functions.cpp
+  resolve.cpp
+  sqlite_dialect.cpp
+  term_catalog.cpp)
+add_library(cramq::datalog ALIAS cramq_datalog)
+target_link_libraries(cramq_datalog PUBLIC cramq_core PRIVATE SQLite::SQLite3 cramq_warnings)
+target_compile_definitions(cramq_datalog PRIVATE
+  CRAMQ_DATALOG_SOURCE_LIB="${PROJECT_SOURCE_DIR}/lib"
+  CRAMQ_DATALOG_INSTALL_LIB="${CMAKE_INSTALL_FULL_DATADIR}/cramq/lib")

@@ -1,0 +1,136 @@
+#include "compiler.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "lexer.h"
+#include "parser.h"
+
+namespace cramq::datalog {
+
+const std::vector<std::string>& pass_names_in_order() {
+  static const std::vector<std::string> kPasses = {"lex", "parse", "resolve", "check", "lower"};
+  return kPasses;
+}
+
+namespace {
+
+bool read_text(const std::string& path, std::string& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  out = ss.str();
+  return true;
+}
+
+// Lexes and parses one source, then the files it includes (each once), into `c.units`.
+void load_unit(Compilation& c, DiagnosticSink& sink, const NamedText& text, bool is_main,
+               const std::vector<std::string>& include_dirs, std::set<std::string>& seen,
+               std::string* token_dump, std::string* parse_dump) {
+  int source = c.sources.add(text.name, text.text);
+  std::vector<Token> tokens = lex(source, c.sources.get(source).text, sink);
+  if (token_dump) *token_dump += dump_tokens(tokens);
+  auto unit = std::make_unique<Unit>();
+  unit->program = parse(tokens, sink);
+  unit->is_main = is_main;
+  if (parse_dump) *parse_dump += dump_program(unit->program);
+  std::vector<Include> includes = unit->program.includes;
+  c.units.push_back(std::move(unit));
+  namespace fs = std::filesystem;
+  for (const Include& inc : includes) {
+    std::string name = inc.name;
+    if (fs::path(name).extension() != ".dl") name += ".dl";
+    std::vector<std::string> dirs;
+    fs::path here = fs::path(text.name).parent_path();
+    dirs.push_back(here.empty() ? "." : here.string());
+    dirs.insert(dirs.end(), include_dirs.begin(), include_dirs.end());
+    std::string found;
+    for (const std::string& d : dirs) {
+      std::error_code ec;
+      fs::path p = fs::path(d) / name;
+      if (fs::is_regular_file(p, ec)) {
+        found = fs::weakly_canonical(p, ec).string();
+        break;
+      }
+    }
+    if (found.empty()) {
+      std::string where;
+      for (const std::string& d : dirs) where += (where.empty() ? "" : ", ") + d;
+      sink.error("E022", inc.span, "cannot find rule file `" + name + "`", {"searched: " + where});
+      continue;
+    }
+    if (!seen.insert(found).second) continue;
+    NamedText included;
+    included.name = found;
+    if (!read_text(found, included.text)) {
+      sink.error("E022", inc.span, "cannot read rule file `" + found + "`");
+      continue;
+    }
+    load_unit(c, sink, included, false, include_dirs, seen, nullptr, nullptr);
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* catalog,
+                                     const SqlDialect* dialect) {
+  auto c = std::make_unique<Compilation>();
+  DiagnosticSink sink(c->sources);
+  const std::string& stop = input.stop_after;
+  auto finish = [&](const std::string& pass, const std::string& dump) {
+    if (stop == pass) c->dump = dump;
+    return stop == pass;
+  };
+
+  // 1-2. lex, parse (rule files first; includes are parsed where they appear).
+  std::set<std::string> seen;
+  std::string tokens, parsed;
+  for (const NamedText& rules : input.rules) {
+    load_unit(*c, sink, rules, false, input.include_dirs, seen, nullptr, nullptr);
+  }
+  load_unit(*c, sink, input.main, true, input.include_dirs, seen, &tokens, &parsed);
+  if (finish("lex", tokens) || finish("parse", parsed) || sink.has_errors()) {
+    c->diagnostics = sink.take();
+    c->ok = !std::any_of(c->diagnostics.begin(), c->diagnostics.end(),
+                         [](const Diagnostic& d) { return d.severity == Diagnostic::Severity::kError; });
+    return c;
+  }
+  std::vector<const Unit*> units;
+  for (const auto& u : c->units) units.push_back(u.get());
+
+  // 3. resolve.
+  resolve(units, input.csv, input.print_predicate, c->resolved, sink);
+  if (!sink.has_errors() && c->resolved.query_pred.empty() && stop.empty() && catalog) {
+    sink.error("E023", Span{}, "nothing to answer: the program has no query",
+               {"add a query (`?- Body.` or `Body.`), or name a predicate to print"});
+  }
+  if (finish("resolve", dump_resolved(c->resolved)) || sink.has_errors()) {
+    c->diagnostics = sink.take();
+    c->ok = !sink.has_errors() && stop == "resolve";
+    return c;
+  }
+
+  // 4. check.
+  check(c->resolved, sink);
+  if (finish("check", dump_resolved(c->resolved)) || sink.has_errors() || !catalog || !dialect ||
+      c->resolved.query_pred.empty()) {
+    bool errors = sink.has_errors();
+    c->diagnostics = sink.take();
+    c->ok = !errors;
+    return c;
+  }
+
+  // 5. lower.
+  c->lowered = lower(c->resolved, *dialect, *catalog, sink);
+  c->lowered_ready = !sink.has_errors();
+  finish("lower", dump_lowered(c->lowered));
+  c->ok = !sink.has_errors();
+  c->diagnostics = sink.take();
+  return c;
+}
+
+}  // namespace cramq::datalog

@@ -1,0 +1,46 @@
+// The compiler pipeline: lex -> parse -> resolve -> check -> lower, listed in order in compile().
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "diagnostics.h"
+#include "lower.h"
+#include "passes.h"
+
+namespace cramq::datalog {
+
+struct NamedText {
+  std::string name;
+  std::string text;
+};
+
+struct CompileInput {
+  std::vector<NamedText> rules;  // library files and loaded rule files, in load order (no queries)
+  NamedText main;                // the program being run (may hold one query)
+  std::vector<CsvRelation> csv;
+  std::string print_predicate;
+  std::vector<std::string> include_dirs;
+  // Stop after this pass and put its dump in Compilation::dump ("" = run every pass).
+  std::string stop_after;
+};
+
+struct Compilation {
+  SourceSet sources;
+  std::vector<std::unique_ptr<Unit>> units;
+  ResolvedProgram resolved;
+  LoweredProgram lowered;
+  std::vector<Diagnostic> diagnostics;
+  std::string dump;
+  bool ok = false;
+  bool lowered_ready = false;
+};
+
+const std::vector<std::string>& pass_names_in_order();
+
+// `catalog` and `dialect` may be null: the pipeline then stops after check.
+std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* catalog,
+                                     const SqlDialect* dialect);
+
+}  // namespace cramq::datalog

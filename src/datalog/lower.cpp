@@ -1,0 +1,711 @@
+#include "lower.h"
+
+#include <algorithm>
+#include <functional>
+
+#include "cramq/core/term.h"
+#include "lower_internal.h"
+#include "parser.h"
+
+namespace cramq::datalog {
+
+std::string SqlParam::to_string() const {
+  switch (kind) {
+    case Kind::kInt:
+      return std::to_string(i);
+    case Kind::kReal:
+      return format_float(d);
+    case Kind::kText:
+      return quote_string(s);
+  }
+  return "?";
+}
+
+namespace {
+
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < parts.size(); ++i) s += (i ? sep : "") + parts[i];
+  return s;
+}
+
+std::string sanitize(const std::string& key) {
+  std::string s;
+  for (char c : key) {
+    if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))
+      s += c;
+    else if (c == '+')
+      s += "_plus";
+    else if (c == '/')
+      s += "_";
+    else if (c == '$')
+      s += "q_";
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string Lowerer::param(const SqlParam& value) {
+  std::string key = std::to_string(static_cast<int>(value.kind)) + ":" + value.to_string();
+  auto it = param_index_.find(key);
+  if (it != param_index_.end()) return d_.param(it->second);
+  params_.push_back(value);
+  int index = static_cast<int>(params_.size());
+  param_index_[key] = index;
+  return d_.param(index);
+}
+
+std::string Lowerer::int_param(std::int64_t v) {
+  SqlParam p;
+  p.kind = SqlParam::Kind::kInt;
+  p.i = v;
+  return param(p);
+}
+
+std::string Lowerer::text_param(const std::string& v) {
+  SqlParam p;
+  p.kind = SqlParam::Kind::kText;
+  p.s = v;
+  return param(p);
+}
+
+std::string Lowerer::fval(const std::string& term_sql) const {
+  return "(SELECT fval FROM " + terms_src_ + " WHERE term = " + term_sql + ")";
+}
+
+std::string Lowerer::const_sql(const Expr& e, Type column) {
+  switch (column) {
+    case Type::kTerm:
+    case Type::kUnknown:
+      if (e.kind == ExprKind::kTime) return int_param(e.ival);
+      return term_param(e);
+    case Type::kString:
+      if (e.kind == ExprKind::kString) return text_param(e.name);
+      return text_param(expr_to_string(e));
+    case Type::kNumber:
+    case Type::kTime:
+      if (e.kind == ExprKind::kFloat) {
+        SqlParam p;
+        p.kind = SqlParam::Kind::kReal;
+        p.d = e.fval;
+        return param(p);
+      }
+      return int_param(e.ival);
+    default:
+      return int_param(e.ival);
+  }
+}
+
+void Lowerer::equate(Scope& s, const Binding& b, const std::string& sql, Type column) {
+  if (b.type == Type::kTerm && (column == Type::kNumber || column == Type::kTime)) {
+    s.where.push_back(fval(b.sql) + " = " + sql);
+  } else if ((b.type == Type::kNumber || b.type == Type::kTime) && column == Type::kTerm) {
+    s.where.push_back(b.sql + " = " + fval(sql));
+  } else {
+    s.where.push_back(b.sql + " = " + sql);
+  }
+}
+
+void Lowerer::bind(Scope& s, const Expr& e, const std::string& sql, Type column) {
+  switch (e.kind) {
+    case ExprKind::kAnon:
+      return;
+    case ExprKind::kVar: {
+      if (const Binding* b = s.lookup(e.name)) {
+        equate(s, *b, sql, column);
+      } else {
+        s.vars[e.name] = Binding{sql, column};
+      }
+      return;
+    }
+    case ExprKind::kCompound:
+      if (!e.is_ground()) {
+        std::string t = alias("t");
+        s.from.push_back(terms_src_ + " AS " + t);
+        s.where.push_back(t + ".term = " + sql);
+        s.where.push_back(t + ".functor = " + text_param(e.name));
+        s.where.push_back(t + ".arity = " + std::to_string(e.args.size()));
+        s.where.push_back(t + ".kind = 5");
+        for (std::size_t i = 0; i < e.args.size(); ++i) {
+          if (e.args[i].kind == ExprKind::kAnon) continue;
+          std::string a = alias("a");
+          s.from.push_back(term_args_src_ + " AS " + a);
+          s.where.push_back(a + ".term = " + t + ".term");
+          s.where.push_back(a + ".pos = " + std::to_string(i));
+          bind(s, e.args[i], a + ".arg", Type::kTerm);
+        }
+        return;
+      }
+      [[fallthrough]];
+    default:
+      s.where.push_back(sql + " = " + const_sql(e, column));
+      return;
+  }
+}
+
+void Lowerer::bind_episode(Scope& s, const Atom& a, const std::string& sql) {
+  Expr v;
+  v.kind = ExprKind::kVar;
+  v.name = episode_var_of(a);
+  bind(s, v, sql, Type::kEpisode);
+}
+
+void Lowerer::anchor(Scope& s, const Atom& a, const Expr& entity) {
+  if (entity.kind == ExprKind::kVar) s.anchors.insert({episode_var_of(a), entity.name});
+}
+
+void Lowerer::defer_episode(Scope& s, const Atom& a, const std::vector<const Expr*>& entities,
+                            const std::string& lookup) {
+  Scope::Deferred d{episode_var_of(a), lookup, {}};
+  for (const Expr* e : entities)
+    if (e->kind == ExprKind::kVar) d.anchors.push_back(e->name);
+  s.deferred.push_back(std::move(d));
+}
+
+void Lowerer::flush_deferred(Scope& s) {
+  std::vector<Scope::Deferred> pending;
+  pending.swap(s.deferred);
+  for (const Scope::Deferred& d : pending) {
+    bool anchored = false;
+    for (const std::string& e : d.anchors) anchored |= s.anchored(d.episode_var, e);
+    if (anchored) continue;
+    Expr v;
+    v.kind = ExprKind::kVar;
+    v.name = d.episode_var;
+    bind(s, v, d.lookup, Type::kEpisode);
+  }
+}
+
+std::string Lowerer::expr_sql(Scope& s, const Expr& e, Type hint, Type* type) {
+  Type dummy;
+  if (!type) type = &dummy;
+  switch (e.kind) {
+    case ExprKind::kVar: {
+      const Binding* b = s.lookup(e.name);
+      if (!b) {
+        *type = Type::kUnknown;
+        return "NULL";  // unreachable after check: every read variable is bound
+      }
+      *type = b->type;
+      return b->sql;
+    }
+    case ExprKind::kInt:
+      *type = Type::kNumber;
+      return int_param(e.ival);
+    case ExprKind::kFloat: {
+      *type = Type::kNumber;
+      SqlParam p;
+      p.kind = SqlParam::Kind::kReal;
+      p.d = e.fval;
+      return param(p);
+    }
+    case ExprKind::kTime:
+      *type = Type::kTime;
+      return int_param(e.ival);
+    case ExprKind::kString:
+      if (hint == Type::kString) {
+        *type = Type::kString;
+        return text_param(e.name);
+      }
+      *type = Type::kTerm;
+      return term_param(e);
+    case ExprKind::kSymbol:
+    case ExprKind::kCompound:
+      *type = Type::kTerm;
+      return term_param(e);
+    case ExprKind::kArith: {
+      Type ta, tb;
+      std::string a = expr_sql(s, e.args[0], Type::kNumber, &ta);
+      std::string b = expr_sql(s, e.args[1], Type::kNumber, &tb);
+      a = numeric(a, ta);
+      b = numeric(b, tb);
+      if (e.op == '+' || e.op == '-') {
+        *type = (ta == Type::kTime || tb == Type::kTime) ? Type::kTime : Type::kNumber;
+      } else {
+        *type = ((ta == Type::kTime) != (tb == Type::kTime)) ? Type::kTime : Type::kNumber;
+      }
+      if (e.op == '/') return "(" + d_.to_real(a) + " / " + b + ")";
+      return "(" + a + " " + std::string(1, e.op) + " " + b + ")";
+    }
+    default:
+      *type = Type::kUnknown;
+      return "NULL";
+  }
+}
+
+std::string Lowerer::relation(const std::string& key, std::size_t literal_index) const {
+  if (literal_index == delta_literal_) {
+    auto it = delta_rel_.find(key);
+    if (it != delta_rel_.end()) return it->second;
+  }
+  auto it = rel_.find(key);
+  return it == rel_.end() ? "missing_" + sanitize(key) : it->second;
+}
+
+void Lowerer::lower_atom(Scope& s, const Atom& a, int variant, std::size_t literal_index) {
+  if (const BuiltinInfo* b = find_builtin(a.pred, a.closure, a.args.size())) {
+    lower_builtin(s, *b, a, variant);
+    return;
+  }
+  std::string key = PredicateDef::key_of(a.pred, a.closure, a.args.size());
+  const PredicateDef& def = p_.preds.at(key);
+  std::string u = alias("u");
+  s.from.push_back(relation(key, literal_index) + " AS " + u);
+  if (def.episodic) bind_episode(s, a, u + ".ep");
+  for (std::size_t i = 0; i < a.args.size(); ++i)
+    bind(s, a.args[i], u + ".c" + std::to_string(i), def.types[i]);
+}
+
+namespace {
+std::string exists_sql(const Scope& sub) {
+  std::string s = "SELECT 1";
+  if (!sub.from.empty()) s += " FROM " + join(sub.from, ", ");
+  if (!sub.where.empty()) s += " WHERE " + join(sub.where, " AND ");
+  return s;
+}
+}  // namespace
+
+void Lowerer::lower_literal(Scope& s, const Clause& c, const Literal& l, std::size_t index, int mask) {
+  (void)c;
+  switch (l.kind) {
+    case LiteralKind::kAtom: {
+      int variant = 0;
+      if (const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size())) {
+        if (builtin_variants(*b, l.atom) > 1) variant = (mask >> index) & 1;
+      }
+      lower_atom(s, l.atom, variant, index);
+      return;
+    }
+    case LiteralKind::kNegated: {
+      flush_deferred(s);
+      int variants = 1;
+      if (const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size()))
+        variants = builtin_variants(*b, l.atom);
+      for (int v = 0; v < variants; ++v) {
+        Scope sub;
+        sub.outer = &s;
+        lower_atom(sub, l.atom, v, index);
+        flush_deferred(sub);
+        s.where.push_back("NOT EXISTS (" + exists_sql(sub) + ")");
+      }
+      return;
+    }
+    case LiteralKind::kCompare: {
+      flush_deferred(s);
+      bool lhs_bound = true, rhs_bound = true;
+      std::function<bool(const Expr&)> bound = [&](const Expr& e) {
+        if (e.kind == ExprKind::kVar) return s.lookup(e.name) != nullptr;
+        if (e.kind == ExprKind::kAnon) return false;
+        for (const Expr& a : e.args)
+          if (!bound(a)) return false;
+        return true;
+      };
+      lhs_bound = bound(l.lhs);
+      rhs_bound = bound(l.rhs);
+      if (l.op == "=" && (!lhs_bound || !rhs_bound)) {
+        const Expr& known = lhs_bound ? l.lhs : l.rhs;
+        const Expr& target = lhs_bound ? l.rhs : l.lhs;
+        Type t;
+        std::string sql = expr_sql(s, known, Type::kUnknown, &t);
+        if (target.kind == ExprKind::kVar) {
+          s.vars[target.name] = Binding{sql, t == Type::kUnknown ? Type::kTerm : t};
+          if (sql.rfind("cramq_", 0) == 0 || sql.find("SELECT") != std::string::npos)
+            s.where.push_back(sql + " IS NOT NULL");
+        } else {
+          bind(s, target, sql, Type::kTerm);
+        }
+        return;
+      }
+      Type ta, tb;
+      Type hint_a = Type::kUnknown, hint_b = Type::kUnknown;
+      // A string literal compared with a string-typed value is text, else a string term.
+      if (l.lhs.kind == ExprKind::kVar)
+        if (const Binding* b = s.lookup(l.lhs.name)) hint_b = b->type;
+      if (l.rhs.kind == ExprKind::kVar)
+        if (const Binding* b = s.lookup(l.rhs.name)) hint_a = b->type;
+      std::string a = expr_sql(s, l.lhs, hint_a, &ta);
+      std::string b = expr_sql(s, l.rhs, hint_b, &tb);
+      std::string op = l.op == "!=" ? "<>" : l.op;
+      bool ordering = l.op != "=" && l.op != "!=";
+      if (ta == Type::kTerm && tb == Type::kTerm && !ordering) {
+        s.where.push_back(a + " " + op + " " + b);
+      } else if (ta == Type::kTerm || tb == Type::kTerm) {
+        s.where.push_back(numeric(a, ta) + " " + op + " " + numeric(b, tb));
+      } else {
+        s.where.push_back(a + " " + op + " " + b);
+      }
+      return;
+    }
+  }
+}
+
+std::string Lowerer::columns_list(const PredicateDef& def) const {
+  std::string s = "ep";
+  for (int i = 0; i < def.arity; ++i) s += ", c" + std::to_string(i);
+  return s;
+}
+
+std::string Lowerer::empty_select(const PredicateDef& def) const {
+  std::string s = "SELECT 0";
+  for (int i = 0; i < def.arity; ++i) s += ", NULL";
+  return s + " WHERE 0";
+}
+
+std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int mask, bool distinct) {
+  current_ = &c;
+  if (c.kind == ClauseKind::kFact) {
+    std::string s = "SELECT 0";
+    for (std::size_t i = 0; i < c.head.args.size(); ++i) {
+      s += ", " + const_sql(c.head.args[i], def.types[i]);
+    }
+    return s;
+  }
+  Scope s;
+  const std::vector<std::size_t>& order = p_.schedule.at(&c);
+  for (std::size_t index : order) lower_literal(s, c, c.body[index], index, mask);
+  flush_deferred(s);
+  std::string ep = "0";
+  if (def.episodic) {
+    const Binding* b = s.lookup(c.head.episode ? *c.head.episode : std::string(kImplicitEpisode));
+    ep = b ? b->sql : "0";
+  }
+  bool aggregate = false;
+  for (const Expr& a : c.head.args) aggregate |= a.kind == ExprKind::kAggregate;
+  std::string from = s.from.empty() ? "" : " FROM " + join(s.from, ", ");
+  std::string where = s.where.empty() ? "" : " WHERE " + join(s.where, " AND ");
+  if (!aggregate) {
+    std::string sel = std::string("SELECT ") + (distinct ? "DISTINCT " : "") + ep;
+    for (std::size_t i = 0; i < c.head.args.size(); ++i) {
+      Type t;
+      std::string v = expr_sql(s, c.head.args[i], def.types[i], &t);
+      if (def.types[i] == Type::kTerm && c.head.args[i].kind != ExprKind::kVar && t != Type::kTerm) {
+        v = const_sql(c.head.args[i], Type::kTerm);
+      }
+      sel += ", " + v;
+    }
+    return sel + from + where;
+  }
+  // Aggregates range over the distinct solutions of the body (every bound variable), grouped by the
+  // head's other arguments; count(x) counts distinct values of x.
+  std::vector<std::string> inner{ep + " AS ep"};
+  std::vector<std::string> outer{"ep"};
+  std::vector<std::string> group{"ep"};
+  for (std::size_t i = 0; i < c.head.args.size(); ++i) {
+    const Expr& a = c.head.args[i];
+    std::string col = "h" + std::to_string(i);
+    if (a.kind == ExprKind::kAggregate) {
+      Type t;
+      std::string v = expr_sql(s, a.args[0], Type::kUnknown, &t);
+      if (a.name != "count") v = numeric(v, t);
+      inner.push_back(v + " AS " + col);
+      std::string fn = a.name == "count" ? "COUNT(DISTINCT " + col + ")"
+                       : a.name == "sum" ? "SUM(" + col + ")"
+                       : a.name == "avg" ? "AVG(" + col + ")"
+                       : a.name == "min" ? "MIN(" + col + ")"
+                                         : "MAX(" + col + ")";
+      outer.push_back(fn);
+    } else {
+      Type t;
+      inner.push_back(expr_sql(s, a, def.types[i], &t) + " AS " + col);
+      outer.push_back(col);
+      group.push_back(col);
+    }
+  }
+  int k = 0;
+  for (const auto& [name, b] : s.vars) inner.push_back(b.sql + " AS x" + std::to_string(k++));
+  return "SELECT " + join(outer, ", ") + " FROM (SELECT DISTINCT " + join(inner, ", ") + from + where +
+         ") GROUP BY " + join(group, ", ");
+}
+
+std::vector<std::string> Lowerer::rule_selects(const PredicateDef& def, const Clause& c, bool distinct) {
+  // One SELECT per combination of the alternative readings of its atoms (Holds(Loc(f, p), t) reads
+  // both the occasions and the pose samples).
+  std::vector<std::size_t> multi;
+  if (c.kind == ClauseKind::kRule) {
+    for (std::size_t i = 0; i < c.body.size(); ++i) {
+      const Literal& l = c.body[i];
+      if (l.kind != LiteralKind::kAtom) continue;
+      if (const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size()))
+        if (builtin_variants(*b, l.atom) > 1 && i < 30) multi.push_back(i);
+    }
+  }
+  std::vector<std::string> out;
+  for (int combo = 0; combo < (1 << multi.size()); ++combo) {
+    int mask = 0;
+    for (std::size_t j = 0; j < multi.size(); ++j)
+      if (combo & (1 << j)) mask |= 1 << multi[j];
+    out.push_back(rule_select(def, c, mask, distinct));
+  }
+  return out;
+}
+
+bool Lowerer::references(const Clause& c, const std::set<std::string>& keys, int* count) const {
+  int n = 0;
+  if (c.kind == ClauseKind::kRule)
+    for (const Literal& l : c.body)
+      if (l.kind == LiteralKind::kAtom &&
+          keys.count(PredicateDef::key_of(l.atom.pred, l.atom.closure, l.atom.args.size())))
+        ++n;
+  if (count) *count = n;
+  return n > 0;
+}
+
+void Lowerer::intern_expr(const Expr& e, bool term_position) {
+  if (e.kind == ExprKind::kSymbol || e.kind == ExprKind::kString ||
+      (e.kind == ExprKind::kCompound && e.is_ground())) {
+    cat_.id(e);
+    return;
+  }
+  if (term_position && (e.kind == ExprKind::kInt || e.kind == ExprKind::kFloat)) {
+    cat_.id(e);
+    return;
+  }
+  for (const Expr& a : e.args) intern_expr(a, e.kind == ExprKind::kCompound);
+}
+
+void Lowerer::intern_constants(const Clause& c) {
+  for (const Expr& a : c.head.args) intern_expr(a, true);
+  if (c.kind == ClauseKind::kFact) return;
+  for (const Literal& l : c.body) {
+    if (l.kind == LiteralKind::kCompare) {
+      intern_expr(l.lhs, false);
+      intern_expr(l.rhs, false);
+    } else {
+      for (const Expr& a : l.atom.args) intern_expr(a, true);
+    }
+  }
+}
+
+LoweredProgram Lowerer::run() {
+  LoweredProgram out;
+  const PredicateDef* query = nullptr;
+  auto qit = p_.preds.find(p_.query_pred);
+  if (qit == p_.preds.end()) return out;
+  query = &qit->second;
+  // Predicates the query needs, and their dependency graph.
+  std::map<std::string, std::set<std::string>> deps;
+  std::vector<std::string> stack{query->key()};
+  std::set<std::string> needed;
+  while (!stack.empty()) {
+    std::string k = stack.back();
+    stack.pop_back();
+    if (!needed.insert(k).second) continue;
+    for (const Clause* c : p_.preds.at(k).clauses) {
+      if (c->kind != ClauseKind::kRule) continue;
+      for (const Literal& l : c->body) {
+        if (l.kind == LiteralKind::kCompare) continue;
+        std::string to = PredicateDef::key_of(l.atom.pred, l.atom.closure, l.atom.args.size());
+        if (!p_.preds.count(to)) continue;
+        deps[k].insert(to);
+        stack.push_back(to);
+      }
+    }
+  }
+  for (const std::string& k : needed)
+    for (const Clause* c : p_.preds.at(k).clauses) intern_constants(*c);
+  if (cat_.has_program_terms()) {
+    terms_src_ = d_.temp_table(kAllTermsView);
+    term_args_src_ = d_.temp_table(kAllTermArgsView);
+  }
+  // Components in dependency order (Tarjan emits callees first).
+  std::vector<std::vector<std::string>> sccs;
+  {
+    std::map<std::string, int> index, low;
+    std::vector<std::string> st;
+    std::set<std::string> on;
+    int counter = 0;
+    std::function<void(const std::string&)> visit = [&](const std::string& v) {
+      index[v] = low[v] = counter++;
+      st.push_back(v);
+      on.insert(v);
+      for (const std::string& w : deps[v]) {
+        if (!index.count(w)) {
+          visit(w);
+          low[v] = std::min(low[v], low[w]);
+        } else if (on.count(w)) {
+          low[v] = std::min(low[v], index[w]);
+        }
+      }
+      if (low[v] == index[v]) {
+        std::vector<std::string> comp;
+        while (true) {
+          std::string w = st.back();
+          st.pop_back();
+          on.erase(w);
+          comp.push_back(w);
+          if (w == v) break;
+        }
+        std::sort(comp.begin(), comp.end());
+        sccs.push_back(comp);
+      }
+    };
+    for (const std::string& k : needed)
+      if (!index.count(k)) visit(k);
+  }
+  // Which components SQLite's recursive CTE can express: one predicate, each rule reading it at most once.
+  auto recursive = [&](const std::vector<std::string>& comp) {
+    if (comp.size() > 1) return true;
+    return deps[comp[0]].count(comp[0]) > 0;
+  };
+  auto cte_expressible = [&](const std::vector<std::string>& comp) {
+    if (comp.size() > 1) return false;
+    std::set<std::string> keys(comp.begin(), comp.end());
+    for (const Clause* c : p_.preds.at(comp[0]).clauses) {
+      int n = 0;
+      references(*c, keys, &n);
+      if (n > 1) return false;
+      if (n == 1)
+        for (const Expr& a : c->head.args)
+          if (a.kind == ExprKind::kAggregate) return false;
+    }
+    return true;
+  };
+  bool materialize = false;
+  for (const auto& comp : sccs)
+    if (recursive(comp) && !cte_expressible(comp)) materialize = true;
+
+  std::vector<std::string> ctes;
+  for (const auto& comp : sccs) {
+    std::set<std::string> keys(comp.begin(), comp.end());
+    for (const std::string& k : comp)
+      rel_[k] = materialize ? d_.temp_table("cramq_r_" + sanitize(k)) : "r_" + sanitize(k);
+    if (!materialize || !recursive(comp) || cte_expressible(comp)) {
+      // One predicate: a CTE (or one INSERT of it into its temp table).
+      const PredicateDef& def = p_.preds.at(comp[0]);
+      std::vector<std::string> base, rec;
+      std::vector<std::string> facts;
+      for (const Clause* c : def.clauses) {
+        if (c->kind == ClauseKind::kFact) {
+          std::string row = "(0";
+          for (std::size_t i = 0; i < c->head.args.size(); ++i)
+            row += ", " + const_sql(c->head.args[i], def.types[i]);
+          facts.push_back(row + ")");
+          continue;
+        }
+        bool is_rec = recursive(comp) && references(*c, keys, nullptr);
+        for (std::string& s : rule_selects(def, *c, !recursive(comp))) (is_rec ? rec : base).push_back(s);
+      }
+      if (!facts.empty()) {
+        // VALUES keeps thousands of facts in one statement (no compound-SELECT limit).
+        base.insert(base.begin(), "SELECT * FROM (VALUES " + join(facts, ", ") + ")");
+      }
+      if (def.csv_path) base.push_back("SELECT * FROM " + d_.temp_table("cramq_csv_" + sanitize(def.key())));
+      if (base.empty()) base.push_back(empty_select(def));
+      std::vector<std::string> all = base;
+      all.insert(all.end(), rec.begin(), rec.end());
+      std::string body = join(all, "\n    UNION ");
+      std::string name = "r_" + sanitize(comp[0]);
+      std::string cte = name + "(" + columns_list(def) + ") AS (\n    " + body + ")";
+      if (!materialize) {
+        ctes.push_back(cte);
+      } else {
+        ScriptStep create;
+        create.statements.push_back(d_.create_temp_table(rel_[comp[0]], def.arity));
+        create.statements.push_back(d_.with_recursive() + " " + cte + "\nINSERT INTO " + rel_[comp[0]] +
+                                    " SELECT * FROM " + name);
+        out.script.push_back(create);
+        out.cleanup.push_back(rel_[comp[0]]);
+      }
+      continue;
+    }
+    // Mutual or non-linear recursion: semi-naive iteration over temp tables. Each round, every rule
+    // is evaluated once per recursive literal with that literal reading last round's new facts.
+    ScriptStep init;
+    ScriptStep loop;
+    loop.loop = true;
+    for (const std::string& k : comp) {
+      const PredicateDef& def = p_.preds.at(k);
+      std::string full = rel_[k];
+      std::string delta = d_.temp_table("cramq_d_" + sanitize(k));
+      std::string next = d_.temp_table("cramq_n_" + sanitize(k));
+      delta_rel_[k] = delta;
+      for (const std::string& t : {full, delta, next}) {
+        init.statements.push_back(d_.create_temp_table(t, def.arity));
+        out.cleanup.push_back(t);
+      }
+    }
+    for (const std::string& k : comp) {
+      const PredicateDef& def = p_.preds.at(k);
+      std::vector<std::string> base;
+      for (const Clause* c : def.clauses) {
+        if (c->kind == ClauseKind::kFact) {
+          base.push_back(rule_select(def, *c, 0, false));
+          continue;
+        }
+        if (references(*c, keys, nullptr)) continue;
+        for (std::string& s : rule_selects(def, *c, false)) base.push_back(s);
+      }
+      if (def.csv_path) base.push_back("SELECT * FROM " + d_.temp_table("cramq_csv_" + sanitize(def.key())));
+      if (!base.empty())
+        init.statements.push_back("INSERT INTO " + rel_[k] + " " + join(base, "\n    UNION "));
+      init.statements.push_back("INSERT INTO " + delta_rel_[k] + " SELECT * FROM " + rel_[k]);
+    }
+    for (const std::string& k : comp)
+      loop.statements.push_back("DELETE FROM " + d_.temp_table("cramq_n_" + sanitize(k)));
+    for (const std::string& k : comp) {
+      const PredicateDef& def = p_.preds.at(k);
+      std::string next = d_.temp_table("cramq_n_" + sanitize(k));
+      for (const Clause* c : def.clauses) {
+        if (c->kind != ClauseKind::kRule || !references(*c, keys, nullptr)) continue;
+        for (std::size_t i = 0; i < c->body.size(); ++i) {
+          const Literal& l = c->body[i];
+          if (l.kind != LiteralKind::kAtom ||
+              !keys.count(PredicateDef::key_of(l.atom.pred, l.atom.closure, l.atom.args.size())))
+            continue;
+          delta_literal_ = i;
+          for (std::string& s : rule_selects(def, *c, false))
+            loop.statements.push_back("INSERT INTO " + next + " " + s + " EXCEPT SELECT * FROM " + rel_[k]);
+          delta_literal_ = static_cast<std::size_t>(-1);
+        }
+      }
+    }
+    for (const std::string& k : comp) {
+      std::string next = d_.temp_table("cramq_n_" + sanitize(k));
+      loop.statements.push_back("DELETE FROM " + delta_rel_[k]);
+      loop.counted.push_back(loop.statements.size());
+      loop.statements.push_back("INSERT INTO " + delta_rel_[k] + " SELECT DISTINCT * FROM " + next);
+      loop.statements.push_back("INSERT INTO " + rel_[k] + " SELECT * FROM " + delta_rel_[k]);
+    }
+    out.script.push_back(init);
+    out.script.push_back(loop);
+    for (const std::string& k : comp) delta_rel_.erase(k);
+  }
+  std::string final_select = "SELECT DISTINCT * FROM " + rel_[query->key()];
+  if (!materialize) {
+    out.query = (ctes.empty() ? std::string() : d_.with_recursive() + "\n  " + join(ctes, ",\n  ") + "\n") +
+                final_select;
+  } else {
+    out.query = final_select;
+  }
+  out.params = params_;
+  out.column_types = query->types;
+  out.columns = p_.query_columns;
+  out.episodic = query->episodic;
+  (void)sink_;
+  return out;
+}
+
+LoweredProgram lower(const ResolvedProgram& program, const SqlDialect& dialect, TermCatalog& catalog,
+                     DiagnosticSink& sink) {
+  return Lowerer(program, dialect, catalog, sink).run();
+}
+
+std::string dump_lowered(const LoweredProgram& lowered) {
+  std::string s;
+  for (const ScriptStep& step : lowered.script) {
+    if (step.loop) s += "-- repeat until no new rows:\n";
+    for (const std::string& st : step.statements) s += (step.loop ? "  " : "") + st + ";\n";
+    if (step.loop) s += "-- end repeat\n";
+  }
+  s += lowered.query + ";\n";
+  if (!lowered.params.empty()) {
+    s += "-- parameters:";
+    for (std::size_t i = 0; i < lowered.params.size(); ++i)
+      s += " ?" + std::to_string(i + 1) + "=" + lowered.params[i].to_string();
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace cramq::datalog

@@ -1,0 +1,63 @@
+// Pass 5, lower: the checked program -> SQL. One statement with a CTE per predicate (WITH RECURSIVE
+// for linear recursion of one predicate), or, when some recursion is mutual or non-linear, a script
+// that materializes every predicate into temp tables in dependency order, with a semi-naive fixpoint
+// loop for those components, and a final SELECT. Constants are bound parameters.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "diagnostics.h"
+#include "program.h"
+#include "sql_dialect.h"
+
+namespace cramq::datalog {
+
+struct SqlParam {
+  enum class Kind { kInt, kReal, kText };
+  Kind kind = Kind::kInt;
+  std::int64_t i = 0;
+  double d = 0.0;
+  std::string s;
+  std::string to_string() const;
+};
+
+// Ground terms of the program -> ids. Implemented by the engine over the database's terms table;
+// terms the database does not hold get program-only ids (>= kProgramTermBase).
+class TermCatalog {
+ public:
+  virtual ~TermCatalog() = default;
+  virtual std::int64_t id(const Expr& ground) = 0;
+  virtual bool has_program_terms() const = 0;
+};
+
+inline constexpr std::int64_t kProgramTermBase = std::int64_t{1} << 60;
+inline constexpr const char* kProgramTermsTable = "cramq_program_terms";
+inline constexpr const char* kProgramTermArgsTable = "cramq_program_term_args";
+inline constexpr const char* kAllTermsView = "cramq_all_terms";
+inline constexpr const char* kAllTermArgsView = "cramq_all_term_args";
+
+struct ScriptStep {
+  bool loop = false;
+  std::vector<std::string> statements;  // run once, or each round of a loop
+  std::vector<std::size_t> counted;     // loop: statements whose changes decide another round
+};
+
+struct LoweredProgram {
+  std::vector<ScriptStep> script;    // before the query (empty in single-statement mode)
+  std::string query;                 // the final SELECT: ep, then the answer columns
+  std::vector<std::string> cleanup;  // temp tables to drop afterwards
+  std::vector<SqlParam> params;
+  std::vector<Type> column_types;  // of the answer columns (after ep)
+  std::vector<std::string> columns;
+  bool episodic = false;
+};
+
+LoweredProgram lower(const ResolvedProgram& program, const SqlDialect& dialect, TermCatalog& catalog,
+                     DiagnosticSink& sink);
+std::string dump_lowered(const LoweredProgram& lowered);
+
+}  // namespace cramq::datalog

@@ -1,0 +1,354 @@
+// How each built-in predicate reads the schema (src/store/schema.sql). The access paths are chosen
+// so that the paper's formulas become index seeks: Subtask+ is the closure table, Holds at a time is
+// a seek on (term, episode, t_begin) or on poses (episode, frame, t) for the latest sample, and
+// entity-keyed tables take their episode from a row already joined when they can.
+#include "lower_internal.h"
+
+namespace cramq::datalog {
+
+namespace {
+
+bool is_compound(const Expr& e, const char* functor, std::size_t arity) {
+  return e.kind == ExprKind::kCompound && e.name == functor && e.args.size() == arity;
+}
+
+const Expr& unwrap_achieve(const Expr& e) {
+  const Expr* o = &e;
+  while (is_compound(*o, "Achieve", 1)) o = &o->args[0];
+  return *o;
+}
+
+// Loc(f, p) with p to be read: both occasions and pose samples can answer it.
+bool reads_poses(const Expr& occ) {
+  const Expr& o = unwrap_achieve(occ);
+  return is_compound(o, "Loc", 2) && (o.args[1].kind == ExprKind::kVar || o.args[1].kind == ExprKind::kAnon);
+}
+
+struct TimeSpec {
+  enum Kind { kPoint, kDuring, kThroughout } kind = kPoint;
+  std::string t, t1, t2;
+};
+
+}  // namespace
+
+int Lowerer::builtin_variants(const BuiltinInfo& b, const Atom& a) {
+  if (b.id == BuiltinId::kHolds && reads_poses(a.args[0])) return 2;
+  return 1;
+}
+
+void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int variant) {
+  const std::vector<Expr>& x = a.args;
+  auto tasks_row = [&](const char* column_for_arg1, Type t1, bool not_null) {
+    std::string tk = alias("tk");
+    s.from.push_back("tasks AS " + tk);
+    bind(s, x[0], tk + ".task", Type::kTask);
+    if (column_for_arg1) {
+      if (not_null) s.where.push_back(tk + "." + column_for_arg1 + " IS NOT NULL");
+      bind(s, x[1], tk + "." + column_for_arg1, t1);
+    }
+    bind_episode(s, a, tk + ".episode");
+    anchor(s, a, x[0]);
+    return tk;
+  };
+  auto time_of = [&](const Expr& e) {
+    Type t;
+    std::string sql = expr_sql(s, e, Type::kTime, &t);
+    return numeric(sql, t);
+  };
+  auto interval = [&](const TimeSpec& ts, const std::string& begin, const std::string& end) {
+    switch (ts.kind) {
+      case TimeSpec::kPoint:
+        s.where.push_back(begin + " <= " + ts.t);
+        s.where.push_back(ts.t + " < " + end);
+        break;
+      case TimeSpec::kDuring:
+        s.where.push_back(begin + " < " + ts.t2);
+        s.where.push_back(ts.t1 + " < " + end);
+        break;
+      case TimeSpec::kThroughout:
+        s.where.push_back(begin + " <= " + ts.t1);
+        s.where.push_back(ts.t2 + " <= " + end);
+        break;
+    }
+  };
+  auto point = [&](const Expr& e) {
+    TimeSpec ts;
+    ts.t = time_of(e);
+    return ts;
+  };
+  switch (b.id) {
+    case BuiltinId::kTask:
+      tasks_row(nullptr, Type::kUnknown, false);
+      return;
+    case BuiltinId::kTaskGoal:
+      tasks_row("goal", Type::kTerm, true);
+      return;
+    case BuiltinId::kTaskName:
+      tasks_row("name", Type::kTerm, false);
+      return;
+    case BuiltinId::kTaskStart:
+      tasks_row("t_start", Type::kTime, false);
+      return;
+    case BuiltinId::kTaskEnd:
+      tasks_row("t_end", Type::kTime, true);
+      return;
+    case BuiltinId::kTaskOutcome:
+      tasks_row("outcome", Type::kTerm, true);
+      return;
+    case BuiltinId::kTaskResult:
+      tasks_row("result", Type::kTerm, true);
+      return;
+    case BuiltinId::kTopLevel: {
+      std::string tk = tasks_row(nullptr, Type::kUnknown, false);
+      s.where.push_back(tk + ".parent IS NULL");
+      return;
+    }
+    case BuiltinId::kSubtask: {
+      std::string tk = alias("tk");
+      s.from.push_back("tasks AS " + tk);
+      s.where.push_back(tk + ".parent IS NOT NULL");
+      bind(s, x[0], tk + ".parent", Type::kTask);
+      bind(s, x[1], tk + ".task", Type::kTask);
+      bind_episode(s, a, tk + ".episode");
+      anchor(s, a, x[0]);
+      anchor(s, a, x[1]);
+      return;
+    }
+    case BuiltinId::kSubtaskPlus: {
+      std::string tc = alias("tc");
+      s.from.push_back("task_closure AS " + tc);
+      bind(s, x[0], tc + ".ancestor", Type::kTask);
+      bind(s, x[1], tc + ".descendant", Type::kTask);
+      // Both ends are in one episode; take it from an end already read from `tasks` if there is one.
+      defer_episode(s, a, {&x[0], &x[1]}, "(SELECT episode FROM tasks WHERE task = " + tc + ".ancestor)");
+      return;
+    }
+    case BuiltinId::kTaskFailureDescription: {
+      std::string f = alias("f");
+      s.from.push_back("failures AS " + f);
+      bind(s, x[0], f + ".task", Type::kTask);
+      bind(s, x[1], f + ".failure", Type::kFailure);
+      bind_episode(s, a, f + ".episode");
+      anchor(s, a, x[0]);
+      anchor(s, a, x[1]);
+      return;
+    }
+    case BuiltinId::kFailureClass: {
+      std::string f = alias("f");
+      s.from.push_back("failures AS " + f);
+      bind(s, x[0], f + ".failure", Type::kFailure);
+      bind(s, x[1], f + ".class", Type::kTerm);
+      bind_episode(s, a, f + ".episode");
+      anchor(s, a, x[0]);
+      return;
+    }
+    case BuiltinId::kFailureAttribute: {
+      std::string fa = alias("fa");
+      s.from.push_back("failure_attributes AS " + fa);
+      bind(s, x[0], fa + ".failure", Type::kFailure);
+      bind(s, x[1], fa + ".name", Type::kTerm);
+      bind(s, x[2], fa + ".value", Type::kTerm);
+      defer_episode(s, a, {&x[0]}, "(SELECT episode FROM failures WHERE failure = " + fa + ".failure)");
+      return;
+    }
+    case BuiltinId::kFluentValueAt: {
+      std::string fl = alias("fl");
+      s.from.push_back("fluents AS " + fl);
+      TimeSpec ts = point(x[2]);
+      bind_episode(s, a, fl + ".episode");
+      bind(s, x[0], fl + ".fluent", Type::kTerm);
+      bind(s, x[1], fl + ".value", Type::kTerm);
+      interval(ts, fl + ".t_begin", fl + ".t_end");
+      return;
+    }
+    case BuiltinId::kDesignatorEqual: {
+      std::string dc = alias("dc");
+      std::string dg = alias("dg");
+      s.from.push_back("designator_chain AS " + dc);
+      s.from.push_back("designators AS " + dg);
+      bind(s, x[0], dc + ".designator", Type::kTerm);
+      bind(s, x[1], dc + ".member", Type::kTerm);
+      s.where.push_back(dg + ".designator = " + dc + ".designator");
+      bind_episode(s, a, dg + ".episode");
+      return;
+    }
+    case BuiltinId::kDesignatorValueAt: {
+      std::string dv = alias("dv");
+      std::string dg = alias("dg");
+      s.from.push_back("designator_values AS " + dv);
+      s.from.push_back("designators AS " + dg);
+      TimeSpec ts = point(x[2]);
+      bind(s, x[0], dv + ".designator", Type::kTerm);
+      bind(s, x[1], dv + ".value", Type::kTerm);
+      interval(ts, dv + ".t_begin", dv + ".t_end");
+      s.where.push_back(dg + ".designator = " + dv + ".designator");
+      bind_episode(s, a, dg + ".episode");
+      return;
+    }
+    case BuiltinId::kDesignatorPropertyAt: {
+      // The newest description in d's equate chain as of t, then its properties at t. When d is not a
+      // designator but an object atom, any designator that resolved to it at t (documented extension).
+      std::string dn = alias("dn");
+      std::string dp = alias("dp");
+      std::string dg = alias("dg");
+      s.from.push_back("designator_newest AS " + dn);
+      s.from.push_back("designator_properties AS " + dp);
+      s.from.push_back("designators AS " + dg);
+      TimeSpec ts = point(x[2]);
+      bool d_bound = x[0].kind != ExprKind::kVar || s.lookup(x[0].name);
+      if (d_bound && x[0].kind != ExprKind::kAnon) {
+        Type t;
+        std::string d = expr_sql(s, x[0], Type::kTerm, &t);
+        std::string dv = alias("dv");
+        s.where.push_back(dn + ".designator IN (SELECT " + d + " UNION ALL SELECT " + dv +
+                          ".designator FROM designator_values AS " + dv + " WHERE " + dv + ".value = " + d +
+                          " AND " + dv + ".t_begin <= " + ts.t + " AND " + ts.t + " < " + dv + ".t_end)");
+      } else {
+        bind(s, x[0], dn + ".designator", Type::kTerm);
+      }
+      interval(ts, dn + ".t_begin", dn + ".t_end");
+      s.where.push_back(dp + ".designator = " + dn + ".newest");
+      bind(s, x[1], dp + ".property", Type::kTerm);
+      interval(ts, dp + ".t_begin", dp + ".t_end");
+      s.where.push_back(dg + ".designator = " + dn + ".designator");
+      bind_episode(s, a, dg + ".episode");
+      return;
+    }
+    case BuiltinId::kOccurs: {
+      std::string ev = alias("ev");
+      s.from.push_back("events AS " + ev);
+      bind(s, x[0], ev + ".term", Type::kTerm);
+      bind_episode(s, a, ev + ".episode");
+      bind(s, x[1], ev + ".t", Type::kTime);
+      return;
+    }
+    case BuiltinId::kEpisode: {
+      std::string e = alias("e");
+      s.from.push_back("episodes AS " + e);
+      bind(s, x[0], e + ".episode", Type::kEpisode);
+      return;
+    }
+    case BuiltinId::kEpisodeName: {
+      std::string e = alias("e");
+      s.from.push_back("episodes AS " + e);
+      bind(s, x[0], e + ".episode", Type::kEpisode);
+      bind(s, x[1], e + ".name", Type::kString);
+      return;
+    }
+    case BuiltinId::kDistance:
+    case BuiltinId::kWithin: {
+      Type tp, tq;
+      std::string p = expr_sql(s, x[0], Type::kTerm, &tp);
+      std::string q = expr_sql(s, x[1], Type::kTerm, &tq);
+      std::string d = d_.pose_function(PoseFunction::kDistance, p, q);
+      if (b.id == BuiltinId::kWithin) {
+        Type tr;
+        std::string r = numeric(expr_sql(s, x[2], Type::kNumber, &tr), tr);
+        s.where.push_back(d + " <= " + r);
+      } else {
+        s.where.push_back(d + " IS NOT NULL");
+        bind(s, x[2], d, Type::kNumber);
+      }
+      return;
+    }
+    case BuiltinId::kPositionX:
+    case BuiltinId::kPositionY:
+    case BuiltinId::kPositionZ:
+    case BuiltinId::kYaw: {
+      PoseFunction f = b.id == BuiltinId::kPositionX   ? PoseFunction::kPositionX
+                       : b.id == BuiltinId::kPositionY ? PoseFunction::kPositionY
+                       : b.id == BuiltinId::kPositionZ ? PoseFunction::kPositionZ
+                                                       : PoseFunction::kYaw;
+      Type tp;
+      std::string p = expr_sql(s, x[0], Type::kTerm, &tp);
+      std::string v = d_.pose_function(f, p, "");
+      s.where.push_back(v + " IS NOT NULL");
+      bind(s, x[1], v, Type::kNumber);
+      return;
+    }
+    case BuiltinId::kHolds:
+      break;
+  }
+
+  // Holds(occ, time).
+  TimeSpec ts;
+  const Expr& when = x[1];
+  if (is_compound(when, "During", 2) || is_compound(when, "Throughout", 2)) {
+    ts.kind = when.name == "During" ? TimeSpec::kDuring : TimeSpec::kThroughout;
+    ts.t1 = time_of(when.args[0]);
+    ts.t2 = time_of(when.args[1]);
+  } else {
+    ts.t = time_of(when);
+  }
+  const Expr& occ = unwrap_achieve(x[0]);
+  if (is_compound(occ, "TaskStatus", 2)) {
+    std::string st = alias("st");
+    s.from.push_back("task_status AS " + st);
+    bind(s, occ.args[0], st + ".task", Type::kTask);
+    bind(s, occ.args[1], st + ".status", Type::kTerm);
+    interval(ts, st + ".t_begin", st + ".t_end");
+    defer_episode(s, a, {&occ.args[0]}, "(SELECT episode FROM tasks WHERE task = " + st + ".task)");
+    return;
+  }
+  if (variant == 1) {
+    // The pose stream of frame f: sample i holds during [t_i, t_{i+1}). With the episode and frame
+    // known, the sample at t is one seek: the latest sample starting at or before t.
+    std::string ps = alias("ps");
+    s.from.push_back("poses AS " + ps);
+    const Expr& frame = occ.args[0];
+    const Binding* ep = s.lookup(episode_var_of(a));
+    bool frame_known =
+        frame.kind != ExprKind::kAnon && (frame.kind != ExprKind::kVar || s.lookup(frame.name));
+    if (ep && frame_known) {
+      Type tf;
+      std::string f = expr_sql(s, frame, Type::kTerm, &tf);
+      auto latest = [&](const std::string& t) {
+        return "(SELECT pose FROM poses WHERE episode = " + ep->sql + " AND frame = " + f + " AND t <= " + t +
+               " ORDER BY t DESC LIMIT 1)";
+      };
+      switch (ts.kind) {
+        case TimeSpec::kPoint:
+          s.where.push_back(ps + ".pose = " + latest(ts.t));
+          s.where.push_back(ts.t + " < " + ps + ".t_end");
+          break;
+        case TimeSpec::kThroughout:
+          s.where.push_back(ps + ".pose = " + latest(ts.t1));
+          s.where.push_back(ts.t2 + " <= " + ps + ".t_end");
+          break;
+        case TimeSpec::kDuring:
+          s.where.push_back(ps + ".episode = " + ep->sql);
+          s.where.push_back(ps + ".frame = " + f);
+          s.where.push_back(ps + ".t >= COALESCE((SELECT t FROM poses WHERE episode = " + ep->sql +
+                            " AND frame = " + f + " AND t <= " + ts.t1 + " ORDER BY t DESC LIMIT 1), " +
+                            ts.t1 + ")");
+          s.where.push_back(ps + ".t < " + ts.t2);
+          s.where.push_back(ts.t1 + " < " + ps + ".t_end");
+          break;
+      }
+    } else {
+      bind(s, frame, ps + ".frame", Type::kTerm);
+      bind_episode(s, a, ps + ".episode");
+      interval(ts, ps + ".t", ps + ".t_end");
+    }
+    bind(s, occ.args[1], "(-" + ps + ".pose)", Type::kTerm);
+    return;
+  }
+  std::string oc = alias("oc");
+  s.from.push_back("occasions AS " + oc);
+  if (occ.kind == ExprKind::kVar && s.lookup(occ.name)) {
+    // A goal read from the trace: Holds(Achieve(s), t) means Holds(s, t).
+    const Binding* v = s.lookup(occ.name);
+    std::string tg = alias("tg");
+    std::string ta = alias("ta");
+    s.where.push_back(oc + ".term = COALESCE((SELECT " + ta + ".arg FROM " + terms_src_ + " AS " + tg + ", " +
+                      term_args_src_ + " AS " + ta + " WHERE " + tg + ".term = " + v->sql + " AND " + tg +
+                      ".functor = " + text_param("Achieve") + " AND " + tg + ".arity = 1 AND " + ta +
+                      ".term = " + tg + ".term AND " + ta + ".pos = 0), " + v->sql + ")");
+  } else {
+    bind(s, occ, oc + ".term", Type::kTerm);
+  }
+  bind_episode(s, a, oc + ".episode");
+  interval(ts, oc + ".t_begin", oc + ".t_end");
+}
+
+}  // namespace cramq::datalog

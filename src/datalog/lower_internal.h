@@ -1,0 +1,111 @@
+// Internals of the lower pass shared by lower.cpp (rules, predicates, recursion) and
+// lower_builtins.cpp (how each built-in reads the schema).
+#pragma once
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "lower.h"
+
+namespace cramq::datalog {
+
+struct Binding {
+  std::string sql;
+  Type type = Type::kUnknown;
+};
+
+// One SELECT being built: its FROM items, WHERE conditions and the variables bound so far. A
+// negated atom gets a child scope that becomes a correlated NOT EXISTS.
+struct Scope {
+  Scope* outer = nullptr;
+  std::vector<std::string> from;
+  std::vector<std::string> where;
+  std::map<std::string, Binding> vars;
+  // (episode variable, entity variable) pairs where the entity was read from a row that also bound
+  // the episode: a table keyed by that entity needs no episode join.
+  std::set<std::pair<std::string, std::string>> anchors;
+  struct Deferred {
+    std::string episode_var;
+    std::string lookup;                // SQL giving the episode from the entity
+    std::vector<std::string> anchors;  // entity variables; any of them anchored makes the lookup redundant
+  };
+  std::vector<Deferred> deferred;
+
+  const Binding* lookup(const std::string& name) const {
+    for (const Scope* s = this; s; s = s->outer) {
+      auto it = s->vars.find(name);
+      if (it != s->vars.end()) return &it->second;
+    }
+    return nullptr;
+  }
+  bool anchored(const std::string& episode_var, const std::string& entity) const {
+    for (const Scope* s = this; s; s = s->outer)
+      if (s->anchors.count({episode_var, entity})) return true;
+    return false;
+  }
+};
+
+class Lowerer {
+ public:
+  Lowerer(const ResolvedProgram& p, const SqlDialect& d, TermCatalog& cat, DiagnosticSink& sink)
+      : p_(p), d_(d), cat_(cat), sink_(sink) {}
+  LoweredProgram run();
+
+  // --- used by the built-ins ---
+  std::string alias(const char* prefix) { return prefix + std::to_string(++alias_); }
+  std::string param(const SqlParam& value);
+  std::string int_param(std::int64_t v);
+  std::string text_param(const std::string& v);
+  std::string term_param(const Expr& ground) { return int_param(cat_.id(ground)); }
+  std::string fval(const std::string& term_sql) const;
+  const std::string& terms_table() const { return terms_src_; }
+  const std::string& term_args_table() const { return term_args_src_; }
+  // Matches pattern `e` against the value `sql` of column type `column`: binds a new variable,
+  // compares a bound one or a constant, or matches a term pattern structurally.
+  void bind(Scope& s, const Expr& e, const std::string& sql, Type column);
+  void bind_episode(Scope& s, const Atom& a, const std::string& sql);
+  void anchor(Scope& s, const Atom& a, const Expr& entity);
+  void defer_episode(Scope& s, const Atom& a, const std::vector<const Expr*>& entities,
+                     const std::string& lookup);
+  void flush_deferred(Scope& s);
+  // A value expression (comparison side, arithmetic, head argument, built-in input) and its type.
+  std::string expr_sql(Scope& s, const Expr& e, Type hint, Type* type);
+  std::string numeric(const std::string& sql, Type t) const { return t == Type::kTerm ? fval(sql) : sql; }
+  const SqlDialect& dialect() const { return d_; }
+
+  void lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int variant);
+  static int builtin_variants(const BuiltinInfo& b, const Atom& a);
+
+ private:
+  void equate(Scope& s, const Binding& b, const std::string& sql, Type column);
+  std::string const_sql(const Expr& e, Type column);
+  void intern_constants(const Clause& c);
+  void intern_expr(const Expr& e, bool term_position);
+  void lower_literal(Scope& s, const Clause& c, const Literal& l, std::size_t index, int mask);
+  void lower_atom(Scope& s, const Atom& a, int variant, std::size_t literal_index);
+  std::vector<std::string> rule_selects(const PredicateDef& def, const Clause& c, bool distinct);
+  std::string rule_select(const PredicateDef& def, const Clause& c, int mask, bool distinct);
+  std::string relation(const std::string& key, std::size_t literal_index) const;
+  std::string columns_list(const PredicateDef& def) const;
+  std::string empty_select(const PredicateDef& def) const;
+  bool references(const Clause& c, const std::set<std::string>& keys, int* count) const;
+
+  const ResolvedProgram& p_;
+  const SqlDialect& d_;
+  TermCatalog& cat_;
+  DiagnosticSink& sink_;
+  int alias_ = 0;
+  std::vector<SqlParam> params_;
+  std::map<std::string, int> param_index_;
+  std::string terms_src_ = "terms";
+  std::string term_args_src_ = "term_args";
+  std::map<std::string, std::string> rel_;  // predicate key -> CTE or temp table
+  // Semi-naive: in the rule being lowered, which literal reads the delta table of its predicate.
+  std::size_t delta_literal_ = static_cast<std::size_t>(-1);
+  std::map<std::string, std::string> delta_rel_;
+  const Clause* current_ = nullptr;
+};
+
+}  // namespace cramq::datalog

@@ -1,0 +1,32 @@
+// SqlDialect: everything the lowering needs to know about the SQL it writes that is not standard SQL.
+// SQLite is the only implementation; a PostgreSQL backend implements this interface and nothing else
+// in the compiler changes (docs/query-language.md, "Lowering").
+#pragma once
+
+#include <memory>
+#include <string>
+
+namespace cramq::datalog {
+
+enum class PoseFunction { kDistance, kPositionX, kPositionY, kPositionZ, kYaw };
+
+class SqlDialect {
+ public:
+  virtual ~SqlDialect() = default;
+  // A bound parameter, 1-based.
+  virtual std::string param(int index) const = 0;
+  // A table of the session's scratch schema, where the iteration driver writes.
+  virtual std::string temp_table(const std::string& name) const = 0;
+  virtual std::string create_temp_table(const std::string& name, int columns) const = 0;
+  virtual std::string drop_temp_table(const std::string& name) const = 0;
+  // The keyword that starts a CTE list that may contain recursive CTEs.
+  virtual std::string with_recursive() const = 0;
+  // `e` as a floating-point value (for `/`).
+  virtual std::string to_real(const std::string& e) const = 0;
+  // A pose function over pose values (a -poses.pose or a pose term id); NULL for a non-pose.
+  virtual std::string pose_function(PoseFunction f, const std::string& p, const std::string& q) const = 0;
+};
+
+std::unique_ptr<SqlDialect> make_sqlite_dialect();
+
+}  // namespace cramq::datalog

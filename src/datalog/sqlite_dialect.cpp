@@ -1,0 +1,44 @@
+#include "sql_dialect.h"
+
+namespace cramq::datalog {
+
+namespace {
+
+class SqliteDialect final : public SqlDialect {
+ public:
+  std::string param(int index) const override { return "?" + std::to_string(index); }
+  std::string temp_table(const std::string& name) const override { return "temp." + name; }
+  std::string create_temp_table(const std::string& name, int columns) const override {
+    std::string s = "CREATE TEMP TABLE " + name + " (ep";
+    for (int i = 0; i < columns; ++i) s += ", c" + std::to_string(i);
+    return s + ")";
+  }
+  std::string drop_temp_table(const std::string& name) const override {
+    return "DROP TABLE IF EXISTS temp." + name;
+  }
+  std::string with_recursive() const override { return "WITH RECURSIVE"; }
+  std::string to_real(const std::string& e) const override { return "CAST(" + e + " AS REAL)"; }
+  std::string pose_function(PoseFunction f, const std::string& p, const std::string& q) const override {
+    switch (f) {
+      case PoseFunction::kDistance:
+        return "cramq_distance(" + p + ", " + q + ")";
+      case PoseFunction::kPositionX:
+        return "cramq_position(" + p + ", 0)";
+      case PoseFunction::kPositionY:
+        return "cramq_position(" + p + ", 1)";
+      case PoseFunction::kPositionZ:
+        return "cramq_position(" + p + ", 2)";
+      case PoseFunction::kYaw:
+        return "cramq_yaw(" + p + ")";
+    }
+    return "NULL";
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<SqlDialect> make_sqlite_dialect() {
+  return std::make_unique<SqliteDialect>();
+}
+
+}  // namespace cramq::datalog

@@ -1,0 +1,44 @@
+// The engine's TermCatalog: finds a program's ground terms in the database's `terms` table by
+// structure (functor, arity, argument ids), and gives terms the database does not hold program-only
+// ids, which live in temp tables for the duration of one run.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <sqlite3.h>
+
+#include "lower.h"
+
+namespace cramq::datalog {
+
+class SqliteTermCatalog final : public TermCatalog {
+ public:
+  explicit SqliteTermCatalog(sqlite3* db) : db_(db) {}
+  std::int64_t id(const Expr& ground) override;
+  bool has_program_terms() const override { return !program_.empty(); }
+
+  struct ProgramTerm {
+    std::int64_t id = 0;
+    int kind = 1;
+    std::string functor;
+    int arity = 0;
+    std::int64_t ival = 0;
+    bool has_fval = false;
+    double fval = 0.0;
+    std::string text;
+    std::vector<std::int64_t> args;
+  };
+  const std::vector<ProgramTerm>& program_terms() const { return program_; }
+  // The rendered text of a program-only term id, or nullptr.
+  const std::string* text(std::int64_t id) const;
+
+ private:
+  std::int64_t lookup(const Expr& e, const std::vector<std::int64_t>& args);
+  sqlite3* db_;
+  std::map<std::string, std::int64_t> cache_;
+  std::vector<ProgramTerm> program_;
+};
+
+}  // namespace cramq::datalog

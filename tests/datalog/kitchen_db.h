@@ -1,0 +1,31 @@
+// A two-episode kitchen trace small enough to check answers by hand; used by the answer, plan and
+// CLI tests. Episode "ep-1": SetTable -> PickAndPlace -> Grasp(Cup1) -> Navigate(Counter), and a
+// failed Grasp(Bowl1); episode "ep-2": a failed Grasp(Cup1).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cramq/datalog/engine.h"
+#include "test_db.h"
+
+namespace cramq::datalog::testing {
+
+struct Kitchen {
+  std::int64_t ep1 = 0, ep2 = 0;
+  std::int64_t set_table = 0, pick_place = 0, grasp_cup = 0, navigate = 0, grasp_bowl = 0, grasp_cup2 = 0;
+  std::int64_t failure_bowl = 0;
+};
+
+Kitchen build_kitchen(TestDb& db);
+
+// Opens an engine on `path` without the shipped library (tests pin their own rules).
+std::unique_ptr<QueryEngine> open_engine(const std::string& path, EngineOptions options = {});
+// Runs `program`; each row as "episode | v1 | v2 ...". Fails the test on an error.
+std::vector<std::string> answers(QueryEngine& engine, const std::string& program,
+                                 const RunOptions& options = {});
+// The rendered diagnostics of a program that must fail.
+std::string errors(QueryEngine& engine, const std::string& program);
+
+}  // namespace cramq::datalog::testing
