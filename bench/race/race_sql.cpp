@@ -6,7 +6,7 @@
 // QUERY_TIMES_CSV has rows `episode,t` (episode id, ns); hand-written SQL reads them from the temp table
 // query_times, the engine from the user relation QueryTime (--facts). Prints one line per measurement:
 //   <side> <query> <median ms> <answer rows> <runs>
-// Every run steps through all rows and reads every column as text, as a client printing them would.
+// Every run steps through all rows and reads every column (numbers as numbers, text as text).
 #include <sqlite3.h>
 
 #include <algorithm>
@@ -63,7 +63,7 @@ bool load_query_times(sqlite3* db, const std::string& csv) {
                       nullptr, nullptr) == SQLITE_OK;
 }
 
-// Bytes read, summed over all runs: printed at the end so the text conversions cannot be optimized away.
+// A checksum over everything read, printed at the end so that the reads cannot be optimized away.
 std::size_t g_sink = 0;
 
 // Runs `sql` once; returns the number of rows or -1 on error.
@@ -79,8 +79,20 @@ long long run_sql(sqlite3* db, const std::string& sql) {
   while ((rc = sqlite3_step(stmt)) == SQLITE_ROW) {
     const int n = sqlite3_column_count(stmt);
     for (int i = 0; i < n; ++i) {
-      const unsigned char* text = sqlite3_column_text(stmt, i);
-      if (text) bytes += static_cast<std::size_t>(sqlite3_column_bytes(stmt, i));
+      // Each value in its own type, as a client binding results would read it.
+      switch (sqlite3_column_type(stmt, i)) {
+        case SQLITE_INTEGER:
+          bytes += static_cast<std::size_t>(sqlite3_column_int64(stmt, i) & 1);
+          break;
+        case SQLITE_FLOAT:
+          bytes += sqlite3_column_double(stmt, i) > 0 ? 1 : 0;
+          break;
+        case SQLITE_NULL:
+          break;
+        default:
+          bytes += static_cast<std::size_t>(sqlite3_column_bytes(stmt, i));
+          break;
+      }
     }
     ++rows;
   }
@@ -125,7 +137,7 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   sqlite3_close(db);
-  std::fprintf(stderr, "race_sql: %zu bytes of answer text read\n", g_sink);
+  std::fprintf(stderr, "race_sql: checksum of the answers read: %zu\n", g_sink);
 
 #if CRAMQ_RACE_HAVE_ENGINE
   cramq::datalog::EngineOptions options;

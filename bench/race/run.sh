@@ -2,9 +2,9 @@
 # The race (issue 6): cramq's compiled Datalog vs. hand-written SQL vs. SWI-Prolog (tuned and naive) on
 # the paper's queries, on two corpora of recorded set-table episodes (N and N/10), in one run.
 #
-#   bench/race/run.sh [--episodes N] [--runs R] [--timeout S] [--build DIR] [--work DIR] [--docs]
+#   bench/race/run.sh [--episodes N] [--objects K] [--runs R] [--timeout S] [--build DIR] [--work DIR] [--docs]
 #
-# Defaults: 1000 episodes (and 100), 5 runs, 60 s timeout per naive Prolog query, build dir
+# Defaults: 1000 episodes (and 100) of set-table with 6 objects, 5 runs, 60 s timeout per naive Prolog query, build dir
 # build-race, work dir /tmp/cramq-race. Records with `cramq record`, imports with `cramq import`,
 # exports with `cramq export --prolog`, then measures (medians of R runs, answer counts, peak memory):
 #   hand      bench/race/sql/qN.sql on the database (race_sql, in-process SQLite)
@@ -16,11 +16,12 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
-episodes=1000 runs=5 timeout=60 build="$repo/build-race" work=/tmp/cramq-race docs=0
+episodes=1000 objects=6 runs=5 timeout=60 build="$repo/build-race" work=/tmp/cramq-race docs=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --episodes) episodes="$2"; shift 2 ;;
     --runs) runs="$2"; shift 2 ;;
+    --objects) objects="$2"; shift 2 ;;
     --timeout) timeout="$2"; shift 2 ;;
     --build) build="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
@@ -51,7 +52,14 @@ prepare_corpus() {  # $1 = label, $2 = episodes
     rm -rf "$dir/logs" "$dir/episodes.db"* && mkdir -p "$dir/logs"
     echo "[$label] recording $n set-table episodes" >&2
     local t0=$SECONDS
-    seq 1 "$n" | xargs -P 2 -I{} "$cramq" record set-table --seed {} --objects 6 -o "$dir/logs/set-table-{}.cramlog" --quiet
+    # two recorders in parallel, each a contiguous range of seeds (the same seeds give the same logs)
+    local half=$(( (n + 1) / 2 ))
+    "$cramq" record --scenario set-table --seed 1 --episodes "$half" --objects "$objects" -o "$dir/logs" >/dev/null &
+    if [ "$n" -gt "$half" ]; then
+      "$cramq" record --scenario set-table --seed $(( half + 1 )) --episodes $(( n - half )) --objects "$objects" \
+          -o "$dir/logs" >/dev/null
+    fi
+    wait
     echo "[$label] recorded in $((SECONDS - t0)) s; importing" >&2
     t0=$SECONDS
     "$cramq" import -d "$dir/episodes.db" "$dir/logs" >/dev/null
@@ -87,26 +95,26 @@ measure_corpus() {  # $1 = label
   echo "[$label] cramq query processes" >&2
   local q i
   for q in q1 q2 q3 q4 q5; do
-    local times=() rows=-1 peak=0
+    local times=() rows=-1 t0 t1 ok=1
+    local args=(query "$dir/episodes.db" -f "$here/dl/$q.dl" --facts "QueryTime=$dir/query_times.csv" --format csv)
     for i in $(seq 1 "$runs"); do
-      local t0 t1
       t0=$(date +%s%N)
-      if /usr/bin/time -v "$cramq" query "$dir/episodes.db" -f "$here/dl/$q.dl" \
-           --facts "QueryTime=$dir/query_times.csv" --format csv > "$dir/$q.process.csv" 2> "$dir/$q.process.time"; then
-        t1=$(date +%s%N)
-        times+=("$(( (t1 - t0) / 1000 ))")
-        rows=$(( $(wc -l < "$dir/$q.process.csv") - 1 ))
-        peak=$(peak_mib "$dir/$q.process.time")
-      else
-        grep -v -e '^\s' -e 'Command' "$dir/$q.process.time" | head -3 >&2
+      if ! "$cramq" "${args[@]}" > "$dir/$q.process.csv" 2> "$dir/$q.process.err"; then
+        head -3 "$dir/$q.process.err" >&2
+        ok=0
         break
       fi
+      t1=$(date +%s%N)
+      times+=("$(( (t1 - t0) / 1000 ))")
     done
-    if [ ${#times[@]} -gt 0 ]; then
+    if [ "$ok" = 1 ]; then
+      rows=$(( $(wc -l < "$dir/$q.process.csv") - 1 ))  # minus the header line
       local med
       med=$(printf '%s\n' "${times[@]}" | sort -n | awk '{ a[NR] = $1 } END { printf "%.3f", a[int(NR / 2) + 1] / 1000 }')
       echo "$label process $q $med $rows ${#times[@]}" >> "$results"
-      echo "$label peak process_$q $peak" >> "$results"
+      # one more run, under /usr/bin/time, for the peak memory (kept out of the timed runs)
+      /usr/bin/time -v "$cramq" "${args[@]}" > /dev/null 2> "$dir/$q.process.time" || true
+      echo "$label peak process_$q $(peak_mib "$dir/$q.process.time")" >> "$results"
     else
       echo "$label process $q error -1 0" >> "$results"
     fi

@@ -49,17 +49,16 @@ q3(Answers) :-
             ), L),
     sort(L, Answers).
 
-% Q4 RobotAt(t, p): the robot's pose sample in force at each query_time(E, T).
-:- dynamic pose_index/3.
+% Q4 RobotAt(t, p): the robot's pose sample in force at each query_time(E, T). The index is a pair of
+% arrays per episode (sample times, sample values) kept in global variables: nb_getval/2 hands out the
+% stored term without copying it, where a fact holding the arrays would be copied on every call.
 build_indexes :-
-    retractall(pose_index(_, _, _)),
     forall(episode(E, _, _, _),
            ( findall(T-p(X, Y, Z, Qw, Qx, Qy, Qz), pose(E, 'Robot', T, X, Y, Z, Qw, Qx, Qy, Qz), Ps),
-             Ps \== []
-           -> pairs_keys_values(Ps, Ts, Vs),
-              Times =.. [t|Ts], Values =.. [v|Vs],
-              assertz(pose_index(E, Times, Values))
-           ;  true )).
+             pairs_keys_values(Ps, Ts, Vs),
+             Times =.. [t|Ts], Values =.. [v|Vs],
+             pose_key(E, Key), nb_setval(Key, Times-Values) )).
+pose_key(E, Key) :- atom_concat(cramq_robot_poses_, E, Key).
 
 % The largest I with arg(I, Times) =< T, by bisection; fails when T precedes the first sample.
 last_at_or_before(Times, T, I) :-
@@ -72,7 +71,7 @@ bisect(Times, T, Lo, Hi, I) :-
 
 q4(Answers) :-
     findall(E-T-P,
-            ( query_time(E, T), pose_index(E, Times, Values),
+            ( query_time(E, T), pose_key(E, Key), nb_getval(Key, Times-Values),
               last_at_or_before(Times, T, I), arg(I, Values, P)
             ), L),
     sort(L, Answers).
