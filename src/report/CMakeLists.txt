@@ -5,8 +5,14 @@ add_library(cramq_report
   diff_groups.cpp
   diff_compare.cpp
   diff_batch.cpp
-  diff_format.cpp)
+  diff_format.cpp
+  inputs.cpp)
 add_library(cramq::report ALIAS cramq_report)
 target_link_libraries(cramq_report
-  PUBLIC cramq_core
+  PUBLIC cramq_core cramq_store
   PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json cramq_warnings)
+# Logs given on the command line are imported through the store's importer, which exists once the log
+# library does.
+if(TARGET cramq_log)
+  target_compile_definitions(cramq_report PRIVATE CRAMQ_REPORT_HAS_IMPORTER=1)
+endif()

@@ -6,3 +6,8 @@ cramq_add_test(NAME report_tests
   SOURCES episode_test.cpp diff_test.cpp
   LIBS cramq_report cramq_report_testing nlohmann_json::nlohmann_json SQLite::SQLite3
   LABELS report)
+
+cramq_add_test(NAME report_cli_tests
+  SOURCES diff_cli_test.cpp
+  LIBS cramq_cli cramq_report_testing nlohmann_json::nlohmann_json
+  LABELS report)

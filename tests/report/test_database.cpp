@@ -70,6 +70,8 @@ Term parse_term(std::string_view text) {
 TestDatabase::TestDatabase(const std::string& path) {
   if (path != ":memory:") std::remove(path.c_str());
   if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) throw std::runtime_error("cannot open " + path);
+  // Fixture files need no durability; without this every row would be an fsync'ed transaction.
+  exec("PRAGMA synchronous = OFF; PRAGMA journal_mode = MEMORY");
   exec(read_schema());
   exec("PRAGMA user_version = 1");
 }

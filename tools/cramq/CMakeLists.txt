@@ -3,6 +3,7 @@ add_library(cramq_cli STATIC
   cli.cpp
   version_command.cpp
   # -- command sources: one line each --
+  diff_command.cpp
   import_command.cpp
   export_command.cpp
 )

@@ -15,6 +15,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   std::vector<Command> commands;
   // -- setup calls: one line each --
+  commands.push_back(setup_diff(app));
   commands.push_back(setup_import(app));
   commands.push_back(setup_export(app));
   commands.push_back(setup_version_info(app));

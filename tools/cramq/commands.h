@@ -6,6 +6,7 @@
 namespace cramq::cli {
 
 // -- commands: one line each --
+Command setup_diff(CLI::App& app);
 Command setup_import(CLI::App& app);
 Command setup_export(CLI::App& app);
 Command setup_version_info(CLI::App& app);

@@ -1,0 +1,33 @@
+// What `cramq check`, `diff` and `timeline` accept as an input path, opened as a database.
+//
+// A path names a cramq database (an SQLite file: opened read-only), a log file, or a directory of logs
+// (`*.cramlog` directly inside it). Logs are imported into a temporary database (store's
+// import_to_temporary) that is deleted when the Input is destroyed; report code itself never reads the
+// log format. Never throws, never prints.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cramq/core/status.h"
+#include "cramq/store/database.h"
+
+namespace cramq::report {
+
+struct Input {
+  std::unique_ptr<store::Database> db;
+  std::string path;                   // as given
+  bool imported = false;              // true: db is a temporary database made from logs
+  bool collection = false;            // a database or a directory (many episodes), not one log file
+  std::vector<std::string> warnings;  // from the import, one line each (salvaged tails, ...)
+};
+
+// True when the file starts with SQLite's header ("SQLite format 3\0").
+bool is_database_file(const std::string& path);
+
+// NotFound when the path does not exist; InvalidArgument for a directory without logs; the
+// database's or the importer's error otherwise (its message starts with the path).
+Result<Input> open_input(const std::string& path);
+
+}  // namespace cramq::report

@@ -1,0 +1,23 @@
+// `cramq diff A B`: compare two episodes, or the episodes of two databases / log directories.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "command.h"
+
+namespace cramq::cli {
+
+struct DiffOptions {
+  std::string a;  // episode (UUID, prefix, name), log file, database or directory
+  std::string b;
+  std::string db;    // the database episodes are looked up in; default episodes.db
+  std::string db_b;  // B's database when it is another one; default: db
+  std::string duration_threshold = "50%,0.5s";
+  std::string fail_on = "all";  // categories that make the exit status 1
+  bool json = false;
+};
+
+int run_diff(const DiffOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace cramq::cli
