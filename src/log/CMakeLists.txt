@@ -4,13 +4,18 @@ add_library(cramq_log
   chunk_builder.cpp
   crc32c.cpp
   file_sink.cpp
+  inspect.cpp
+  jsonl_convert.cpp
+  jsonl_dump.cpp
+  jsonl_terms.cpp
   reader.cpp
   records.cpp
   writer.cpp)
 add_library(cramq::log ALIAS cramq_log)
 target_link_libraries(cramq_log
   PUBLIC cramq_core Threads::Threads
-  PRIVATE zstd::libzstd_shared nlohmann_json::nlohmann_json cramq_warnings)
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE zstd::libzstd_shared cramq_warnings)
 
 # The C API as a shared library, for FFIs (Python ctypes, Common Lisp CFFI): include/cramq/log/cramq_log.h.
 add_library(cramq_log_c SHARED c_api.cpp)

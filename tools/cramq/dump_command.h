@@ -1,0 +1,21 @@
+// `cramq dump LOG [-o FILE]`: the log as JSON Lines (schema: docs/log-format.md, "JSON Lines").
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "command.h"
+
+namespace cramq::cli {
+
+struct DumpOptions {
+  std::string log;
+  std::string output;  // "" or "-": `out`
+};
+
+// Damage in the log is reported on `err` as warnings ("LOG: byte N: ..."); what is intact is dumped.
+// Exit: 0 when dumped (even with warnings); 2 when the log is missing or not a cramq log; 3 on an I/O
+// error.
+int run_dump(const DumpOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace cramq::cli
