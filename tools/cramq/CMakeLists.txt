@@ -3,6 +3,10 @@ add_library(cramq_cli STATIC
   cli.cpp
   version_command.cpp
   # -- command sources: one line each --
+  info_command.cpp
+  verify_command.cpp
+  dump_command.cpp
+  convert_command.cpp
   diff_command.cpp
   import_command.cpp
   export_command.cpp

@@ -6,6 +6,10 @@
 namespace cramq::cli {
 
 // -- commands: one line each --
+Command setup_info(CLI::App& app);
+Command setup_verify(CLI::App& app);
+Command setup_dump(CLI::App& app);
+Command setup_convert(CLI::App& app);
 Command setup_diff(CLI::App& app);
 Command setup_import(CLI::App& app);
 Command setup_export(CLI::App& app);
