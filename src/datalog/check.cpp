@@ -256,6 +256,7 @@ class Checker {
   void analyze(PredicateDef& def, const Clause& c, bool report) {
     RuleState s;
     s.report = report;
+    std::size_t errors_before = sink_.diagnostics().size();
     std::vector<std::size_t> order;
     if (c.kind == ClauseKind::kFact) {
       for (std::size_t i = 0; i < c.head.args.size(); ++i) {
@@ -351,8 +352,10 @@ class Checker {
       } else {
         std::vector<const Expr*> vs;
         vars_of(a, vs);
+        // A query's columns are its variables: one already reported unsafe needs no second error.
+        bool quiet = c.head.pred == "$Query" && sink_.diagnostics().size() > errors_before;
         for (const Expr* v : vs)
-          if (report && !s.bound.count(v->name))
+          if (report && !quiet && !s.bound.count(v->name))
             sink_.error("E041", v->span,
                         "head variable `" + v->name + "` is not bound by a positive literal of the body");
         t = expr_type(s, a);

@@ -29,6 +29,14 @@ std::string join(const std::vector<std::string>& parts, const std::string& sep) 
   return s;
 }
 
+// Conditions in order, each once (reused rows and shared episodes repeat some).
+std::vector<std::string> unique(const std::vector<std::string>& parts) {
+  std::vector<std::string> out;
+  for (const std::string& p : parts)
+    if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+  return out;
+}
+
 std::string sanitize(const std::string& key) {
   std::string s;
   for (char c : key) {
@@ -98,6 +106,7 @@ std::string Lowerer::const_sql(const Expr& e, Type column) {
 }
 
 void Lowerer::equate(Scope& s, const Binding& b, const std::string& sql, Type column) {
+  if (b.sql == sql) return;
   if (b.type == Type::kTerm && (column == Type::kNumber || column == Type::kTime)) {
     s.where.push_back(fval(b.sql) + " = " + sql);
   } else if ((b.type == Type::kNumber || b.type == Type::kTime) && column == Type::kTerm) {
@@ -261,7 +270,7 @@ namespace {
 std::string exists_sql(const Scope& sub) {
   std::string s = "SELECT 1";
   if (!sub.from.empty()) s += " FROM " + join(sub.from, ", ");
-  if (!sub.where.empty()) s += " WHERE " + join(sub.where, " AND ");
+  if (!sub.where.empty()) s += " WHERE " + join(unique(sub.where), " AND ");
   return s;
 }
 }  // namespace
@@ -373,7 +382,7 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
   bool aggregate = false;
   for (const Expr& a : c.head.args) aggregate |= a.kind == ExprKind::kAggregate;
   std::string from = s.from.empty() ? "" : " FROM " + join(s.from, ", ");
-  std::string where = s.where.empty() ? "" : " WHERE " + join(s.where, " AND ");
+  std::string where = s.where.empty() ? "" : " WHERE " + join(unique(s.where), " AND ");
   if (!aggregate) {
     std::string sel = std::string("SELECT ") + (distinct ? "DISTINCT " : "") + ep;
     for (std::size_t i = 0; i < c.head.args.size(); ++i) {
@@ -571,8 +580,11 @@ LoweredProgram Lowerer::run() {
     for (const std::string& k : comp)
       rel_[k] = materialize ? d_.temp_table("cramq_r_" + sanitize(k)) : "r_" + sanitize(k);
     if (!materialize || !recursive(comp) || cte_expressible(comp)) {
-      // One predicate: a CTE (or one INSERT of it into its temp table).
+      // One predicate: a CTE (or one INSERT of it into its temp table). Its own recursive
+      // references read the CTE, also when it is then materialized.
       const PredicateDef& def = p_.preds.at(comp[0]);
+      std::string materialized = rel_[comp[0]];
+      rel_[comp[0]] = "r_" + sanitize(comp[0]);
       std::vector<std::string> base, rec;
       std::vector<std::string> facts;
       for (const Clause* c : def.clauses) {
@@ -596,6 +608,7 @@ LoweredProgram Lowerer::run() {
       all.insert(all.end(), rec.begin(), rec.end());
       std::string body = join(all, "\n    UNION ");
       std::string name = "r_" + sanitize(comp[0]);
+      rel_[comp[0]] = materialized;
       std::string cte = name + "(" + columns_list(def) + ") AS (\n    " + body + ")";
       if (!materialize) {
         ctes.push_back(cte);

@@ -38,10 +38,30 @@ int Lowerer::builtin_variants(const BuiltinInfo& b, const Atom& a) {
 
 void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int variant) {
   const std::vector<Expr>& x = a.args;
+  // A task (failure) variable already read from a row of `tasks` (`failures`) reuses that row: the
+  // paper's rules name the same task in several atoms, and each must not cost another join.
+  auto reuse = [&](const Expr& e, const char* prefix, const char* column) -> std::string {
+    if (e.kind != ExprKind::kVar) return "";
+    const Binding* bound = s.lookup(e.name);
+    if (!bound) return "";
+    const std::string& sql = bound->sql;
+    std::string p = prefix;
+    std::string suffix = std::string(".") + column;
+    if (sql.size() <= p.size() + suffix.size() || sql.compare(0, p.size(), p) != 0 ||
+        sql.compare(sql.size() - suffix.size(), suffix.size(), suffix) != 0)
+      return "";
+    std::string alias_name = sql.substr(0, sql.size() - suffix.size());
+    for (std::size_t i = p.size(); i < alias_name.size(); ++i)
+      if (alias_name[i] < '0' || alias_name[i] > '9') return "";
+    return alias_name;
+  };
   auto tasks_row = [&](const char* column_for_arg1, Type t1, bool not_null) {
-    std::string tk = alias("tk");
-    s.from.push_back("tasks AS " + tk);
-    bind(s, x[0], tk + ".task", Type::kTask);
+    std::string tk = reuse(x[0], "tk", "task");
+    if (tk.empty()) {
+      tk = alias("tk");
+      s.from.push_back("tasks AS " + tk);
+      bind(s, x[0], tk + ".task", Type::kTask);
+    }
     if (column_for_arg1) {
       if (not_null) s.where.push_back(tk + "." + column_for_arg1 + " IS NOT NULL");
       bind(s, x[1], tk + "." + column_for_arg1, t1);
@@ -104,11 +124,14 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       return;
     }
     case BuiltinId::kSubtask: {
-      std::string tk = alias("tk");
-      s.from.push_back("tasks AS " + tk);
+      std::string tk = reuse(x[1], "tk", "task");
+      if (tk.empty()) {
+        tk = alias("tk");
+        s.from.push_back("tasks AS " + tk);
+        bind(s, x[1], tk + ".task", Type::kTask);
+      }
       s.where.push_back(tk + ".parent IS NOT NULL");
       bind(s, x[0], tk + ".parent", Type::kTask);
-      bind(s, x[1], tk + ".task", Type::kTask);
       bind_episode(s, a, tk + ".episode");
       anchor(s, a, x[0]);
       anchor(s, a, x[1]);
@@ -134,9 +157,12 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       return;
     }
     case BuiltinId::kFailureClass: {
-      std::string f = alias("f");
-      s.from.push_back("failures AS " + f);
-      bind(s, x[0], f + ".failure", Type::kFailure);
+      std::string f = reuse(x[0], "f", "failure");
+      if (f.empty()) {
+        f = alias("f");
+        s.from.push_back("failures AS " + f);
+        bind(s, x[0], f + ".failure", Type::kFailure);
+      }
       bind(s, x[1], f + ".class", Type::kTerm);
       bind_episode(s, a, f + ".episode");
       anchor(s, a, x[0]);

@@ -327,8 +327,11 @@ class Resolver {
     }
     for (const Literal& l : q.body) resolve_literal(l);
     check_head(q);
+    // The answer columns: variables of the positive literals and comparisons (a variable only in a
+    // negation is existential there, and the check reports it).
     std::vector<std::string> vars;
-    for (const Literal& l : q.body) collect_literal_vars(l, vars);
+    for (const Literal& l : q.body)
+      if (l.kind != LiteralKind::kNegated) collect_literal_vars(l, vars);
     auto clause = std::make_unique<Clause>();
     clause->kind = ClauseKind::kRule;
     clause->span = q.span;

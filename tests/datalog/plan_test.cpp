@@ -1,0 +1,107 @@
+// "Speed, by construction" (issue 5): the paper's formulas, written as in the paper, compile to SQL
+// whose plan seeks the closure table, the occasion interval index and the pose stream index: no full
+// scan of occasions or poses, and at most one pass over tasks.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <sstream>
+
+#include "kitchen_db.h"
+
+namespace cramq::datalog::testing {
+namespace {
+
+struct PlanCounts {
+  int task_scans = 0;
+  int occasion_scans = 0;
+  int pose_scans = 0;
+  int closure_scans = 0;
+};
+
+// Plan lines name tables by the aliases the lowering gives them: tk* tasks, oc* occasions, ps* poses,
+// tc* task_closure. A "SCAN" (with or without a covering index) reads the whole table.
+PlanCounts count_scans(const std::string& plan) {
+  PlanCounts c;
+  std::istringstream in(plan);
+  std::string line;
+  std::regex scan(R"(SCAN (tk|oc|ps|tc|tasks|occasions|poses|task_closure)\d*\b)");
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (!std::regex_search(line, m, scan)) continue;
+    std::string t = m[1];
+    if (t == "tk" || t == "tasks") ++c.task_scans;
+    if (t == "oc" || t == "occasions") ++c.occasion_scans;
+    if (t == "ps" || t == "poses") ++c.pose_scans;
+    if (t == "tc" || t == "task_closure") ++c.closure_scans;
+  }
+  return c;
+}
+
+class PlanTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    {
+      TestDb db("plans");
+      build_kitchen(db);
+    }
+    engine_ = open_engine(std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/plans.db").release();
+  }
+  static void TearDownTestSuite() { delete engine_; }
+  std::string plan(const std::string& program) {
+    auto r = engine_->explain(program, "<plan>", RunOptions{});
+    EXPECT_TRUE(r.is_ok()) << r.status().message();
+    return r.is_ok() ? *r : "";
+  }
+  static QueryEngine* engine_;
+};
+QueryEngine* PlanTest::engine_ = nullptr;
+
+TEST_F(PlanTest, Q1NavigatedToGraspSeeksTheClosureTable) {
+  std::string p = plan(
+      "NavigatedToGrasp(nav, obj) :- TaskGoal(nav, Achieve(Loc(Robot, loc))), Subtask+(grasp, nav),"
+      " TaskGoal(grasp, Achieve(ObjectInHand(obj))). ?- NavigatedToGrasp(nav, obj).");
+  PlanCounts c = count_scans(p);
+  EXPECT_LE(c.task_scans, 1) << p;
+  EXPECT_EQ(c.closure_scans, 0) << p;
+  EXPECT_NE(p.find("SEARCH tc"), std::string::npos) << p;
+}
+
+TEST_F(PlanTest, Q2GraspedGreenHasOnePassOverTasks) {
+  std::string p = plan(
+      "GraspedGreen(obj) :- Task(t), TaskGoal(t, Achieve(ObjectInHand(obj))), TaskOutcome(t, Done),"
+      " TaskEnd(t, te), DesignatorValueAt(d, obj, te), DesignatorPropertyAt(d, Color(Green), te)."
+      " ?- GraspedGreen(obj).");
+  PlanCounts c = count_scans(p);
+  EXPECT_LE(c.task_scans, 1) << p;
+  EXPECT_EQ(c.occasion_scans, 0) << p;
+}
+
+TEST_F(PlanTest, Q3UnachievedGoalErrorNegationSeeksTheOccasionIndex) {
+  std::string p = plan(
+      "UnachievedGoalError(o) :- TopLevel(tt), Task(task), Subtask(tt, task), TaskGoal(task, o),"
+      " TaskEnd(tt, t), not Holds(o, t). UnachievedGoalError.");
+  PlanCounts c = count_scans(p);
+  EXPECT_LE(c.task_scans, 1) << p;
+  EXPECT_EQ(c.occasion_scans, 0) << p;
+  EXPECT_NE(p.find("SEARCH oc"), std::string::npos) << p;
+}
+
+TEST_F(PlanTest, Q4RobotAtFailureSeeksThePoseStream) {
+  std::string p = plan(
+      "RobotAtFailure(task, cls, p) :- TaskFailureDescription(task, e), FailureClass(e, cls),"
+      " TaskEnd(task, t), Holds(Loc(Robot, p), t). ?- RobotAtFailure(task, cls, p).");
+  PlanCounts c = count_scans(p);
+  EXPECT_LE(c.task_scans, 1) << p;
+  EXPECT_EQ(c.occasion_scans, 0) << p;
+  EXPECT_EQ(c.pose_scans, 0) << p;
+  EXPECT_NE(p.find("poses_by_frame_time"), std::string::npos) << p;
+}
+
+TEST_F(PlanTest, RobotLocationAtGivenTimesIsOneSeekPerTime) {
+  std::string p = plan("At(1s). At(2s). At(70s). ?- At(t), Episode(e), Holds@e(Loc(Robot, p), t).");
+  PlanCounts c = count_scans(p);
+  EXPECT_EQ(c.pose_scans, 0) << p;
+}
+
+}  // namespace
+}  // namespace cramq::datalog::testing
