@@ -25,6 +25,19 @@ namespace {
 constexpr std::uint64_t kProgressEvery = 1 << 18;
 // Keep the first few damage reports verbatim; the rest are counted.
 constexpr std::size_t kMaxReportLines = 5;
+// Pose rows per multi-row INSERT (11 parameters each, far below SQLite's parameter limit).
+constexpr std::size_t kPoseBatch = 32;
+
+std::string pose_batch_sql() {
+  // ?1 is the episode, shared by every row; row i uses ?(2 + 10 i) .. ?(11 + 10 i).
+  std::string sql = "INSERT INTO poses (episode, frame, t, t_end, x, y, z, qw, qx, qy, qz) VALUES ";
+  for (std::size_t i = 0; i < kPoseBatch; ++i) {
+    sql += i ? ", (?1" : "(?1";
+    for (std::size_t c = 0; c < 10; ++c) sql += ", ?" + std::to_string(2 + 10 * i + c);
+    sql += ")";
+  }
+  return sql;
+}
 
 class CollectingReporter : public log::Reporter {
  public:
@@ -179,7 +192,17 @@ class EpisodeImport {
   TimeNs last_time_ = 0;
 
   TermInterner terms_;
-  Statement insert_pose_;
+  Statement insert_pose_;        // one row
+  Statement insert_pose_batch_;  // kPoseBatch rows: a third less SQLite work per row than one at a time
+  struct PoseRow {
+    std::int64_t frame;
+    TimeNs t;
+    TimeNs t_end;
+    Pose pose;
+  };
+  std::vector<PoseRow> pose_rows_;
+  Status add_pose_row(std::int64_t frame, TimeNs t, TimeNs t_end, const Pose& pose);
+  Status flush_pose_rows();
   Statement insert_event_;
   Statement insert_annotation_;
 
@@ -270,7 +293,10 @@ Status EpisodeImport::prepare_statements() {
       insert_event_.prepare(db_.handle(), "INSERT INTO events (episode, term, t) VALUES (?1, ?2, ?3)"));
   CRAMQ_RETURN_IF_ERROR(insert_annotation_.prepare(
       db_.handle(), "INSERT INTO annotations (episode, key, text, t) VALUES (?1, ?2, ?3, ?4)"));
+  CRAMQ_RETURN_IF_ERROR(insert_pose_batch_.prepare(db_.handle(), pose_batch_sql()));
   insert_pose_.bind(1, episode_);
+  insert_pose_batch_.bind(1, episode_);
+  pose_rows_.reserve(kPoseBatch);
   insert_event_.bind(1, episode_);
   insert_annotation_.bind(1, episode_);
   return Status::ok();
@@ -559,17 +585,7 @@ Status EpisodeImport::handle(const log::PoseSample& r) {
   }
   if (frame.has_pending) {
     if (r.t < frame.t) frame.unsorted = true;
-    insert_pose_.bind(2, frame.frame_term);
-    insert_pose_.bind(3, frame.t);
-    insert_pose_.bind(4, r.t);
-    insert_pose_.bind(5, frame.pose.position.x());
-    insert_pose_.bind(6, frame.pose.position.y());
-    insert_pose_.bind(7, frame.pose.position.z());
-    insert_pose_.bind(8, frame.pose.orientation.w());
-    insert_pose_.bind(9, frame.pose.orientation.x());
-    insert_pose_.bind(10, frame.pose.orientation.y());
-    insert_pose_.bind(11, frame.pose.orientation.z());
-    CRAMQ_RETURN_IF_ERROR(insert_pose_.run());
+    CRAMQ_RETURN_IF_ERROR(add_pose_row(frame.frame_term, frame.t, r.t, frame.pose));
   }
   frame.has_pending = true;
   frame.t = r.t;
@@ -577,21 +593,54 @@ Status EpisodeImport::handle(const log::PoseSample& r) {
   return Status::ok();
 }
 
+Status EpisodeImport::add_pose_row(std::int64_t frame, TimeNs t, TimeNs t_end, const Pose& pose) {
+  pose_rows_.push_back(PoseRow{frame, t, t_end, pose});
+  if (pose_rows_.size() < kPoseBatch) return Status::ok();
+  for (std::size_t i = 0; i < kPoseBatch; ++i) {
+    const PoseRow& row = pose_rows_[i];
+    const int base = static_cast<int>(2 + 10 * i);
+    insert_pose_batch_.bind(base, row.frame);
+    insert_pose_batch_.bind(base + 1, row.t);
+    insert_pose_batch_.bind(base + 2, row.t_end);
+    insert_pose_batch_.bind(base + 3, row.pose.position.x());
+    insert_pose_batch_.bind(base + 4, row.pose.position.y());
+    insert_pose_batch_.bind(base + 5, row.pose.position.z());
+    insert_pose_batch_.bind(base + 6, row.pose.orientation.w());
+    insert_pose_batch_.bind(base + 7, row.pose.orientation.x());
+    insert_pose_batch_.bind(base + 8, row.pose.orientation.y());
+    insert_pose_batch_.bind(base + 9, row.pose.orientation.z());
+  }
+  pose_rows_.clear();
+  return insert_pose_batch_.run();
+}
+
+// Rows are written in file order (batches, then the rest one by one), so pose ids grow in file order.
+Status EpisodeImport::flush_pose_rows() {
+  for (const PoseRow& row : pose_rows_) {
+    insert_pose_.bind(2, row.frame);
+    insert_pose_.bind(3, row.t);
+    insert_pose_.bind(4, row.t_end);
+    insert_pose_.bind(5, row.pose.position.x());
+    insert_pose_.bind(6, row.pose.position.y());
+    insert_pose_.bind(7, row.pose.position.z());
+    insert_pose_.bind(8, row.pose.orientation.w());
+    insert_pose_.bind(9, row.pose.orientation.x());
+    insert_pose_.bind(10, row.pose.orientation.y());
+    insert_pose_.bind(11, row.pose.orientation.z());
+    CRAMQ_RETURN_IF_ERROR(insert_pose_.run());
+  }
+  pose_rows_.clear();
+  return Status::ok();
+}
+
 Status EpisodeImport::write_pending_poses() {
   for (FrameState& frame : frames_) {
     if (!frame.has_pending) continue;
-    insert_pose_.bind(2, frame.frame_term);
-    insert_pose_.bind(3, frame.t);
-    insert_pose_.bind(4, kOpenEnd);
-    insert_pose_.bind(5, frame.pose.position.x());
-    insert_pose_.bind(6, frame.pose.position.y());
-    insert_pose_.bind(7, frame.pose.position.z());
-    insert_pose_.bind(8, frame.pose.orientation.w());
-    insert_pose_.bind(9, frame.pose.orientation.x());
-    insert_pose_.bind(10, frame.pose.orientation.y());
-    insert_pose_.bind(11, frame.pose.orientation.z());
-    CRAMQ_RETURN_IF_ERROR(insert_pose_.run());
+    CRAMQ_RETURN_IF_ERROR(add_pose_row(frame.frame_term, frame.t, kOpenEnd, frame.pose));
     frame.has_pending = false;
+  }
+  CRAMQ_RETURN_IF_ERROR(flush_pose_rows());
+  for (FrameState& frame : frames_) {
     if (!frame.unsorted) continue;
     // Samples at the same instant keep file order (pose ids grow in file order): the earlier gets an
     // empty interval, the later one holds.

@@ -8,3 +8,8 @@ cramq_add_test(NAME store_import_tests
   SOURCES importer_test.cpp
   LIBS cramq_store cramq_log SQLite::SQLite3
   LABELS store)
+cramq_add_test(NAME store_cli_tests
+  SOURCES import_cli_test.cpp
+  LIBS cramq_cli cramq_store cramq_log SQLite::SQLite3
+  LABELS store cli)
+add_dependencies(store_cli_tests cramq)

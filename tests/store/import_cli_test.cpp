@@ -1,0 +1,211 @@
+// `cramq import` black-box (the built binary on real files) and in-process (run_import).
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <sstream>
+
+#include "cramq/store/database.h"
+#include "import_command.h"
+#include "store_test_util.h"
+
+namespace cramq::store {
+namespace {
+
+using testing::count;
+using testing::TempDir;
+
+struct CliRun {
+  int exit = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const std::string& path) {
+  std::vector<char> bytes = testing::read_file(path);
+  return {bytes.begin(), bytes.end()};
+}
+
+// Runs the cramq binary with `args` (already shell-quoted), stdout and stderr captured to files.
+CliRun run_cramq(const TempDir& dir, const std::string& args) {
+  static int n = 0;
+  const std::string out = dir.file("out" + std::to_string(n)), err = dir.file("err" + std::to_string(n++));
+  const std::string command =
+      std::string("'") + CRAMQ_CLI_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(command.c_str());
+  CliRun run;
+  run.exit = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = slurp(out);
+  run.err = slurp(err);
+  return run;
+}
+
+std::string q(const std::string& path) {
+  return "'" + path + "'";
+}
+
+std::int64_t episodes_in(const std::string& db_path) {
+  auto db = Database::open(db_path, OpenMode::kReadOnly);
+  if (!db) return -1;
+  return count((*db)->handle(), "SELECT count(*) FROM episodes");
+}
+
+TEST(ImportCli, ImportsALogIntoANewDatabaseQuietly) {
+  TempDir dir;
+  const std::string log = dir.file("a.cramlog"), db = dir.file("episodes.db");
+  testing::write_pose_log(log, 1, 3, 100);
+  CliRun run = run_cramq(dir, "import " + q(log) + " -d " + q(db));
+  EXPECT_EQ(run.exit, 0) << run.err;
+  EXPECT_NE(run.out.find("imported " + log + ": episode 1 ("), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("1 imported, 0 already present, 0 failed"), std::string::npos) << run.out;
+  EXPECT_EQ(run.err, "");  // stderr is not a terminal: no progress bar
+  EXPECT_EQ(episodes_in(db), 1);
+}
+
+TEST(ImportCli, DefaultDatabaseIsEpisodesDbInTheWorkingDirectory) {
+  TempDir dir;
+  const std::string log = dir.file("a.cramlog");
+  testing::write_pose_log(log, 1, 1, 10);
+  // Run from inside the directory, so that the default lands there.
+  const std::string command =
+      "cd " + q(dir.path().string()) + " && '" + CRAMQ_CLI_PATH + "' import a.cramlog >/dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(episodes_in(dir.file(kDefaultDatabaseName)), 1);
+}
+
+TEST(ImportCli, ReimportIsANoOpAndReplaceImportsAgain) {
+  TempDir dir;
+  const std::string log = dir.file("a.cramlog"), db = dir.file("x.db");
+  testing::write_pose_log(log, 1, 3, 100);
+  ASSERT_EQ(run_cramq(dir, "import " + q(log) + " -d " + q(db)).exit, 0);
+  CliRun again = run_cramq(dir, "import " + q(log) + " -d " + q(db));
+  EXPECT_EQ(again.exit, 0);
+  EXPECT_NE(again.out.find("already present " + log), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("use --replace"), std::string::npos);
+  CliRun replaced = run_cramq(dir, "import --replace " + q(log) + " -d " + q(db));
+  EXPECT_EQ(replaced.exit, 0) << replaced.err;
+  EXPECT_NE(replaced.out.find("replaced " + log + ": episode 1"), std::string::npos) << replaced.out;
+  EXPECT_EQ(episodes_in(db), 1);
+}
+
+TEST(ImportCli, DirectoryImportsEveryLogInIt) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.file("logs"));
+  for (std::uint8_t i = 0; i < 3; ++i) {
+    testing::write_pose_log(dir.file("logs/e" + std::to_string(i) + ".cramlog"),
+                            static_cast<std::uint8_t>(10 + i), 2, 50);
+  }
+  const std::string db = dir.file("x.db");
+  CliRun run = run_cramq(dir, "import " + q(dir.file("logs")) + " -d " + q(db));
+  EXPECT_EQ(run.exit, 0) << run.err;
+  EXPECT_NE(run.out.find("3 imported"), std::string::npos) << run.out;
+  EXPECT_EQ(episodes_in(db), 3);
+}
+
+TEST(ImportCli, BadLogGetsOneErrorLineAndTheOthersStillImport) {
+  TempDir dir;
+  const std::string good = dir.file("good.cramlog"), junk = dir.file("junk.cramlog"), db = dir.file("x.db");
+  testing::write_pose_log(good, 1, 2, 50);
+  testing::write_file(junk, std::vector<char>(500, 'j'));
+  CliRun run =
+      cramq(dir, "import " + q(junk) + " " + q(good) + " " + q(dir.file("missing.cramlog")) + " -d " + q(db));
+  EXPECT_EQ(run.exit, 2);
+  EXPECT_NE(run.err.find("cramq import: error: " + junk + ": not a cramq log"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("missing.cramlog: no such file or directory"), std::string::npos) << run.err;
+  // One line per bad input.
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 2) << run.err;
+  EXPECT_NE(run.out.find("imported " + good), std::string::npos);
+  EXPECT_EQ(episodes_in(db), 1);
+}
+
+TEST(ImportCli, TruncatedLogIsImportedWithAWarningAndExitZero) {
+  TempDir dir;
+  const std::string full = dir.file("full.cramlog"), torn = dir.file("torn.cramlog"), db = dir.file("x.db");
+  testing::write_pose_log(full, 1, 10, 20000);
+  std::vector<char> bytes = testing::read_file(full);
+  bytes.resize(bytes.size() / 2);
+  testing::write_file(torn, bytes);
+  CliRun run = run_cramq(dir, "import " + q(torn) + " -d " + q(db));
+  EXPECT_EQ(run.exit, 0) << run.err;
+  EXPECT_NE(run.out.find(", truncated"), std::string::npos) << run.out;
+  EXPECT_NE(run.err.find("cramq import: warning: " + torn + ": truncated: imported the "), std::string::npos)
+      << run.err;
+}
+
+TEST(ImportCli, DamagedLogIsImportedButReportedAsAnErrorWithExitTwo) {
+  TempDir dir;
+  const std::string full = dir.file("full.cramlog"), bad = dir.file("bad.cramlog"), db = dir.file("x.db");
+  testing::write_pose_log(full, 1, 10, 20000);
+  std::vector<char> bytes = testing::read_file(full);
+  for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 32; ++i)
+    bytes[i] = static_cast<char>(bytes[i] ^ 0x5a);
+  testing::write_file(bad, bytes);
+  CliRun run = run_cramq(dir, "import " + q(bad) + " -d " + q(db));
+  EXPECT_EQ(run.exit, 2);
+  EXPECT_NE(run.err.find("cramq import: error: " + bad + ": damaged: "), std::string::npos) << run.err;
+  EXPECT_NE(run.out.find(", damaged"), std::string::npos) << run.out;
+  EXPECT_EQ(episodes_in(db), 1);
+}
+
+TEST(ImportCli, DatabaseOfNewerSchemaIsRefused) {
+  TempDir dir;
+  const std::string log = dir.file("a.cramlog"), db = dir.file("x.db");
+  testing::write_pose_log(log, 1, 1, 10);
+  {
+    auto opened = Database::open(db, OpenMode::kCreate);
+    ASSERT_TRUE(opened);
+    ASSERT_TRUE((*opened)->exec("PRAGMA user_version = 9"));
+  }
+  CliRun run = run_cramq(dir, "import " + q(log) + " -d " + q(db));
+  EXPECT_EQ(run.exit, 2);
+  EXPECT_NE(run.err.find("database schema version 9 is newer than this cramq (1)"), std::string::npos)
+      << run.err;
+}
+
+TEST(ImportCli, TwoConcurrentImportersIntoOneDatabaseBothSucceed) {
+  TempDir dir;
+  const std::string db = dir.file("shared.db");
+  std::vector<std::string> logs;
+  for (std::uint8_t i = 0; i < 4; ++i) {
+    logs.push_back(dir.file("e" + std::to_string(i) + ".cramlog"));
+    testing::write_pose_log(logs.back(), static_cast<std::uint8_t>(20 + i), 20, 60000);
+  }
+  // Both processes start on a database that does not exist yet, and their transactions overlap.
+  const std::string cli = std::string("'") + CRAMQ_CLI_PATH + "'";
+  const std::string script = "(" + cli + " import " + q(logs[0]) + " " + q(logs[1]) + " -d " + q(db) + " >" +
+                             q(dir.file("o1")) + " 2>&1; echo $? >" + q(dir.file("rc1")) + ") & (" + cli +
+                             " import " + q(logs[2]) + " " + q(logs[3]) + " " + q(logs[0]) + " -d " + q(db) +
+                             " >" + q(dir.file("o2")) + " 2>&1; echo $? >" + q(dir.file("rc2")) + ") & wait";
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  EXPECT_EQ(slurp(dir.file("rc1")), "0\n") << slurp(dir.file("o1"));
+  EXPECT_EQ(slurp(dir.file("rc2")), "0\n") << slurp(dir.file("o2"));
+  EXPECT_EQ(episodes_in(db), 4);
+  auto opened = Database::open(db, OpenMode::kReadOnly);
+  ASSERT_TRUE(opened);
+  EXPECT_EQ(count((*opened)->handle(), "SELECT count(*) FROM poses"), 4 * 60000);
+  EXPECT_EQ(count((*opened)->handle(), "SELECT count(DISTINCT task) FROM tasks"), 4 * 20 * 3);
+}
+
+TEST(ImportCli, ProgressBarShowsRateWhenAskedFor) {
+  TempDir dir;
+  const std::string log = dir.file("a.cramlog");
+  testing::write_pose_log(log, 1, 2, 600000);
+  cli::ImportOptions options;
+  options.inputs = {log};
+  options.database = dir.file("x.db");
+  options.progress = true;
+  std::ostringstream out, err;
+  EXPECT_EQ(cli::run_import(options, out, err), 0) << err.str();
+  EXPECT_NE(err.str().find("\r["), std::string::npos);
+  EXPECT_NE(err.str().find("events/s"), std::string::npos);
+  EXPECT_NE(err.str().find("log 1/1"), std::string::npos);
+  options.progress = false;
+  options.replace = true;
+  std::ostringstream out2, err2;
+  EXPECT_EQ(cli::run_import(options, out2, err2), 0);
+  EXPECT_EQ(err2.str(), "");
+}
+
+}  // namespace
+}  // namespace cramq::store
