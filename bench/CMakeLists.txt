@@ -1,2 +1,3 @@
 # Benchmarks (results and commands in docs/performance.md): one folder each; add your line below.
 add_subdirectory(race)
+add_subdirectory(store)
