@@ -7,6 +7,7 @@ packages=(
   libzstd-dev libreadline-dev
   python3 libxml2-utils
   swi-prolog-nox  # the SWI-Prolog peer of tests/prolog and bench/race
+  chromium  # headless browser for the timeline HTML test (tests/report)
 )
 missing=()
 for p in "${packages[@]}"; do

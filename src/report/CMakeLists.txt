@@ -6,7 +6,9 @@ add_library(cramq_report
   diff_compare.cpp
   diff_batch.cpp
   diff_format.cpp
-  inputs.cpp)
+  inputs.cpp
+  timeline_svg.cpp
+  timeline_html.cpp)
 add_library(cramq::report ALIAS cramq_report)
 target_link_libraries(cramq_report
   PUBLIC cramq_core cramq_store

@@ -3,6 +3,7 @@ add_library(cramq_cli STATIC
   cli.cpp
   version_command.cpp
   # -- command sources: one line each --
+  timeline_command.cpp
   record_command.cpp
   info_command.cpp
   verify_command.cpp

@@ -1,0 +1,108 @@
+#include "timeline_command.h"
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "commands.h"
+#include "cramq/report/episode.h"
+#include "cramq/report/inputs.h"
+#include "cramq/report/timeline.h"
+#include "cramq/store/database.h"
+#include "exit_codes.h"
+
+namespace cramq::cli {
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream& err) {
+  report::Input input;
+  std::optional<report::EpisodeSummary> episode;
+  if (std::filesystem::exists(options.episode)) {
+    auto opened = report::open_input(options.episode);
+    if (!opened) {
+      err << "cramq timeline: " << opened.status().message() << "\n";
+      return exit_code_for(opened.status());
+    }
+    input = std::move(*opened);
+    for (const std::string& w : input.warnings) err << "cramq timeline: warning: " << w << "\n";
+    auto episodes = report::list_episodes(input.db->handle());
+    if (!episodes) {
+      err << "cramq timeline: " << episodes.status().message() << "\n";
+      return exit_code_for(episodes.status());
+    }
+    if (episodes->size() != 1) {
+      err << "cramq timeline: " << options.episode << " holds " << episodes->size()
+          << " episodes; give one episode (UUID or name) and -d " << options.episode << "\n";
+      return kExitBadInput;
+    }
+    episode = episodes->front();
+  } else {
+    const std::string db_path = options.db.empty() ? store::kDefaultDatabaseName : options.db;
+    auto db = store::Database::open(db_path, store::OpenMode::kReadOnly);
+    if (!db) {
+      err << "cramq timeline: " << db.status().message() << "\n";
+      return exit_code_for(db.status());
+    }
+    input.db = std::move(*db);
+    auto found = report::find_episode(input.db->handle(), options.episode);
+    if (!found) {
+      err << "cramq timeline: " << db_path << ": " << found.status().message() << "\n";
+      return exit_code_for(found.status());
+    }
+    episode = *found;
+  }
+
+  report::LoadOptions load;
+  load.robot_path = true;
+  load.max_path_points = options.max_path_points;
+  auto data = report::load_episode(input.db->handle(), episode->id, load);
+  if (!data) {
+    err << "cramq timeline: " << data.status().message() << "\n";
+    return exit_code_for(data.status());
+  }
+  report::TimelineOptions render;
+  render.width = options.width;
+  const bool html = ends_with(options.output, ".html") || ends_with(options.output, ".htm");
+  const std::string text =
+      html ? report::render_timeline_html(*data, {}, render) : report::render_timeline_svg(*data, render);
+  if (options.output.empty()) {
+    out << text;
+    return kExitOk;
+  }
+  std::ofstream file(options.output, std::ios::binary | std::ios::trunc);
+  file << text;
+  file.close();
+  if (!file) {
+    err << "cramq timeline: " << options.output << ": cannot write\n";
+    return kExitFailure;
+  }
+  out << "wrote " << options.output << " (" << data->tasks.size() << " tasks, " << data->failures.size()
+      << " failures)\n";
+  return kExitOk;
+}
+
+Command setup_timeline(CLI::App& app) {
+  auto options = std::make_shared<TimelineOptions>();
+  Command command;
+  CLI::App* sub =
+      app.add_subcommand("timeline", "Draw one episode: task bars over time, occasions, robot path");
+  sub->add_option("EPISODE", options->episode, "UUID, UUID prefix or name (in -d DB), or a log file")
+      ->required();
+  sub->add_option("-d,--db", options->db, "Database (default: episodes.db)");
+  sub->add_option("-o,--output", options->output, "out.svg or out.html (default: SVG on standard output)");
+  sub->add_option("--width", options->width, "Width of the picture in px (default: 1400)")
+      ->check(CLI::Range(600, 20000));
+  sub->add_option("--max-path-points", options->max_path_points, "Robot path samples drawn (default: 1000)")
+      ->check(CLI::Range(2, 1000000));
+  command.app = sub;
+  command.run = [options](std::ostream& out, std::ostream& err) { return run_timeline(*options, out, err); };
+  return command;
+}
+
+}  // namespace cramq::cli

@@ -1,0 +1,21 @@
+// `cramq timeline EPISODE [-d DB] [-o out.svg|out.html]`: a picture of one episode.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "command.h"
+
+namespace cramq::cli {
+
+struct TimelineOptions {
+  std::string episode;  // UUID, UUID prefix or name in the database; or a log file / database path
+  std::string db;       // default episodes.db
+  std::string output;   // .html/.htm: the HTML page; anything else: SVG; empty: SVG on stdout
+  int width = 1400;
+  std::size_t max_path_points = 1000;
+};
+
+int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace cramq::cli
