@@ -1,0 +1,227 @@
+#include "query_command.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "cramq/datalog/engine.h"
+#include "cramq/store/database.h"
+#include "cramq/store/importer.h"
+#include "exit_codes.h"
+
+namespace cramq::cli {
+
+namespace {
+
+bool is_sqlite_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char header[16] = {};
+  in.read(header, sizeof header);
+  return in.gcount() == 16 && std::string(header, 15) == "SQLite format 3";
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+void print_table(const datalog::QueryResult& r, std::ostream& out) {
+  std::vector<std::size_t> width(r.columns.size());
+  for (std::size_t i = 0; i < r.columns.size(); ++i) width[i] = r.columns[i].size();
+  for (const auto& row : r.rows)
+    for (std::size_t i = 0; i < row.size() && i < width.size(); ++i)
+      width[i] = std::max(width[i], row[i].text.size());
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string s;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      s += cells[i];
+      if (i + 1 < cells.size()) s += std::string(width[i] - cells[i].size() + 2, ' ');
+    }
+    out << s << "\n";
+  };
+  line(r.columns);
+  std::vector<std::string> rule;
+  for (std::size_t w : width) rule.push_back(std::string(w, '-'));
+  line(rule);
+  for (const auto& row : r.rows) {
+    std::vector<std::string> cells;
+    for (const auto& v : row) cells.push_back(v.text);
+    line(cells);
+  }
+  out << "(" << r.rows.size() << (r.rows.size() == 1 ? " row" : " rows")
+      << (r.truncated ? ", more not shown (--limit)" : "") << ")\n";
+}
+
+nlohmann::json row_object(const datalog::QueryResult& r, const std::vector<datalog::Value>& row) {
+  nlohmann::json o = nlohmann::json::object();
+  for (std::size_t i = 0; i < row.size() && i < r.columns.size(); ++i) {
+    const datalog::Value& v = row[i];
+    if (v.kind == datalog::ValueKind::kNull)
+      o[r.columns[i]] = nullptr;
+    else if (v.kind == datalog::ValueKind::kNumber)
+      o[r.columns[i]] = v.number;
+    else
+      o[r.columns[i]] = v.text;
+  }
+  return o;
+}
+
+}  // namespace
+
+int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err) {
+  const char* kPrefix = "cramq query: ";
+  if (options.expression.empty() == options.file.empty() && options.predicate.empty()) {
+    err << kPrefix << "give exactly one of -e QUERY or -f FILE.dl\n";
+    return kExitBadInput;
+  }
+  if (options.format != "table" && options.format != "csv" && options.format != "json" &&
+      options.format != "jsonl") {
+    err << kPrefix << "unknown --format `" << options.format << "` (table, csv, json, jsonl)\n";
+    return kExitBadInput;
+  }
+  std::string program = options.expression;
+  std::string source = "<query>";
+  if (!options.file.empty()) {
+    std::ifstream in(options.file, std::ios::binary);
+    if (!in) {
+      err << kPrefix << options.file << ": cannot read\n";
+      return kExitBadInput;
+    }
+    std::stringstream ss;
+    ss << in.rdbuf();
+    program = ss.str();
+    source = options.file;
+  }
+  // The database: one SQLite file, or logs imported into a temporary one.
+  std::vector<std::string> inputs = options.inputs;
+  if (inputs.empty()) inputs.push_back("episodes.db");
+  std::string db_path;
+  std::unique_ptr<store::Database> temporary;
+  if (inputs.size() == 1 && is_sqlite_file(inputs[0])) {
+    db_path = inputs[0];
+  } else {
+    std::vector<std::string> logs;
+    for (const std::string& in : inputs) {
+      if (is_sqlite_file(in)) {
+        err << kPrefix << in << ": a database cannot be mixed with log files or other databases\n";
+        return kExitBadInput;
+      }
+      auto listed = store::list_logs(in);
+      if (!listed.is_ok()) {
+        err << kPrefix << listed.status().message() << "\n";
+        return exit_code_for(listed.status());
+      }
+      logs.insert(logs.end(), listed->begin(), listed->end());
+    }
+    if (logs.empty()) {
+      err << kPrefix << "no logs in " << inputs[0] << "\n";
+      return kExitBadInput;
+    }
+    std::vector<store::ImportOutcome> outcomes;
+    auto db = store::import_to_temporary(logs, &outcomes);
+    if (!db.is_ok()) {
+      err << kPrefix << db.status().message() << "\n";
+      return exit_code_for(db.status());
+    }
+    for (const auto& o : outcomes)
+      for (const std::string& w : o.warnings) err << "warning: " << w << "\n";
+    temporary = std::move(db.value());
+    db_path = temporary->path();
+  }
+  datalog::EngineOptions engine_options;
+  engine_options.library_dirs = options.library_dirs;
+  engine_options.load_library = !options.no_library;
+  engine_options.timeout_seconds = options.timeout_seconds;
+  for (const std::string& f : options.facts) {
+    std::size_t eq = f.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      err << kPrefix << "--facts expects Name=file.csv, got `" << f << "`\n";
+      return kExitBadInput;
+    }
+    engine_options.facts.push_back(datalog::FactsFile{f.substr(0, eq), f.substr(eq + 1)});
+  }
+  auto engine = datalog::QueryEngine::open(db_path, engine_options);
+  if (!engine.is_ok()) {
+    err << kPrefix << engine.status().message() << "\n";
+    return exit_code_for(engine.status());
+  }
+  datalog::RunOptions run_options;
+  run_options.limit = options.limit;
+  if (!options.predicate.empty()) run_options.predicate = options.predicate;
+  auto fail = [&](const Status& s) {
+    // Diagnostics are already rendered, one per error; other errors get the prefix.
+    if (s.code() == StatusCode::kInvalidArgument && s.message().find("error[E") != std::string::npos) {
+      err << s.message() << "\n";
+    } else {
+      err << kPrefix << s.message() << "\n";
+    }
+    return exit_code_for(s);
+  };
+  if (!options.dump_after.empty() || options.sql || options.explain) {
+    Result<std::string> text = !options.dump_after.empty()
+                                   ? (*engine)->dump_after(options.dump_after, program, source, run_options)
+                               : options.sql ? (*engine)->compile_sql(program, source, run_options)
+                                             : (*engine)->explain(program, source, run_options);
+    if (!text.is_ok()) return fail(text.status());
+    out << *text;
+    return kExitOk;
+  }
+  auto result = (*engine)->run(program, source, run_options);
+  if (!result.is_ok()) return fail(result.status());
+  for (const auto& w : result->warnings) err << w.rendered;
+  const datalog::QueryResult& r = *result;
+  if (options.format == "table") {
+    print_table(r, out);
+  } else if (options.format == "csv") {
+    for (std::size_t i = 0; i < r.columns.size(); ++i) out << (i ? "," : "") << csv_field(r.columns[i]);
+    out << "\n";
+    for (const auto& row : r.rows) {
+      for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << csv_field(row[i].text);
+      out << "\n";
+    }
+  } else if (options.format == "json") {
+    nlohmann::json doc;
+    doc["columns"] = r.columns;
+    doc["rows"] = nlohmann::json::array();
+    for (const auto& row : r.rows) doc["rows"].push_back(row_object(r, row));
+    doc["truncated"] = r.truncated;
+    out << doc.dump(2) << "\n";
+  } else {
+    for (const auto& row : r.rows) out << row_object(r, row).dump() << "\n";
+  }
+  return kExitOk;
+}
+
+Command setup_query(CLI::App& app) {
+  auto options = std::make_shared<QueryOptions>();
+  Command command;
+  CLI::App* sub = app.add_subcommand("query", "Answer a Datalog query over episodes (a database or logs)");
+  sub->add_option("inputs", options->inputs,
+                  "episodes.db, or .cramlog files / directories (default episodes.db)");
+  sub->add_option("-e,--expression", options->expression, "the program or query text");
+  sub->add_option("-f,--file", options->file, "a .dl program file");
+  sub->add_option("--print", options->predicate, "print every row of this predicate");
+  sub->add_option("--format", options->format, "table (default), csv, json, jsonl");
+  sub->add_option("--limit", options->limit, "print at most N rows");
+  sub->add_option("--timeout", options->timeout_seconds, "stop a query running longer than S seconds");
+  sub->add_flag("--sql", options->sql, "print the generated SQL instead of answers");
+  sub->add_flag("--explain", options->explain, "print SQLite's query plan instead of answers");
+  sub->add_option("--dump-after", options->dump_after,
+                  "print what a compiler pass produced (lex, parse, resolve, check, lower)");
+  sub->add_option("--facts", options->facts, "load a relation from CSV: Name=file.csv (repeatable)");
+  sub->add_option("-L,--lib", options->library_dirs,
+                  "rule library directory (repeatable; default: the shipped lib/)");
+  sub->add_flag("--no-lib", options->no_library, "do not load the standard library rules");
+  command.app = sub;
+  command.run = [options](std::ostream& out, std::ostream& err) { return run_query(*options, out, err); };
+  return command;
+}
+
+}  // namespace cramq::cli

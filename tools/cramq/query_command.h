@@ -1,0 +1,36 @@
+// `cramq query DB|LOG... (-e QUERY | -f FILE.dl) [--format table|csv|json|jsonl] [--limit N]
+// [--timeout S] [--sql] [--explain] [--dump-after PASS] [--facts Name=file.csv] [-L libdir]`:
+// runs a Datalog program (docs/query-language.md) on a database, or on logs imported into a
+// temporary database first.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "command.h"
+
+namespace cramq::cli {
+
+struct QueryOptions {
+  std::vector<std::string> inputs;  // one database, or log files / directories; empty: episodes.db
+  std::string expression;           // -e
+  std::string file;                 // -f
+  std::string format = "table";     // table, csv, json, jsonl
+  std::size_t limit = 0;            // 0 = every row
+  double timeout_seconds = 0.0;
+  bool sql = false;
+  bool explain = false;
+  std::string dump_after;
+  std::vector<std::string> facts;  // Name=file.csv
+  std::vector<std::string> library_dirs;
+  bool no_library = false;
+  std::string predicate;  // --print NAME: print a predicate's rows
+};
+
+// Answers on `out` in the chosen format; diagnostics and errors on `err`. Exit: 0 answered (also with
+// no rows); 2 bad input (a query that does not compile, a missing file, an unknown option value);
+// 3 the query timed out or SQLite failed.
+int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace cramq::cli
