@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "cramq/log/format.h"
 #include "event_script.h"
 #include "log_test_util.h"
