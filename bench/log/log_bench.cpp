@@ -112,14 +112,19 @@ Percentiles percentiles(std::vector<double>& ns) {
   return {ns[ns.size() / 2], ns[std::min(ns.size() - 1, ns.size() * 99 / 100)]};
 }
 
+// The timer of this machine may tick coarsely (a virtualised TSC), so calls are timed in batches of
+// kBatch and each batch contributes its mean per call: medians are exact, p99 is the 99th percentile
+// of 16-call means (a single slow call shows diluted by 16).
+constexpr int kBatch = 16;
+
 template <typename F>
-void timed(std::vector<double>& out, F&& f) {
+void timed_batch(std::vector<double>& out, F&& f) {
   std::uint64_t a = __rdtsc();
   _mm_lfence();
-  f();
+  for (int k = 0; k < kBatch; ++k) f(k);
   _mm_lfence();
   std::uint64_t b = __rdtsc();
-  out.push_back(std::max(0.0, (static_cast<double>(b - a) - g_tick_overhead) * g_ns_per_tick));
+  out.push_back(std::max(0.0, (static_cast<double>(b - a) - g_tick_overhead) * g_ns_per_tick / kBatch));
 }
 
 // ---------------- workloads ----------------
@@ -196,25 +201,31 @@ std::vector<ProducerResult> producer_cost(const std::string& path, Kind kind, in
   Vocabulary v(**w);
   std::vector<ProducerResult> results(static_cast<std::size_t>(threads));
   std::vector<std::thread> pool;
-  for (int k = 0; k < threads; ++k) {
-    pool.emplace_back([&, k] {
+  for (int t_index = 0; t_index < threads; ++t_index) {
+    pool.emplace_back([&, thread_index = t_index] {
       Writer& wr = **w;
-      ProducerResult& r = results[static_cast<std::size_t>(k)];
+      ProducerResult& r = results[static_cast<std::size_t>(thread_index)];
       r.ns.reserve(n);
       Trajectory traj;
       // Warm up: registers this thread's buffer (the one allocation, by design).
       wr.task_status(1, TaskStatus::kActive, 0);
       t_allocations = 0;
       t_counting = true;
-      for (std::uint64_t i = 0; i < n; ++i) {
-        TimeNs t = static_cast<TimeNs>(i) * 10'000'000;
+      Eigen::Vector3d ps[kBatch];
+      Eigen::Quaterniond qs[kBatch];
+      for (std::uint64_t i = 0; i + kBatch <= n; i += kBatch) {
         if (kind == Kind::kTask) {
-          timed(r.ns, [&] { task_event(wr, v, i + 10, t); });
+          timed_batch(r.ns, [&](int k) {
+            task_event(wr, v, i + static_cast<std::uint64_t>(k) + 10, static_cast<TimeNs>(i + k) * 1000);
+          });
         } else {
-          traj.step(i);
-          Eigen::Vector3d p = traj.position();
-          Eigen::Quaterniond q = traj.orientation();
-          timed(r.ns, [&] { wr.pose(v.robot, t, p, q); });
+          for (int k = 0; k < kBatch; ++k) {
+            traj.step(i + static_cast<std::uint64_t>(k));
+            ps[k] = traj.position();
+            qs[k] = traj.orientation();
+          }
+          timed_batch(
+              r.ns, [&](int k) { wr.pose(v.robot, static_cast<TimeNs>(i + k) * 10'000'000, ps[k], qs[k]); });
         }
       }
       t_counting = false;
@@ -238,10 +249,13 @@ std::vector<double> baseline_cost(const std::string& path, Kind kind, std::uint6
   char line[512];
   t_allocations = 0;
   t_counting = true;
-  for (std::uint64_t i = 0; i < n; ++i) {
-    TimeNs t = static_cast<TimeNs>(i) * 10'000'000;
+  Eigen::Vector3d ps[kBatch];
+  Eigen::Quaterniond qs[kBatch];
+  for (std::uint64_t i0 = 0; i0 + kBatch <= n; i0 += kBatch) {
     if (kind == Kind::kTask) {
-      timed(ns, [&] {
+      timed_batch(ns, [&](int k) {
+        std::uint64_t i = i0 + static_cast<std::uint64_t>(k);
+        TimeNs t = static_cast<TimeNs>(i) * 1000;
         int len = std::snprintf(
             line, sizeof line,
             "{\"type\":\"task_begin\",\"t\":%lld,\"task\":%llu,\"parent\":%llu,\"name\":\"achieve\","
@@ -252,10 +266,15 @@ std::vector<double> baseline_cost(const std::string& path, Kind kind, std::uint6
         std::fwrite(line, 1, static_cast<std::size_t>(len), f);
       });
     } else {
-      traj.step(i);
-      Eigen::Vector3d p = traj.position();
-      Eigen::Quaterniond q = traj.orientation();
-      timed(ns, [&] {
+      for (int k = 0; k < kBatch; ++k) {
+        traj.step(i0 + static_cast<std::uint64_t>(k));
+        ps[k] = traj.position();
+        qs[k] = traj.orientation();
+      }
+      timed_batch(ns, [&](int k) {
+        TimeNs t = static_cast<TimeNs>(i0 + static_cast<std::uint64_t>(k)) * 10'000'000;
+        const Eigen::Vector3d& p = ps[k];
+        const Eigen::Quaterniond& q = qs[k];
         int len = std::snprintf(line, sizeof line,
                                 "{\"type\":\"pose\",\"t\":%lld,\"frame\":\"Robot\",\"pose\":[%.17g,%.17g,%."
                                 "17g,%.17g,%.17g,%.17g,%.17g]}\n",
@@ -277,19 +296,30 @@ struct SizeResult {
 
 // A realistic episode mix: 100 Hz robot poses, and per second a few tasks with their goals, status
 // changes, occasions, designators, perception events and a fluent.
-void write_mix(Writer& w, std::uint64_t seconds, bool poses_only) {
+std::vector<Pose> trajectory_poses(std::uint64_t seconds) {
+  std::vector<Pose> out;
+  out.reserve(seconds * 100);
+  Trajectory traj;
+  for (std::uint64_t i = 0; i < seconds * 100; ++i) {
+    traj.step(i);
+    out.push_back(Pose{traj.position(), traj.orientation()});
+  }
+  return out;
+}
+
+// The poses are computed beforehand so that timing it measures the writer, not the trigonometry.
+void write_mix(Writer& w, const std::vector<Pose>& poses, bool poses_only) {
+  const std::uint64_t seconds = poses.size() / 100;
   Vocabulary v(w);
   SymbolId fluent = w.symbol("robot-busy");
   TermId yes = w.atom("True"), no = w.atom("False");
   TermId green = w.term(Term::compound("Color", {Term::atom("Green")}));
   TermId type_cup = w.term(Term::compound("Type", {Term::atom("Cup")}));
-  Trajectory traj;
   std::uint64_t task = 0, pose_i = 0;
   for (std::uint64_t s = 0; s < seconds; ++s) {
     for (int k = 0; k < 100; ++k, ++pose_i) {
       TimeNs t = static_cast<TimeNs>(pose_i) * 10'000'000;
-      traj.step(pose_i);
-      w.pose(v.robot, t, traj.position(), traj.orientation());
+      w.pose(v.robot, t, poses[pose_i].position, poses[pose_i].orientation);
       if (poses_only || k % 25 != 3) continue;
       // Four times a second: one subtask with its occasions and designator work.
       TaskId id = ++task;
@@ -328,7 +358,7 @@ SizeResult size_of(const std::string& path, std::uint64_t seconds, bool poses_on
   WriterOptions o;
   o.path = path;
   auto w = Writer::open(o, {});
-  write_mix(**w, seconds, poses_only);
+  write_mix(**w, trajectory_poses(seconds), poses_only);
   if (!(*w)->close().is_ok()) std::exit(1);
   SizeResult r;
   r.events = (*w)->stats().events;
@@ -350,9 +380,10 @@ struct Throughput {
 Throughput throughput(const std::string& path, std::uint64_t seconds_of_episode) {
   WriterOptions o;
   o.path = path;
+  std::vector<Pose> poses = trajectory_poses(seconds_of_episode);
   auto w = Writer::open(o, {});
   auto t0 = Clock::now();
-  write_mix(**w, seconds_of_episode, false);
+  write_mix(**w, poses, false);
   if (!(*w)->close().is_ok()) std::exit(1);  // everything compressed and on disk
   double s = std::chrono::duration<double>(Clock::now() - t0).count();
   Throughput r;
