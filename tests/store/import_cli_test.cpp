@@ -108,8 +108,8 @@ TEST(ImportCli, BadLogGetsOneErrorLineAndTheOthersStillImport) {
   const std::string good = dir.file("good.cramlog"), junk = dir.file("junk.cramlog"), db = dir.file("x.db");
   testing::write_pose_log(good, 1, 2, 50);
   testing::write_file(junk, std::vector<char>(500, 'j'));
-  CliRun run =
-      cramq(dir, "import " + q(junk) + " " + q(good) + " " + q(dir.file("missing.cramlog")) + " -d " + q(db));
+  CliRun run = run_cramq(
+      dir, "import " + q(junk) + " " + q(good) + " " + q(dir.file("missing.cramlog")) + " -d " + q(db));
   EXPECT_EQ(run.exit, 2);
   EXPECT_NE(run.err.find("cramq import: error: " + junk + ": not a cramq log"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("missing.cramlog: no such file or directory"), std::string::npos) << run.err;
