@@ -7,6 +7,9 @@
 
 #include <array>
 #include <iostream>
+#include <random>
+#include <set>
+#include <thread>
 
 #include "cramq/log/writer.h"
 #include "store_test_util.h"
@@ -470,6 +473,55 @@ TEST_F(ImporterTest, ProgressIsReportedAndEndsWithAFinishedCall) {
   EXPECT_TRUE(calls.back().finished);
   EXPECT_EQ(calls.back().events, 600000u + 10u * 6);
   for (std::size_t i = 1; i < calls.size(); ++i) EXPECT_GE(calls[i].events, calls[i - 1].events);
+}
+
+// Random task trees written by two producer threads (so a child's begin can precede its parent's in the
+// file): the stored closure is exactly the ancestor relation of the tree.
+TEST_F(ImporterTest, TaskClosureIsTheAncestorRelationOfRandomTreesFromTwoThreads) {
+  std::mt19937 rng(7);
+  for (int round = 0; round < 3; ++round) {
+    const std::string log = dir_.file("tree" + std::to_string(round) + ".cramlog");
+    const int n = 150;
+    std::vector<int> parent(n, -1);
+    for (int i = 1; i < n; ++i)
+      parent[i] = rng() % 6 == 0 ? -1 : static_cast<int>(rng() % static_cast<unsigned>(i));
+    {
+      auto w = log::Writer::open(testing::writer_options(log),
+                                 testing::episode_info(static_cast<std::uint8_t>(40 + round)));
+      ASSERT_TRUE(w);
+      std::vector<log::TaskId> ids(n);
+      for (int i = 0; i < n; ++i) ids[i] = (*w)->new_task_id();
+      const log::SymbolId name = (*w)->symbol("step");
+      auto produce = [&](int parity) {
+        for (int i = n - 1 - ((n - 1 - parity) % 2); i >= 0; i -= 2) {  // children first, in reverse
+          (*w)->task_begin(ids[i], parent[i] < 0 ? log::kNoTask : ids[parent[i]], name, log::kNoTerm, i);
+        }
+      };
+      std::thread a(produce, 0), b(produce, 1);
+      a.join();
+      b.join();
+      ASSERT_TRUE((*w)->close());
+    }
+    auto outcome = import_log(*db_, log);
+    ASSERT_TRUE(outcome) << outcome.status().to_string();
+    EXPECT_TRUE(outcome->warnings.empty()) << outcome->warnings[0];
+    std::set<std::vector<std::string>> want;
+    for (int d = 0; d < n; ++d) {
+      int depth = 0;
+      for (int a = parent[d]; a >= 0; a = parent[a]) {
+        want.insert({std::to_string(a + 1), std::to_string(d + 1), std::to_string(++depth)});
+      }
+    }
+    const std::string e = std::to_string(outcome->episode);
+    Rows got =
+        q("SELECT a.log_id, d.log_id, c.depth FROM task_closure c JOIN tasks a ON a.task = c.ancestor "
+          "JOIN tasks d ON d.task = c.descendant WHERE d.episode = " +
+          e);
+    EXPECT_EQ(std::set<std::vector<std::string>>(got.begin(), got.end()), want);
+    EXPECT_EQ(got.size(), want.size());
+    EXPECT_EQ(count(h(), "SELECT count(*) FROM tasks WHERE parent IS NULL AND episode = " + e),
+              std::count(parent.begin(), parent.end(), -1));
+  }
 }
 
 TEST_F(ImporterTest, ReadOnlyDatabaseRefusesImport) {
