@@ -6,6 +6,9 @@ set(_cramq_export_targets cramq_core)
 if(TARGET cramq_log)
   list(APPEND _cramq_export_targets cramq_log)
 endif()
+if(TARGET cramq_log_c)
+  list(APPEND _cramq_export_targets cramq_log_c)
+endif()
 install(TARGETS ${_cramq_export_targets} cramq_warnings EXPORT cramqTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

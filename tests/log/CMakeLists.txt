@@ -15,3 +15,16 @@ target_link_libraries(log_c_api_test PRIVATE cramq_log_c cramq_warnings)
 set_target_properties(log_c_api_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
 add_test(NAME LogCApi.CProgramLogsAndVerifiesAnEpisode COMMAND log_c_api_test ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(LogCApi.CProgramLogsAndVerifiesAnEpisode PROPERTIES LABELS log)
+
+# The Python ctypes example logs an episode; the C++ reader (through `cramq verify`) reads it back.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME LogPython.CtypesExampleLogsAnEpisodeThatVerifies
+    COMMAND sh -c "\"$1\" \"$2\" --lib \"$3\" \"$4\" && \"$5\" verify \"$4\" && \"$5\" info \"$4\" | grep -q 'python-demo'"
+      sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/python/cramq_log.py $<TARGET_FILE:cramq_log_c>
+      ${CMAKE_CURRENT_BINARY_DIR}/python_demo.cramlog $<TARGET_FILE:cramq>)
+  set_tests_properties(LogPython.CtypesExampleLogsAnEpisodeThatVerifies PROPERTIES LABELS log)
+endif()
+
+# The install test lives in tests/install (tests/CMakeLists.txt does not list it).
+add_subdirectory(${PROJECT_SOURCE_DIR}/tests/install ${PROJECT_BINARY_DIR}/tests/install)

@@ -1,0 +1,10 @@
+# A tiny external executor: finds the installed cramq package and links the writer.
+cmake_minimum_required(VERSION 3.22)
+project(cramq_consumer LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+find_package(cramq REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE cramq::log)
+add_executable(consumer_c main.c)
+target_link_libraries(consumer_c PRIVATE cramq::log_c)
