@@ -18,7 +18,7 @@ function(cramq_add_test)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(component core log exec store datalog prolog report cli)
+foreach(component core log exec store datalog prolog report cli repl stdlib)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt")
     add_subdirectory(${component})
   endif()

@@ -3,6 +3,7 @@ add_library(cramq_cli STATIC
   cli.cpp
   version_command.cpp
   # -- command sources: one line each --
+  repl_command.cpp
   query_command.cpp
   timeline_command.cpp
   record_command.cpp
@@ -22,6 +23,9 @@ foreach(component log exec store datalog prolog report)
     target_link_libraries(cramq_cli PUBLIC cramq_${component})
   endif()
 endforeach()
+
+# cramq repl: line editing and history (Debian libreadline-dev).
+target_link_libraries(cramq_cli PRIVATE readline)
 
 add_executable(cramq main.cpp)
 target_link_libraries(cramq PRIVATE cramq_cli cramq_warnings)
