@@ -21,6 +21,9 @@ namespace {
   auto w = Writer::open(o, {});
   if (!w.is_ok()) _exit(3);
   Writer& writer = **w;
+  // Tell the parent the header is on disk, so that a kill under heavy load still leaves a log.
+  std::uint64_t ready = 0;
+  if (::write(fd, &ready, sizeof ready) != sizeof ready) _exit(5);
   TermId occasion = writer.term(Term::compound("ObjectVisible", {Term::atom("Cup1")}));
   SymbolId frame = writer.symbol("Robot");
   for (std::uint64_t i = 0;; ++i) {
@@ -55,12 +58,13 @@ TEST(LogCrash, EveryEventFlushedBeforeSigkillIsReadBackAndNothingIsInvented) {
       child(path, fds[1]);
     }
     ::close(fds[1]);
+    std::uint64_t flushed = 0, v = 0;
+    ASSERT_EQ(::read(fds[0], &v, sizeof v), static_cast<ssize_t>(sizeof v)) << "child did not start";
     std::this_thread::sleep_for(std::chrono::milliseconds(20 + rng() % 80));
     ::kill(pid, SIGKILL);
     int wstatus = 0;
     ::waitpid(pid, &wstatus, 0);
     ASSERT_TRUE(WIFSIGNALED(wstatus)) << "child exited with " << WEXITSTATUS(wstatus);
-    std::uint64_t flushed = 0, v = 0;
     while (::read(fds[0], &v, sizeof v) == sizeof v) flushed = v;
     ::close(fds[0]);
 
