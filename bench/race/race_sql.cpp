@@ -1,10 +1,12 @@
 // The SQL side of the race (bench/race/run.sh): hand-written SQL (bench/race/sql/qN.sql) and the
 // compiled Datalog (bench/race/dl/qN.dl through cramq's QueryEngine, in-process), on one database.
 //
-//   race_sql DB SQL_DIR DL_DIR QUERY_TIMES_CSV RUNS
+//   race_sql DB SQL_DIR DL_DIR QUERY_TIMES_CSV QUERY_TIMES_NAMED_CSV RUNS
 //
-// QUERY_TIMES_CSV has rows `episode,t` (episode id, ns); hand-written SQL reads them from the temp table
-// query_times, the engine from the user relation QueryTime (--facts). Prints one line per measurement:
+// QUERY_TIMES_CSV has rows `episode,t` (episode id, ns), which hand-written SQL reads from the temp table
+// query_times; QUERY_TIMES_NAMED_CSV has the same times as Datalog constants (`"set-table-7",123ns`),
+// which the engine loads as the user relation QueryTime (as `cramq query --facts` does). Prints one line per
+// measurement:
 //   <side> <query> <median ms> <answer rows> <runs>
 // Every run steps through all rows and reads every column (numbers as numbers, text as text).
 #include <sqlite3.h>
@@ -109,12 +111,13 @@ long long run_sql(sqlite3* db, const std::string& sql) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 6) {
-    std::cerr << "usage: race_sql DB SQL_DIR DL_DIR QUERY_TIMES_CSV RUNS\n";
+  if (argc != 7) {
+    std::cerr << "usage: race_sql DB SQL_DIR DL_DIR QUERY_TIMES_CSV QUERY_TIMES_NAMED_CSV RUNS\n";
     return 2;
   }
   const std::string db_path = argv[1], sql_dir = argv[2], dl_dir = argv[3], query_times = argv[4];
-  const int runs = std::max(1, std::atoi(argv[5]));
+  const std::string query_times_named = argv[5];
+  const int runs = std::max(1, std::atoi(argv[6]));
   const std::vector<std::string> queries = {"q1", "q2", "q3", "q4", "q5"};
 
   sqlite3* db = nullptr;
@@ -141,7 +144,7 @@ int main(int argc, char** argv) {
 
 #if CRAMQ_RACE_HAVE_ENGINE
   cramq::datalog::EngineOptions options;
-  options.facts.push_back({"QueryTime", query_times});
+  options.facts.push_back({"QueryTime", query_times_named});
   auto engine = cramq::datalog::QueryEngine::open(db_path, options);
   if (!engine) {
     std::cerr << "race_sql: " << engine.status().to_string() << "\n";
@@ -167,6 +170,7 @@ int main(int argc, char** argv) {
   }
 #else
   (void)dl_dir;
+  (void)query_times_named;
   std::fprintf(stderr, "race_sql: built without the Datalog engine: no compiled measurements\n");
 #endif
   return 0;

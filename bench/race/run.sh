@@ -73,6 +73,9 @@ prepare_corpus() {  # $1 = label, $2 = episodes
       SELECT e.episode, (k.i * 7919 % 1000) * (e.duration_ns / 1000) FROM k JOIN e ON e.r = k.i % e.c
       ORDER BY k.i" > "$dir/query_times.csv"
     awk -F, '{ printf "query_time(%s, %s).\n", $1, $2 }' "$dir/query_times.csv" > "$dir/query_times.pl"
+    sqlite3 -csv "$dir/episodes.db" "SELECT episode, name FROM episodes" > "$dir/episode_names.csv"
+    awk -F, 'NR == FNR { name[$1] = $2; next } { printf "\"%s\",%sns\n", name[$1], $2 }' \
+        "$dir/episode_names.csv" "$dir/query_times.csv" > "$dir/query_times_named.csv"
     echo "$n" > "$dir/episodes.n"
   fi
   {
@@ -87,8 +90,8 @@ prepare_corpus() {  # $1 = label, $2 = episodes
 measure_corpus() {  # $1 = label
   local label="$1" dir="$work/$1"
   echo "[$label] hand-written and compiled SQL" >&2
-  /usr/bin/time -v "$race_sql" "$dir/episodes.db" "$here/sql" "$here/dl" "$dir/query_times.csv" "$runs" \
-      > "$dir/sql.out" 2> "$dir/sql.time" || { cat "$dir/sql.time" >&2; }
+  /usr/bin/time -v "$race_sql" "$dir/episodes.db" "$here/sql" "$here/dl" "$dir/query_times.csv" \
+      "$dir/query_times_named.csv" "$runs" > "$dir/sql.out" 2> "$dir/sql.time" || { cat "$dir/sql.time" >&2; }
   sed "s/^/$label /" "$dir/sql.out" >> "$results"
   echo "$label peak sql $(peak_mib "$dir/sql.time")" >> "$results"
 
@@ -96,7 +99,7 @@ measure_corpus() {  # $1 = label
   local q i
   for q in q1 q2 q3 q4 q5; do
     local times=() rows=-1 t0 t1 ok=1
-    local args=(query "$dir/episodes.db" -f "$here/dl/$q.dl" --facts "QueryTime=$dir/query_times.csv" --format csv)
+    local args=(query "$dir/episodes.db" -f "$here/dl/$q.dl" --facts "QueryTime=$dir/query_times_named.csv" --format csv)
     for i in $(seq 1 "$runs"); do
       t0=$(date +%s%N)
       if ! "$cramq" "${args[@]}" > "$dir/$q.process.csv" 2> "$dir/$q.process.err"; then
