@@ -8,10 +8,12 @@ add_library(cramq_report
   diff_format.cpp
   inputs.cpp
   timeline_svg.cpp
-  timeline_html.cpp)
+  timeline_html.cpp
+  check_run.cpp
+  check_format.cpp)
 add_library(cramq::report ALIAS cramq_report)
 target_link_libraries(cramq_report
-  PUBLIC cramq_core cramq_store
+  PUBLIC cramq_core cramq_store cramq_datalog
   PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json cramq_warnings)
 # Logs given on the command line are imported through the store's importer, which exists once the log
 # library does.

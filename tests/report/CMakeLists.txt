@@ -8,6 +8,6 @@ cramq_add_test(NAME report_tests
   LABELS report)
 
 cramq_add_test(NAME report_cli_tests
-  SOURCES diff_cli_test.cpp
+  SOURCES diff_cli_test.cpp check_cli_test.cpp
   LIBS cramq_cli cramq_report_testing nlohmann_json::nlohmann_json
   LABELS report)

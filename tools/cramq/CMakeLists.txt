@@ -3,6 +3,7 @@ add_library(cramq_cli STATIC
   cli.cpp
   version_command.cpp
   # -- command sources: one line each --
+  check_command.cpp
   repl_command.cpp
   query_command.cpp
   timeline_command.cpp

@@ -15,6 +15,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   std::vector<Command> commands;
   // -- setup calls: one line each --
+  commands.push_back(setup_check(app));
   commands.push_back(setup_repl(app));
   commands.push_back(setup_query(app));
   commands.push_back(setup_timeline(app));

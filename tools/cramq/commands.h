@@ -6,6 +6,7 @@
 namespace cramq::cli {
 
 // -- commands: one line each --
+Command setup_check(CLI::App& app);
 Command setup_repl(CLI::App& app);
 Command setup_query(CLI::App& app);
 Command setup_timeline(CLI::App& app);

@@ -1,0 +1,160 @@
+// run_check: one QueryEngine per database, one engine run per error rule (the engine answers across all
+// episodes at once), findings distributed to (episode, rule) cases.
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+#include <sqlite3.h>
+
+#include "cramq/datalog/engine.h"
+#include "cramq/report/check.h"
+#include "cramq/report/episode.h"
+
+namespace cramq::report {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+bool is_error_rule(const datalog::PredicateInfo& p) {
+  return !p.builtin && p.name.size() > 5 && p.name.ends_with("Error");
+}
+
+Finding to_finding(const std::string& rule, const std::vector<datalog::Value>& row) {
+  Finding f;
+  f.answer = rule + "(";
+  for (std::size_t c = 1; c < row.size(); ++c) {  // column 0 is the episode
+    f.answer += (c > 1 ? ", " : "") + row[c].text;
+    if (f.t < 0 && row[c].kind == datalog::ValueKind::kTime) f.t = row[c].id;
+  }
+  f.answer += ")";
+  return f;
+}
+
+Result<std::vector<EpisodeSummary>> episodes_of(const std::string& path) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    return Status::not_found(path + ": cannot open the database");
+  }
+  auto list = list_episodes(db);
+  sqlite3_close(db);
+  if (!list) return list.status().with_context(path);
+  return list;
+}
+
+}  // namespace
+
+std::size_t CheckCase::new_findings() const {
+  return static_cast<std::size_t>(
+      std::count_if(findings.begin(), findings.end(), [](const Finding& f) { return !f.accepted; }));
+}
+
+std::size_t CheckReport::new_findings() const {
+  std::size_t n = 0;
+  for (const CheckCase& c : cases) n += c.new_findings();
+  return n;
+}
+
+std::size_t CheckReport::accepted_findings() const {
+  std::size_t n = 0;
+  for (const CheckCase& c : cases) n += c.findings.size() - c.new_findings();
+  return n;
+}
+
+Result<CheckReport> run_check(const std::vector<std::string>& databases,
+                              const std::vector<std::string>& sources, const CheckOptions& options,
+                              const Baseline& baseline) {
+  const auto start = Clock::now();
+  CheckReport report;
+  datalog::EngineOptions engine_options;
+  engine_options.library_dirs = options.library_dirs;
+  engine_options.load_library = options.load_library;
+
+  struct Opened {
+    std::unique_ptr<datalog::QueryEngine> engine;
+    std::vector<EpisodeSummary> episodes;
+    std::vector<std::string> rules;
+  };
+  std::vector<Opened> opened;
+  std::size_t total = 0;
+  for (const std::string& path : databases) {
+    auto engine = datalog::QueryEngine::open(path, engine_options);
+    if (!engine) return engine.status();
+    for (const std::string& file : options.rule_files) {
+      std::vector<datalog::Diagnostic> diagnostics;
+      Status loaded = (*engine)->load_file(file, &diagnostics);
+      if (!loaded) {
+        return Status(loaded.code(),
+                      diagnostics.empty() ? loaded.message() : datalog::render_diagnostics(diagnostics));
+      }
+    }
+    auto predicates = (*engine)->predicates();
+    if (!predicates) return predicates.status();
+    Opened o;
+    for (const datalog::PredicateInfo& p : *predicates) {
+      if (is_error_rule(p)) o.rules.push_back(p.name);
+    }
+    auto episodes = episodes_of(path);
+    if (!episodes) return episodes.status();
+    o.episodes = std::move(*episodes);
+    o.engine = std::move(*engine);
+    total += o.rules.size();
+    opened.push_back(std::move(o));
+  }
+
+  std::size_t done = 0;
+  for (std::size_t d = 0; d < opened.size(); ++d) {
+    Opened& o = opened[d];
+    const std::string& source = d < sources.size() ? sources[d] : databases[d];
+    std::map<std::int64_t, std::size_t> first_case;  // episode id -> index of its first case
+    for (const EpisodeSummary& e : o.episodes) {
+      first_case[e.id] = report.cases.size();
+      for (const std::string& rule : o.rules) {
+        CheckCase c;
+        c.episode_name = e.name;
+        c.episode_uuid = e.uuid;
+        c.source = source;
+        c.rule = rule;
+        report.cases.push_back(std::move(c));
+      }
+    }
+    report.episodes += o.episodes.size();
+    for (std::size_t r = 0; r < o.rules.size(); ++r) {
+      const std::string& rule = o.rules[r];
+      datalog::RunOptions run;
+      run.predicate = rule;
+      const auto query_start = Clock::now();
+      auto result = o.engine->run("", "<check " + rule + ">", run);
+      const double spent = seconds_since(query_start);
+      if (!result) return result.status().with_context(rule);
+      report.query_seconds += spent;
+      report.rule_seconds[rule] += spent;
+      for (const auto& row : result->rows) {
+        if (row.empty()) continue;
+        auto it = first_case.find(row[0].id);
+        if (it == first_case.end()) continue;
+        CheckCase& c = report.cases[it->second + r];
+        Finding f = to_finding(rule, row);
+        f.accepted = baseline.count({c.episode_name, f.answer}) > 0;
+        c.findings.push_back(std::move(f));
+      }
+      // The query answers every episode at once; its time is shared evenly among the cases.
+      for (const auto& [id, index] : first_case) {
+        report.cases[index + r].seconds =
+            o.episodes.empty() ? 0.0 : spent / static_cast<double>(o.episodes.size());
+      }
+      if (options.progress) options.progress(++done, total);
+    }
+    for (const std::string& rule : o.rules) report.rules.push_back(rule);
+  }
+  std::sort(report.rules.begin(), report.rules.end());
+  report.rules.erase(std::unique(report.rules.begin(), report.rules.end()), report.rules.end());
+  report.total_seconds = seconds_since(start);
+  return report;
+}
+
+}  // namespace cramq::report

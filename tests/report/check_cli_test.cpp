@@ -1,0 +1,168 @@
+// `cramq check` in-process on a database of three fixture episodes with tests/report/check_rules.dl
+// (the standard library is not loaded, so the expected findings are exactly the fixture's).
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli.h"
+#include "exit_codes.h"
+#include "fetch_episodes.h"
+#include "test_database.h"
+
+namespace cramq::report {
+namespace {
+
+using testing::add_fetch_episode;
+using testing::FetchVariant;
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string shell(const std::string& command) {
+  std::string output;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int rc = ::pclose(pipe);
+  return output + (rc == 0 ? "" : "[exit " + std::to_string(rc) + "]");
+}
+
+class CheckCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("cramq-check-cli-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+    db_ = path("episodes.db");
+    testing::TestDatabase db(db_);
+    add_fetch_episode(db, "clean", FetchVariant::kClean);
+    add_fetch_episode(db, "gives-up", FetchVariant::kGraspGivesUp);
+    add_fetch_episode(db, "recovers", FetchVariant::kGraspRecovers);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  int run(std::vector<std::string> args,
+          const std::string& rules = std::string(CRAMQ_SOURCE_DIR) + "/tests/report/check_rules.dl") {
+    out_.str("");
+    err_.str("");
+    // --rules takes every following file name, so it goes last.
+    args.insert(args.begin(), {"cramq", "check", "--no-library"});
+    args.insert(args.end(), {"--rules", rules});
+    return cli::run_cli(args, out_, err_);
+  }
+
+  std::filesystem::path dir_;
+  std::string db_;
+  std::ostringstream out_, err_;
+};
+
+TEST_F(CheckCli, JUnitHasOneCasePerEpisodeAndRuleAndValidatesAgainstTheSchema) {
+  ASSERT_EQ(run({db_, "--junit", path("junit.xml")}), cli::kExitFindings) << err_.str();
+  const std::string xml = path("junit.xml");
+  EXPECT_EQ(shell("xmllint --noout --schema " + std::string(CRAMQ_SOURCE_DIR) + "/tests/report/junit.xsd " +
+                  xml + " 2>&1"),
+            xml + " validates\n");
+  auto x = [&](const std::string& e) {
+    std::string r = shell("xmllint --xpath \"" + e + "\" " + xml + " 2>&1");
+    while (!r.empty() && r.back() == '\n') r.pop_back();
+    return r;
+  };
+  EXPECT_EQ(x("count(//testcase)"), "6");  // 3 episodes x 2 error rules (Grasped is not one)
+  EXPECT_EQ(x("count(//testcase[@name='Grasped'])"), "0");
+  EXPECT_EQ(x("count(//testsuite[@name='clean']/testcase[@name='FailedTaskError']/failure)"), "0");
+  EXPECT_EQ(x("count(//testsuite[@name='gives-up']/testcase[@name='FailedTaskError']/failure)"), "1");
+  const std::string text =
+      x("string(//testsuite[@name='recovers']/testcase[@name='FailedTaskError']/failure)");
+  EXPECT_NE(text.find("FailedTaskError(Task#"), std::string::npos) << text;
+  EXPECT_NE(text.find(", 7.500s) at 7.500s"), std::string::npos) << text;
+}
+
+TEST_F(CheckCli, JsonListsExactlyTheFindings) {
+  ASSERT_EQ(run({db_, "--json", path("check.json")}), cli::kExitFindings) << err_.str();
+  const auto j = nlohmann::json::parse(read(path("check.json")));
+  EXPECT_EQ(j["episodes"], 3);
+  EXPECT_EQ(j["rules"], (nlohmann::json{"FailedTaskError", "UnachievedGoalError"}));
+  std::map<std::string, int> failed;
+  for (const auto& f : j["findings"]) {
+    if (f["rule"] == "FailedTaskError") {
+      ++failed[f["episode"]];
+      EXPECT_TRUE(f["t_ns"].is_number());
+    }
+  }
+  // gives-up: three attempts and Main; recovers: the first attempt.
+  EXPECT_EQ(failed, (std::map<std::string, int>{{"gives-up", 4}, {"recovers", 1}}));
+  EXPECT_EQ(j["new_findings"], j["findings"].size());
+  EXPECT_TRUE(j["timing"]["rule_seconds"].contains("FailedTaskError"));
+}
+
+TEST_F(CheckCli, MarkdownSummarisesPerRule) {
+  ASSERT_EQ(run({db_, "--markdown", path("summary.md")}), cli::kExitFindings) << err_.str();
+  const std::string md = read(path("summary.md"));
+  EXPECT_NE(md.find("| :x: `FailedTaskError` | 2 | 5 | 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("- **gives-up**: `FailedTaskError(Task#"), std::string::npos) << md;
+}
+
+TEST_F(CheckCli, NoFindingsExitsZero) {
+  std::ofstream(path("quiet.dl")) << "NeverError(t) :- Task(t), TaskOutcome(t, Evaporated).\n";
+  EXPECT_EQ(run({db_}, path("quiet.dl")), cli::kExitOk) << err_.str();
+  EXPECT_NE(out_.str().find("3 episodes, 1 error rules: 0 new findings"), std::string::npos) << out_.str();
+}
+
+TEST_F(CheckCli, BaselineSuppressesAcceptedFindingsOnly) {
+  ASSERT_EQ(run({db_, "--write-baseline", path("baseline.txt")}), cli::kExitOk) << err_.str();
+  EXPECT_EQ(run({db_, "--baseline", path("baseline.txt"), "--json", path("b.json")}), cli::kExitOk)
+      << out_.str();
+  // Drop the accepted FailedTaskError of `recovers`: that finding is new again, the rest stays accepted.
+  std::string kept;
+  std::istringstream lines(read(path("baseline.txt")));
+  std::size_t total = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.starts_with("recovers\tFailedTaskError(")) continue;
+    if (!line.starts_with("#")) ++total;
+    kept += line + "\n";
+  }
+  std::ofstream(path("baseline.txt")) << kept;
+  EXPECT_EQ(run({db_, "--baseline", path("baseline.txt"), "--json", path("b.json")}), cli::kExitFindings);
+  const auto j = nlohmann::json::parse(read(path("b.json")));
+  EXPECT_EQ(j["new_findings"], 1);
+  EXPECT_EQ(j["accepted_findings"], total);
+}
+
+TEST_F(CheckCli, MalformedBaselineIsBadInputWithItsLine) {
+  std::ofstream(path("bad.txt")) << "# header\nno tab here\n";
+  EXPECT_EQ(run({db_, "--baseline", path("bad.txt")}), cli::kExitBadInput);
+  EXPECT_NE(err_.str().find("bad.txt:2:"), std::string::npos) << err_.str();
+}
+
+TEST_F(CheckCli, RuleFileWithAnErrorIsBadInput) {
+  std::ofstream(path("broken.dl")) << "BrokenError(x) :- Task(x\n";
+  EXPECT_EQ(run({db_}, path("broken.dl")), cli::kExitBadInput);
+  EXPECT_NE(err_.str().find("broken.dl:"), std::string::npos) << err_.str();
+}
+
+TEST_F(CheckCli, MissingInputIsBadInput) {
+  EXPECT_EQ(run({path("nope.db")}), cli::kExitBadInput);
+  EXPECT_NE(err_.str().find("nope.db"), std::string::npos) << err_.str();
+}
+
+TEST_F(CheckCli, HtmlWritesAPagePerEpisodeAndAnIndex) {
+  ASSERT_EQ(run({db_, "--html", path("html")}), cli::kExitFindings) << err_.str();
+  std::size_t pages = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(path("html")))
+    pages += entry.path().extension() == ".html";
+  EXPECT_EQ(pages, 4u);
+  EXPECT_NE(read(path("html/index.html")).find("gives-up"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cramq::report

@@ -1,0 +1,202 @@
+#include "check_command.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include "commands.h"
+#include "cramq/report/check.h"
+#include "cramq/report/episode.h"
+#include "cramq/report/inputs.h"
+#include "cramq/report/timeline.h"
+#include "exit_codes.h"
+
+namespace cramq::cli {
+namespace {
+
+Status write_file(const std::string& path, const std::string& text) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  file << text;
+  file.close();
+  if (!file) return Status::io_error(path + ": cannot write");
+  return Status::ok();
+}
+
+std::string safe_name(const std::string& s) {
+  std::string out;
+  for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return out.empty() ? "episode" : out;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+Status write_html(const std::string& dir, const std::vector<report::Input>& inputs,
+                  const report::CheckReport& report) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Status::io_error(dir + ": " + ec.message());
+  std::map<std::string, std::vector<const report::CheckCase*>> cases;  // by uuid
+  for (const report::CheckCase& c : report.cases) cases[c.episode_uuid].push_back(&c);
+  std::string index =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cramq check</title><style>"
+      "body{font-family:Arial,sans-serif;margin:16px}td,th{border:1px solid #ccc;padding:4px 8px}"
+      "table{border-collapse:collapse}.fail{color:#d62728}</style></head><body><h1>cramq check</h1>"
+      "<table><tr><th>episode</th><th>new findings</th><th>accepted</th></tr>\n";
+  for (const report::Input& input : inputs) {
+    auto episodes = report::list_episodes(input.db->handle());
+    if (!episodes) return episodes.status();
+    for (const report::EpisodeSummary& e : *episodes) {
+      report::LoadOptions load;
+      load.robot_path = true;
+      auto data = report::load_episode(input.db->handle(), e.id, load);
+      if (!data) return data.status();
+      std::vector<report::TimelineCheck> checks;
+      std::size_t fresh = 0, accepted = 0;
+      for (const report::CheckCase* c : cases[e.uuid]) {
+        report::TimelineCheck tc{c->rule, {}};
+        for (const report::Finding& f : c->findings) {
+          tc.findings.push_back((f.accepted ? "(accepted) " : "") + f.answer +
+                                (f.t >= 0 ? " at " + format_time(f.t) : std::string()));
+          (f.accepted ? accepted : fresh) += 1;
+        }
+        checks.push_back(std::move(tc));
+      }
+      const std::string file = safe_name(e.name) + "-" + e.uuid.substr(0, 8) + ".html";
+      CRAMQ_RETURN_IF_ERROR(write_file(dir + "/" + file, report::render_timeline_html(*data, checks)));
+      index += "<tr><td><a href=\"" + file + "\">" + html_escape(e.name) + "</a></td><td" +
+               (fresh > 0 ? " class=\"fail\"" : "") + ">" + std::to_string(fresh) + "</td><td>" +
+               std::to_string(accepted) + "</td></tr>\n";
+    }
+  }
+  index += "</table></body></html>\n";
+  return write_file(dir + "/index.html", index);
+}
+
+}  // namespace
+
+int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err) {
+  std::vector<report::Input> inputs;
+  std::vector<std::string> databases, sources;
+  for (const std::string& path : options.inputs) {
+    auto input = report::open_input(path);
+    if (!input) {
+      err << "cramq check: " << input.status().message() << "\n";
+      return exit_code_for(input.status());
+    }
+    for (const std::string& w : input->warnings) err << "cramq check: warning: " << w << "\n";
+    databases.push_back(input->db->path());
+    sources.push_back(path);
+    inputs.push_back(std::move(*input));
+  }
+  report::Baseline baseline;
+  if (!options.baseline.empty()) {
+    auto read = report::read_baseline(options.baseline);
+    if (!read) {
+      err << "cramq check: " << read.status().message() << "\n";
+      return exit_code_for(read.status());
+    }
+    baseline = std::move(*read);
+  }
+  report::CheckOptions check;
+  check.rule_files = options.rules;
+  check.library_dirs = options.library_dirs;
+  check.load_library = !options.no_library;
+  const bool bar = options.progress && ::isatty(STDERR_FILENO);
+  if (bar) {
+    check.progress = [&err](std::size_t done, std::size_t total) {
+      const std::size_t width = 30;
+      const std::size_t filled = total == 0 ? width : done * width / total;
+      err << "\rchecking [" << std::string(filled, '#') << std::string(width - filled, ' ') << "] " << done
+          << "/" << total << " rule runs" << std::flush;
+      if (done == total) err << "\n";
+    };
+  }
+  auto result = report::run_check(databases, sources, check, baseline);
+  if (!result) {
+    err << "cramq check: " << result.status().message()
+        << (result.status().message().ends_with("\n") ? "" : "\n");
+    return exit_code_for(result.status());
+  }
+  const report::CheckReport& report = *result;
+  const std::pair<const std::string*, std::string> outputs[] = {
+      {&options.junit, options.junit.empty() ? "" : report::format_junit(report)},
+      {&options.json, options.json.empty() ? "" : report::format_check_json(report)},
+      {&options.markdown, options.markdown.empty() ? "" : report::format_check_markdown(report)},
+      {&options.write_baseline, options.write_baseline.empty() ? "" : report::format_baseline(report)},
+  };
+  for (const auto& [path, text] : outputs) {
+    if (path->empty()) continue;
+    if (Status s = write_file(*path, text); !s) {
+      err << "cramq check: " << s.message() << "\n";
+      return kExitFailure;
+    }
+  }
+  if (!options.html_dir.empty()) {
+    if (Status s = write_html(options.html_dir, inputs, report); !s) {
+      err << "cramq check: " << s.message() << "\n";
+      return exit_code_for(s);
+    }
+  }
+
+  std::size_t shown = 0;
+  for (const report::CheckCase& c : report.cases) {
+    for (const report::Finding& f : c.findings) {
+      if (f.accepted) continue;
+      if (++shown > 50) continue;
+      out << c.episode_name << ": " << f.answer << (f.t >= 0 ? " at " + format_time(f.t) : std::string())
+          << "\n";
+    }
+  }
+  if (shown > 50) out << "... " << shown - 50 << " more findings\n";
+  out << report.episodes << " episodes, " << report.rules.size() << " error rules: " << report.new_findings()
+      << " new findings, " << report.accepted_findings() << " accepted by the baseline\n";
+  if (!options.write_baseline.empty()) return kExitOk;  // every finding is now accepted
+  return report.new_findings() > 0 ? kExitFindings : kExitOk;
+}
+
+Command setup_check(CLI::App& app) {
+  auto options = std::make_shared<CheckOptions>();
+  Command command;
+  CLI::App* sub =
+      app.add_subcommand("check", "Run every error rule (name ending in Error) over every episode");
+  sub->add_option("INPUT", options->inputs, "Databases, log files or directories of logs")->required();
+  sub->add_option("--rules", options->rules, "Extra rule files (.dl)");
+  sub->add_option("--library-dir", options->library_dirs, "Directories of library rules (default: lib/)");
+  sub->add_flag("--no-library", options->no_library, "Do not load the standard library of rules");
+  sub->add_option("--junit", options->junit, "Write JUnit XML here");
+  sub->add_option("--json", options->json, "Write JSON here");
+  sub->add_option("--markdown", options->markdown, "Write a Markdown summary here (a CI job summary)");
+  sub->add_option("--baseline", options->baseline, "Accepted findings: they do not fail the run");
+  sub->add_option("--write-baseline", options->write_baseline,
+                  "Write every current finding as a baseline file");
+  sub->add_option("--html", options->html_dir, "Write a timeline page per episode and an index.html here");
+  command.app = sub;
+  command.run = [options](std::ostream& out, std::ostream& err) { return run_check(*options, out, err); };
+  return command;
+}
+
+}  // namespace cramq::cli

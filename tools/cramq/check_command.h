@@ -1,0 +1,26 @@
+// `cramq check DB|LOG|DIR...`: every error rule over every episode, with CI reports.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "command.h"
+
+namespace cramq::cli {
+
+struct CheckOptions {
+  std::vector<std::string> inputs;  // databases, log files, log directories
+  std::vector<std::string> rules;   // extra .dl rule files
+  std::vector<std::string> library_dirs;
+  bool no_library = false;
+  std::string junit, json, markdown;  // output files; empty: not written
+  std::string baseline;               // accepted findings (read)
+  std::string write_baseline;         // write every current finding as the new baseline
+  std::string html_dir;               // one timeline page per episode, and index.html
+  bool progress = true;               // a progress bar when stderr is a terminal
+};
+
+int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace cramq::cli
