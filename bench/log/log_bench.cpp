@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <new>
 #include <numbers>
@@ -371,8 +372,15 @@ SizeResult size_of(const std::string& path, std::uint64_t seconds, bool poses_on
   return r;
 }
 
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
 struct Throughput {
   double events_per_s = 0;
+  double events_per_cpu_s = 0;  // wall clock is unreliable on a shared machine; CPU time of the process
   std::uint64_t events = 0;
   std::uint64_t bytes = 0;
 };
@@ -383,10 +391,13 @@ Throughput throughput(const std::string& path, std::uint64_t seconds_of_episode)
   std::vector<Pose> poses = trajectory_poses(seconds_of_episode);
   auto w = Writer::open(o, {});
   auto t0 = Clock::now();
+  double c0 = cpu_seconds();
   write_mix(**w, poses, false);
   if (!(*w)->close().is_ok()) std::exit(1);  // everything compressed and on disk
   double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  double cpu = cpu_seconds() - c0;
   Throughput r;
+  r.events_per_cpu_s = static_cast<double>((*w)->stats().events) / cpu;
   r.events = (*w)->stats().events;
   r.events_per_s = static_cast<double>(r.events) / s;
   r.bytes = std::filesystem::file_size(path);
@@ -396,9 +407,12 @@ Throughput throughput(const std::string& path, std::uint64_t seconds_of_episode)
 Throughput baseline_throughput(const std::string& path, std::uint64_t events) {
   std::uint64_t allocs = 0;
   auto t0 = Clock::now();
+  double c0 = cpu_seconds();
   auto ns = baseline_cost(path, Kind::kPose, events, &allocs);
   double s = std::chrono::duration<double>(Clock::now() - t0).count();
-  return {static_cast<double>(events) / s, events, std::filesystem::file_size(path)};
+  double cpu = cpu_seconds() - c0;
+  return {static_cast<double>(events) / s, static_cast<double>(events) / cpu, events,
+          std::filesystem::file_size(path)};
 }
 
 }  // namespace
@@ -446,12 +460,13 @@ int main(int argc, char** argv) {
   std::printf("\nSustained throughput to disk (realistic mix, zstd; until close() returns, all on disk)\n");
   Throughput tp = throughput(base + ".cramlog", episode_seconds);
   Throughput btp = baseline_throughput(base + ".jsonl", tp.events);
-  std::printf("%-28s %14s %14s\n", "", "events/s", "file bytes");
-  std::printf("%-28s %14.0f %14llu\n", "cramq writer", tp.events_per_s,
+  std::printf("%-28s %14s %16s %14s\n", "", "events/s wall", "events/CPU-s", "file bytes");
+  std::printf("%-28s %14.0f %16.0f %14llu\n", "cramq writer", tp.events_per_s, tp.events_per_cpu_s,
               static_cast<unsigned long long>(tp.bytes));
-  std::printf("%-28s %14.0f %14llu\n", "JSONL fwrite baseline", btp.events_per_s,
+  std::printf("%-28s %14.0f %16.0f %14llu\n", "JSONL fwrite baseline", btp.events_per_s, btp.events_per_cpu_s,
               static_cast<unsigned long long>(btp.bytes));
-  std::printf("%-28s %13.2fx\n", "ratio", tp.events_per_s / btp.events_per_s);
+  std::printf("%-28s %13.2fx %15.2fx\n", "ratio", tp.events_per_s / btp.events_per_s,
+              tp.events_per_cpu_s / btp.events_per_cpu_s);
 
   std::printf("\nBytes per event (zstd level 3, 1 MiB chunks; JSONL = `cramq dump` of the same log)\n");
   std::printf("%-28s %10s %12s %12s %10s %12s\n", "stream", "events", "log bytes/ev", "JSONL bytes/ev",
