@@ -2,3 +2,4 @@
 add_subdirectory(log)
 add_subdirectory(race)
 add_subdirectory(store)
+add_subdirectory(exec)

@@ -10,3 +10,6 @@ out=${CRAMQ_DEMO_DIR:-build/demo}
 mkdir -p "$out"
 echo "== cramq --version"
 "$cramq" --version
+echo "== cramq record: a simulated set-table episode"
+"$cramq" record --scenario set-table --seed 1 -o "$out/set-table.cramlog"
+if "$cramq" info --help >/dev/null 2>&1; then "$cramq" info "$out/set-table.cramlog"; fi

@@ -47,13 +47,25 @@ struct DecodedLog {
   std::map<log::DesignatorId, log::DesignatorId> equated_with;
   std::map<log::DesignatorId, std::string> resolved_to;
   std::map<std::string, std::size_t> poses_per_frame;
+  std::vector<std::pair<TimeNs, Pose>> robot_poses;
+  std::map<log::DesignatorId, TimeNs> designator_created;
+  std::map<log::DesignatorId, TimeNs> resolved_at;
   std::vector<std::string> record_lines;  // one line per decoded record (for stream comparison)
 
   std::vector<const DecodedTask*> top_level() const;
   bool holds(const std::string& occasion, TimeNs t) const;
   // The paper's UnachievedGoalError over this episode: goals of direct subtasks of a top-level task
   // whose state (the goal with Achieve(...) stripped) does not hold at the top-level task's end.
+  // A top-level task that never ended contributes nothing, as TaskEnd(tt, t) has no answer.
   std::vector<std::string> unachieved_goals() const;
+
+  // The paper's four queries evaluated directly on the decoded records (the reference answers of
+  // sample_logs/README.md), one string per answer row, sorted.
+  // Q1 "obj at loc" per navigation task; Q2 obj; Q3 goal; Q4 "cls by <routine> at (x, y)".
+  std::vector<std::string> q1_navigated_to_grasp() const;
+  std::vector<std::string> q2_grasped_green() const;
+  std::vector<std::string> q4_robot_at_failure() const;
+  bool descends_from(log::TaskId task, log::TaskId ancestor) const;
 };
 
 // Reads the whole file; fails the calling test (ADD_FAILURE) on a Reader error.

@@ -110,5 +110,51 @@ TEST(SampleLogs, CrashedLogIsTruncatedAndSalvaged) {
   EXPECT_TRUE(open_task);  // the crash came while tasks were running
 }
 
+// The reference answers of the paper's four queries that sample_logs/README.md states, computed from
+// the decoded records (the datalog tests check the same answers through the query engine).
+TEST(SampleLogs, ReferenceAnswersMatchThisReadme) {
+  using V = std::vector<std::string>;
+  struct Expected {
+    const char* name;
+    V q1, q2, q3, q4;
+  };
+  const std::vector<Expected> expected = {
+      {"set-table-clean",
+       {"Bowl1 at Sink", "Cup1 at Counter", "Plate1 at Counter"},
+       {"Bowl1", "Cup1"},
+       {},
+       {}},
+      {"set-table-recovered",
+       {"Bowl1 at Cupboard", "Bowl1 at Cupboard", "Cup1 at Stove", "Cup1 at Stove", "Plate1 at Counter",
+        "Plate1 at Counter"},
+       {"Bowl1", "Cup1"},
+       {},
+       {"ManipulationFailed by grasp at (-0.25, 2.20)", "ManipulationFailed by grasp at (-1.30, 2.50)",
+        "ManipulationFailed by grasp at (-1.30, 2.50)", "ManipulationFailed by grasp at (-1.30, 2.50)",
+        "ManipulationFailed by grasp at (-1.30, 2.50)", "ManipulationFailed by grasp at (2.75, 2.20)",
+        "ManipulationFailed by grasp at (2.75, 2.20)", "NavigationFailed by move-base at (1.70, 1.00)",
+        "ObjectNotFound by perceive at (0.00, 2.20)", "ObjectNotFound by perceive at (3.00, 2.20)"}},
+      {"set-table-bug",
+       {"Bowl1 at Sink", "Cup1 at Counter", "Cup1 at Table", "Plate1 at Counter"},
+       {"Bowl1", "Cup1"},
+       {"Achieve(ObjectPlacedAt(Cup1, Table))"},
+       {}},
+      {"clean-table",
+       {"Butter1 at Table", "Butter1 at Table", "Butter1 at Table", "Butter1 at Table"},
+       {},
+       {"Achieve(ObjectPlacedAt(Butter1, Fridge))"},
+       {"ObjectNotFound by perceive at (1.70, 0.75)", "ObjectNotFound by perceive at (1.70, 1.00)",
+        "ObjectNotFound by perceive at (1.70, 1.25)", "ObjectNotFound by perceive at (1.70, 1.50)"}},
+      {"set-table-crashed", {"Cup1 at Counter", "Plate1 at Cupboard"}, {"Cup1"}, {}, {}},
+  };
+  for (const Expected& e : expected) {
+    auto d = exec::testing::decode_log(std::string("sample_logs/") + e.name + ".cramlog");
+    EXPECT_EQ(d.q1_navigated_to_grasp(), e.q1) << e.name;
+    EXPECT_EQ(d.q2_grasped_green(), e.q2) << e.name;
+    EXPECT_EQ(d.unachieved_goals(), e.q3) << e.name;
+    EXPECT_EQ(d.q4_robot_at_failure(), e.q4) << e.name;
+  }
+}
+
 }  // namespace
 }  // namespace cramq::cli
