@@ -53,6 +53,7 @@ int authorize(void*, int action, const char* a1, const char*, const char* db, co
     case SQLITE_DROP_TEMP_TABLE:
     case SQLITE_DROP_TEMP_VIEW:
     case SQLITE_DROP_TEMP_INDEX:
+    case SQLITE_TRANSACTION:  // batches the CSV rows into temp tables; the main schema stays read-only
       return SQLITE_OK;
     case SQLITE_INSERT:
     case SQLITE_DELETE:
@@ -305,6 +306,11 @@ struct QueryEngine::Impl {
       // Semi-naive rounds until no predicate of the component gained a row. Each round adds rows, and
       // there are finitely many, so this ends; the deadline bounds it in time.
       while (true) {
+        // Rounds of small statements may never reach the progress handler; check between rounds too.
+        if (deadline.active && std::chrono::steady_clock::now() > deadline.end) {
+          deadline.fired = true;
+          return sql_error(SQLITE_INTERRUPT, "interrupted");
+        }
         long long added = 0;
         for (std::size_t i = 0; i < step.statements.size(); ++i) {
           int changes = 0;

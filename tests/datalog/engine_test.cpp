@@ -1,0 +1,186 @@
+// The QueryEngine API: rule loading, includes, CSV facts, predicate listing, pass dumps, timeouts and
+// the read-only connection.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "kitchen_db.h"
+
+namespace cramq::datalog::testing {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+class EngineTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    name_ = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    {
+      TestDb db(name_);
+      kitchen_ = build_kitchen(db);
+    }
+  }
+  std::string path() const { return std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + ".db"; }
+  std::string rules_dir() const { return std::string(CRAMQ_SOURCE_DIR) + "/tests/datalog/rules"; }
+  std::string name_;
+  Kitchen kitchen_;
+};
+
+TEST_F(EngineTest, IncludeLoadsARuleFileFromTheLibraryDirectory) {
+  EngineOptions options;
+  options.library_dirs = {rules_dir()};
+  auto engine = open_engine(path(), options);
+  EXPECT_THAT(answers(*engine, "include \"kitchen_rules\". ?- FailedGrasp(t)."),
+              ElementsAre("ep-1 | Task#" + std::to_string(kitchen_.grasp_bowl),
+                          "ep-2 | Task#" + std::to_string(kitchen_.grasp_cup2)));
+}
+
+TEST_F(EngineTest, LibraryDirectoryRulesAreLoadedByDefault) {
+  EngineOptions options;
+  options.library_dirs = {rules_dir()};
+  options.load_library = true;
+  auto engine = QueryEngine::open(path(), options);
+  ASSERT_TRUE(engine.is_ok()) << engine.status().message();
+  EXPECT_THAT(answers(**engine, "FailedGrasp."), ::testing::SizeIs(2));
+  auto preds = (*engine)->predicates();
+  ASSERT_TRUE(preds.is_ok());
+  bool found = false;
+  for (const PredicateInfo& p : *preds) {
+    if (p.name == "FailedGrasp") {
+      found = true;
+      EXPECT_EQ(p.arity, 1);
+      EXPECT_FALSE(p.builtin);
+      EXPECT_EQ(p.doc, "Grasp tasks that ended in failure.");
+      EXPECT_THAT(p.file, HasSubstr("kitchen_rules.dl"));
+      EXPECT_EQ(p.line, 2);
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST_F(EngineTest, LoadRulesKeepsRulesForLaterRunsAndRejectsBrokenOnes) {
+  auto engine = open_engine(path());
+  ASSERT_TRUE(
+      engine->load_rules("Slow(t) :- TaskStart(t, s), TaskEnd(t, e), e - s > 30s.", "<repl>").is_ok());
+  EXPECT_THAT(answers(*engine, "?- Slow(t), TopLevel(t)."), ::testing::SizeIs(2));
+  std::vector<Diagnostic> diags;
+  Status bad = engine->load_rules("Broken(t) :- Tsk(t).", "<repl>", &diags);
+  EXPECT_FALSE(bad.is_ok());
+  ASSERT_EQ(diags.size(), 1u);
+  EXPECT_EQ(diags[0].code, "E030");
+  EXPECT_EQ(diags[0].line, 1);
+  EXPECT_EQ(diags[0].col, 14);
+  EXPECT_THAT(diags[0].notes, ElementsAre("did you mean `Task`?"));
+  // The broken text was not kept: the next run still compiles.
+  EXPECT_THAT(answers(*engine, "?- Slow(t), TopLevel(t)."), ::testing::SizeIs(2));
+  EXPECT_FALSE(engine->load_rules("?- Task(t).", "<repl>").is_ok());
+}
+
+TEST_F(EngineTest, CsvFactsAreARelation) {
+  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/weights.csv";
+  std::ofstream(csv) << "object,grams\nCup1,250\nBowl1,400\n\"odd, name\",1\nLoc(Cup1, Table),7\n";
+  EngineOptions options;
+  options.facts = {FactsFile{"Weight", csv}};
+  auto engine = open_engine(path(), options);
+  ASSERT_NE(engine, nullptr);
+  EXPECT_THAT(answers(*engine, "?- Weight(o, g), g > 300."), ElementsAre("- | Bowl1 | 400"));
+  EXPECT_THAT(answers(*engine, "?- Weight(o, g), Holds(ObjectInHand(o), 30s)."),
+              ElementsAre("ep-1 | Cup1 | 250"));
+  EXPECT_THAT(answers(*engine, "?- Weight(Loc(x, y), g)."), ElementsAre("- | Cup1 | Table | 7"));
+}
+
+TEST_F(EngineTest, BadCsvFieldIsReportedWithLine) {
+  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/bad.csv";
+  std::ofstream(csv) << "Cup1,1\nCup2,x y\n";
+  EngineOptions options;
+  options.facts = {FactsFile{"W", csv}};
+  options.load_library = false;
+  auto engine = QueryEngine::open(path(), options);
+  ASSERT_FALSE(engine.is_ok());
+  EXPECT_THAT(engine.status().message(), HasSubstr("bad.csv:2: field `x y`"));
+}
+
+TEST_F(EngineTest, DumpAfterEveryPassAndUnknownPass) {
+  auto engine = open_engine(path());
+  for (const std::string& pass : QueryEngine::pass_names()) {
+    auto dump = engine->dump_after(pass, "?- TaskOutcome(t, Failed).", "<q>", RunOptions{});
+    ASSERT_TRUE(dump.is_ok()) << pass << ": " << dump.status().message();
+    EXPECT_FALSE(dump->empty()) << pass;
+  }
+  EXPECT_THAT(*engine->dump_after("parse", "?- TaskOutcome(t, Failed).", "<q>", RunOptions{}),
+              HasSubstr("?- TaskOutcome(t, Failed)."));
+  EXPECT_THAT(*engine->dump_after("check", "?- TaskOutcome(t, Failed).", "<q>", RunOptions{}),
+              HasSubstr("$Query/1 episodic (task)"));
+  auto bad = engine->dump_after("optimize", "?- Task(t).", "<q>", RunOptions{});
+  EXPECT_FALSE(bad.is_ok());
+  EXPECT_THAT(bad.status().message(), HasSubstr("lex, parse, resolve, check, lower"));
+}
+
+TEST_F(EngineTest, ConstantsAreBoundParametersNotSqlText) {
+  auto engine = open_engine(path());
+  auto sql = engine->compile_sql("?- TaskName(t, Grasp), EpisodeName(e, \"x'); DROP TABLE tasks; --\").",
+                                 "<q>", RunOptions{});
+  ASSERT_TRUE(sql.is_ok()) << sql.status().message();
+  std::string statement = sql->substr(0, sql->find("-- parameters:"));
+  EXPECT_THAT(statement, ::testing::Not(HasSubstr("DROP")));
+  EXPECT_THAT(statement, ::testing::Not(HasSubstr("Grasp")));
+  EXPECT_THAT(answers(*engine, "?- TaskName(t, Grasp), EpisodeName(e, \"x'); DROP TABLE tasks; --\")."),
+              ElementsAre());
+  EXPECT_THAT(answers(*engine, "?- Task(t)."), ::testing::SizeIs(7));
+}
+
+TEST_F(EngineTest, RunawayRecursionStopsAtTheTimeout) {
+  std::string program;
+  for (int i = 0; i < 3000; ++i)
+    program += "E(N" + std::to_string(i) + ", N" + std::to_string(i + 1) + ").\n";
+  program += "P(x, y) :- E(x, y). P(x, z) :- P(x, y), P(y, z). ?- P(x, y).";
+  EngineOptions options;
+  options.timeout_seconds = 0.2;
+  auto engine = open_engine(path(), options);
+  auto result = engine->run(program, "<q>", RunOptions{});
+  ASSERT_FALSE(result.is_ok());
+  EXPECT_EQ(result.status().code(), StatusCode::kTimeout);
+  EXPECT_THAT(result.status().message(), HasSubstr("timed out after 0.2 s"));
+  // The engine is usable afterwards: temp tables were dropped.
+  EXPECT_THAT(answers(*engine, "?- TopLevel(t)."), ::testing::SizeIs(2));
+}
+
+TEST_F(EngineTest, TheDatabaseIsOpenedReadOnly) {
+  auto before = std::filesystem::last_write_time(path());
+  auto engine = open_engine(path());
+  EXPECT_THAT(
+      answers(*engine, "E(A, B). E(B, C). P(x, y) :- E(x, y). P(x, z) :- P(x, y), P(y, z). ?- P(A, y)."),
+      ElementsAre("- | B", "- | C"));
+  EXPECT_EQ(std::filesystem::last_write_time(path()), before);
+}
+
+TEST_F(EngineTest, OpenReportsMissingAndForeignFiles) {
+  auto missing = QueryEngine::open(path() + ".nope", EngineOptions{});
+  ASSERT_FALSE(missing.is_ok());
+  EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
+  std::string other = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/not-cramq.txt";
+  std::ofstream(other) << "hello";
+  auto foreign = QueryEngine::open(other, EngineOptions{});
+  ASSERT_FALSE(foreign.is_ok());
+  EXPECT_EQ(foreign.status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST_F(EngineTest, LimitTruncatesSortedRows) {
+  auto engine = open_engine(path());
+  RunOptions options;
+  options.limit = 2;
+  auto r = engine->run("?- TaskStart(t, s).", "<q>", options);
+  ASSERT_TRUE(r.is_ok());
+  EXPECT_EQ(r->rows.size(), 2u);
+  EXPECT_TRUE(r->truncated);
+  EXPECT_EQ(r->rows[0][2].text, "0.000s");
+  EXPECT_EQ(r->columns, (std::vector<std::string>{"episode", "t", "s"}));
+  EXPECT_EQ(r->rows[0][1].kind, ValueKind::kTask);
+  EXPECT_EQ(r->rows[0][2].kind, ValueKind::kTime);
+}
+
+}  // namespace
+}  // namespace cramq::datalog::testing

@@ -1,0 +1,121 @@
+// `cramq query` end to end: the built binary on a real database file (black box), and in-process
+// through run_cli.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "cli.h"
+#include "kitchen_db.h"
+
+namespace cramq::datalog::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct CliRun {
+  int code = 0;
+  std::string out;
+};
+
+// Runs the binary with a shell command line; stdout and stderr together.
+CliRun run_binary(const std::string& args) {
+  std::string cmd = std::string(CRAMQ_CLI_PATH) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class QueryCliTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    TestDb db("cli");
+    kitchen_ = build_kitchen(db);
+  }
+  static std::string db() { return std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/cli.db"; }
+  static Kitchen kitchen_;
+};
+Kitchen QueryCliTest::kitchen_;
+
+TEST_F(QueryCliTest, PrintsATableWithTheEpisodeColumn) {
+  CliRun r = run_binary(
+      "query " + db() +
+      " --no-lib -e 'UnachievedGoalError(o) :- TopLevel(tt), Task(task), "
+      "Subtask(tt, task), TaskGoal(task, o), TaskEnd(tt, t), not Holds(o, t). UnachievedGoalError.'");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out,
+            "episode  o\n"
+            "-------  ----------------------------\n"
+            "ep-1     Achieve(ObjectInHand(Bowl1))\n"
+            "ep-2     Achieve(ObjectInHand(Cup1))\n"
+            "(2 rows)\n");
+}
+
+TEST_F(QueryCliTest, BadQueryGetsDiagnosticsAndExitCode2) {
+  CliRun r = run_binary("query " + db() + " --no-lib -e '?- TaskGoals(t, g), Holds(g, x).'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("<query>:1:4: error[E030]: unknown predicate `TaskGoals`"));
+  EXPECT_THAT(r.out, HasSubstr("did you mean `TaskGoal`?"));
+  EXPECT_THAT(r.out, HasSubstr("   ^~~~~~~~~"));
+}
+
+TEST_F(QueryCliTest, CsvJsonAndJsonlFormats) {
+  std::string q = " --no-lib -e '?- TaskName(t, Navigate), TaskEnd(t, e).'";
+  std::string task = "Task#" + std::to_string(kitchen_.navigate);
+  EXPECT_EQ(run_binary("query " + db() + " --format csv" + q).out,
+            "episode,t,e\nep-1," + task + ",10.000s\n");
+  EXPECT_EQ(run_binary("query " + db() + " --format jsonl" + q).out,
+            "{\"e\":\"10.000s\",\"episode\":\"ep-1\",\"t\":\"" + task + "\"}\n");
+  EXPECT_THAT(run_binary("query " + db() + " --format json" + q).out, HasSubstr("\"columns\": ["));
+  CliRun bad = run_binary("query " + db() + " --format xml" + q);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.out, HasSubstr("unknown --format `xml`"));
+}
+
+TEST_F(QueryCliTest, SqlExplainAndDumpAfter) {
+  std::string q = " --no-lib -e '?- TaskOutcome(t, Failed).'";
+  CliRun sql = run_binary("query " + db() + " --sql" + q);
+  EXPECT_EQ(sql.code, 0);
+  EXPECT_THAT(sql.out, HasSubstr("WITH RECURSIVE"));
+  EXPECT_THAT(sql.out, HasSubstr("-- parameters: ?1="));
+  CliRun plan = run_binary("query " + db() + " --explain" + q);
+  EXPECT_EQ(plan.code, 0);
+  EXPECT_THAT(plan.out, HasSubstr("SCAN"));
+  CliRun dump = run_binary("query " + db() + " --dump-after=resolve" + q);
+  EXPECT_EQ(dump.code, 0);
+  EXPECT_THAT(dump.out, HasSubstr("$Query/1"));
+}
+
+TEST_F(QueryCliTest, QueryFileAndLimit) {
+  std::string file = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/q.dl";
+  std::ofstream(file) << "% all tasks\n?- Task(t).\n";
+  CliRun r = run_binary("query " + db() + " --no-lib -f " + file + " --limit 3");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, HasSubstr("(3 rows, more not shown (--limit))"));
+}
+
+TEST_F(QueryCliTest, MissingDatabaseAndBothOrNeitherQuery) {
+  EXPECT_EQ(run_binary("query /nonexistent/x.db --no-lib -e '?- Task(t).'").code, 2);
+  EXPECT_EQ(run_binary("query " + db()).code, 2);
+  EXPECT_EQ(run_binary("query " + db() + " -e '?- Task(t).' -f x.dl").code, 2);
+}
+
+TEST_F(QueryCliTest, InProcessRunCli) {
+  std::ostringstream out, err;
+  int code =
+      cramq::cli::run_cli({"cramq", "query", db(), "--no-lib", "-e", "?- Occurs(PickUp(o), t)."}, out, err);
+  EXPECT_EQ(code, 0) << err.str();
+  EXPECT_THAT(out.str(), HasSubstr("ep-1     Cup1  20.000s"));
+}
+
+}  // namespace
+}  // namespace cramq::datalog::testing
