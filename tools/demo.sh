@@ -13,3 +13,31 @@ echo "== cramq --version"
 echo "== cramq record: a simulated set-table episode"
 "$cramq" record --scenario set-table --seed 1 -o "$out/set-table.cramlog"
 if "$cramq" info --help >/dev/null 2>&1; then "$cramq" info "$out/set-table.cramlog"; fi
+
+# -- the paper's four queries (datalog helper) --
+# On the database the steps above imported, else on the recorded or sample logs (imported on the fly).
+if [ -f "$out/episodes.db" ]; then
+  query_input=("$out/episodes.db")
+else
+  mapfile -t query_input < <(ls "$out"/*.cramlog sample_logs/*.cramlog 2>/dev/null | head -n 1)
+fi
+if [ ${#query_input[@]} -gt 0 ]; then
+  paper_queries=(
+    'NavigatedToGrasp(nav, obj) :- TaskGoal(nav, Achieve(Loc(Robot, loc))), Subtask+(grasp, nav),
+       TaskGoal(grasp, Achieve(ObjectInHand(obj))).
+     NavigatedToGrasp.'
+    'GraspedGreen(obj) :- Task(t), TaskGoal(t, Achieve(ObjectInHand(obj))), TaskOutcome(t, Done),
+       TaskEnd(t, te), DesignatorValueAt(d, obj, te), DesignatorPropertyAt(d, Color(Green), te).
+     GraspedGreen.'
+    'UnachievedGoalError(o) :- TopLevel(tt), Task(task), Subtask(tt, task),
+       TaskGoal(task, o), TaskEnd(tt, t), not Holds(o, t).
+     UnachievedGoalError.'
+    'RobotAtFailure(task, cls, p) :- TaskFailureDescription(task, e), FailureClass(e, cls),
+       TaskEnd(task, t), Holds(Loc(Robot, p), t).
+     RobotAtFailure.'
+  )
+  for q in "${paper_queries[@]}"; do
+    echo "== cramq query ${query_input[0]} -e '$(echo "$q" | tr -s ' \n' ' ')'"
+    "$cramq" query "${query_input[@]}" --no-lib -e "$q"
+  done
+fi
