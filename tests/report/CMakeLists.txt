@@ -11,3 +11,9 @@ cramq_add_test(NAME report_cli_tests
   SOURCES diff_cli_test.cpp check_cli_test.cpp
   LIBS cramq_cli cramq_report_testing nlohmann_json::nlohmann_json
   LABELS report)
+
+cramq_add_test(NAME report_recorded_tests
+  SOURCES diff_recorded_test.cpp
+  LIBS nlohmann_json::nlohmann_json
+  LABELS report)
+add_dependencies(report_recorded_tests cramq)
