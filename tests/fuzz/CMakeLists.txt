@@ -15,6 +15,8 @@ function(cramq_add_fuzzer NAME)
 endfunction()
 
 # -- fuzz targets: one line each --
+cramq_add_fuzzer(fuzz_datalog_parser SOURCES datalog_parser_fuzz.cpp LIBS cramq_datalog)
+target_include_directories(fuzz_datalog_parser PRIVATE ${PROJECT_SOURCE_DIR}/src/datalog)
 cramq_add_fuzzer(fuzz_log_reader SOURCES log_reader_fuzz.cpp LIBS cramq_log)
 
 add_executable(fuzz_log_reader_seeds log_reader_seeds.cpp)
