@@ -166,3 +166,24 @@ TEST_F(CheckCli, HtmlWritesAPagePerEpisodeAndAnIndex) {
 
 }  // namespace
 }  // namespace cramq::report
+
+namespace cramq::report {
+namespace {
+
+TEST_F(CheckCli, TimelineHtmlWithCheckShowsTheEpisodesResults) {
+  out_.str("");
+  err_.str("");
+  const std::string page = path("t.html");
+  ASSERT_EQ(cli::run_cli({"cramq", "timeline", "gives-up", "-d", db_, "-o", page, "--check", "--no-library",
+                          "--rules", std::string(CRAMQ_SOURCE_DIR) + "/tests/report/check_rules.dl"},
+                         out_, err_),
+            cli::kExitOk)
+      << err_.str();
+  const std::string html = read(page);
+  EXPECT_NE(html.find("<td>FailedTaskError</td><td class=\"fail\">fail</td>"), std::string::npos);
+  EXPECT_NE(html.find("FailedTaskError(Task#"), std::string::npos);
+  EXPECT_EQ(html.find("recovers"), std::string::npos);  // only this episode's results
+}
+
+}  // namespace
+}  // namespace cramq::report

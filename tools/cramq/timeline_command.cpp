@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "cramq/report/check.h"
 #include "cramq/report/episode.h"
 #include "cramq/report/inputs.h"
 #include "cramq/report/timeline.h"
@@ -69,8 +70,27 @@ int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream
   report::TimelineOptions render;
   render.width = options.width;
   const bool html = ends_with(options.output, ".html") || ends_with(options.output, ".htm");
+  std::vector<report::TimelineCheck> checks;
+  if (html && options.check) {
+    report::CheckOptions check;
+    check.rule_files = options.rules;
+    check.load_library = !options.no_library;
+    auto result = report::run_check({input.db->path()}, {}, check);
+    if (!result) {
+      err << "cramq timeline: " << result.status().message() << "\n";
+      return exit_code_for(result.status());
+    }
+    for (const report::CheckCase& c : result->cases) {
+      if (c.episode_uuid != episode->uuid) continue;
+      report::TimelineCheck tc{c.rule, {}};
+      for (const report::Finding& f : c.findings) {
+        tc.findings.push_back(f.answer + (f.t >= 0 ? " at " + format_time(f.t) : std::string()));
+      }
+      checks.push_back(std::move(tc));
+    }
+  }
   const std::string text =
-      html ? report::render_timeline_html(*data, {}, render) : report::render_timeline_svg(*data, render);
+      html ? report::render_timeline_html(*data, checks, render) : report::render_timeline_svg(*data, render);
   if (options.output.empty()) {
     out << text;
     return kExitOk;
@@ -100,6 +120,9 @@ Command setup_timeline(CLI::App& app) {
       ->check(CLI::Range(600, 20000));
   sub->add_option("--max-path-points", options->max_path_points, "Robot path samples drawn (default: 1000)")
       ->check(CLI::Range(2, 1000000));
+  sub->add_flag("--check", options->check, "HTML: run the error rules and show this episode's results");
+  sub->add_option("--rules", options->rules, "With --check: extra rule files (.dl)");
+  sub->add_flag("--no-library", options->no_library, "With --check: do not load the standard library");
   command.app = sub;
   command.run = [options](std::ostream& out, std::ostream& err) { return run_timeline(*options, out, err); };
   return command;

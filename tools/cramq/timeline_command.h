@@ -3,6 +3,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "command.h"
 
@@ -14,6 +15,9 @@ struct TimelineOptions {
   std::string output;   // .html/.htm: the HTML page; anything else: SVG; empty: SVG on stdout
   int width = 1400;
   std::size_t max_path_points = 1000;
+  bool check = false;  // HTML: run the error rules (as `cramq check`) and show this episode's results
+  std::vector<std::string> rules;  // extra rule files for check
+  bool no_library = false;
 };
 
 int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream& err);
