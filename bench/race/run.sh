@@ -99,7 +99,8 @@ measure_corpus() {  # $1 = label
   local q i
   for q in q1 q2 q3 q4 q5; do
     local times=() rows=-1 t0 t1 ok=1
-    local args=(query "$dir/episodes.db" -f "$here/dl/$q.dl" --facts "QueryTime=$dir/query_times_named.csv" --format csv)
+    local args=(query "$dir/episodes.db" -f "$here/dl/$q.dl" --format csv)
+    [ "$q" = q4 ] && args+=(--facts "QueryTime=$dir/query_times_named.csv")  # only Q4 uses the user relation
     for i in $(seq 1 "$runs"); do
       t0=$(date +%s%N)
       if ! "$cramq" "${args[@]}" > "$dir/$q.process.csv" 2> "$dir/$q.process.err"; then

@@ -17,8 +17,12 @@ grasp_goal AS (
 SELECT DISTINCT t.episode, o.text
 FROM grasp_goal gg
 JOIN tasks t ON t.goal = gg.goal
-JOIN designator_values v ON v.value = gg.obj AND v.t_begin <= t.t_end AND t.t_end < v.t_end
-JOIN designators d ON d.designator = v.designator AND d.episode = t.episode
+-- The episode's designators first (a few dozen, by the UNIQUE (episode, log_id) index), then their
+-- values: seeking designator_values by the object would visit the object's designators in every
+-- episode (Cup1 is Cup1 everywhere), which grows with the square of the corpus.
+CROSS JOIN designators d ON d.episode = t.episode
+CROSS JOIN designator_values v ON v.designator = d.designator AND v.value = gg.obj
+                              AND v.t_begin <= t.t_end AND t.t_end < v.t_end
 JOIN designator_newest n ON n.designator = v.designator AND n.t_begin <= t.t_end AND t.t_end < n.t_end
 JOIN designator_properties p ON p.designator = n.newest AND p.property IN (SELECT term FROM green)
                             AND p.t_begin <= t.t_end AND t.t_end < p.t_end
