@@ -139,7 +139,10 @@ struct QueryEngine::Impl {
   std::map<std::int64_t, std::string> term_texts;
 
   ~Impl() {
-    if (db) sqlite3_close_v2(db);
+    if (db) {
+      unregister_pose_functions(db);
+      sqlite3_close_v2(db);
+    }
   }
 
   Status exec(const std::string& sql) {

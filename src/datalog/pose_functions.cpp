@@ -98,4 +98,14 @@ Status register_pose_functions(sqlite3* db) {
   return Status::ok();
 }
 
+void unregister_pose_functions(sqlite3* db) {
+  // Deleting cramq_distance runs destroy(), which owns the lookup statements; the other two share its
+  // user data and go first so that nothing can call them with a freed pointer.
+  sqlite3_create_function_v2(db, "cramq_position", 2, SQLITE_UTF8, nullptr, nullptr, nullptr, nullptr,
+                             nullptr);
+  sqlite3_create_function_v2(db, "cramq_yaw", 1, SQLITE_UTF8, nullptr, nullptr, nullptr, nullptr, nullptr);
+  sqlite3_create_function_v2(db, "cramq_distance", 2, SQLITE_UTF8, nullptr, nullptr, nullptr, nullptr,
+                             nullptr);
+}
+
 }  // namespace cramq::datalog

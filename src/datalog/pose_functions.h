@@ -11,5 +11,8 @@ namespace cramq::datalog {
 
 // Registers the functions on `db`; they stay valid as long as the connection.
 Status register_pose_functions(sqlite3* db);
+// Removes them again, finalizing their statements; call before closing the connection (a connection
+// with unfinalized statements never closes).
+void unregister_pose_functions(sqlite3* db);
 
 }  // namespace cramq::datalog

@@ -3,7 +3,7 @@
 // scan of occasions or poses, and at most one pass over tasks.
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <cctype>
 #include <sstream>
 
 #include "kitchen_db.h"
@@ -24,11 +24,15 @@ PlanCounts count_scans(const std::string& plan) {
   PlanCounts c;
   std::istringstream in(plan);
   std::string line;
-  std::regex scan(R"(SCAN (tk|oc|ps|tc|tasks|occasions|poses|task_closure)\d*\b)");
+  // (No std::regex: GCC 12 warns inside it under the sanitizer build.)
   while (std::getline(in, line)) {
-    std::smatch m;
-    if (!std::regex_search(line, m, scan)) continue;
-    std::string t = m[1];
+    std::size_t at = line.find("SCAN ");
+    if (at == std::string::npos) continue;
+    std::size_t b = at + 5, e = b;
+    while (e < line.size() && (std::isalnum(static_cast<unsigned char>(line[e])) || line[e] == '_')) ++e;
+    std::string name = line.substr(b, e - b);
+    while (!name.empty() && std::isdigit(static_cast<unsigned char>(name.back()))) name.pop_back();
+    const std::string& t = name;
     if (t == "tk" || t == "tasks") ++c.task_scans;
     if (t == "oc" || t == "occasions") ++c.occasion_scans;
     if (t == "ps" || t == "poses") ++c.pose_scans;
