@@ -3,16 +3,21 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
-cmake -S . -B build -G Ninja >/dev/null
-cmake --build build -j"$(nproc)" --target cramq >/dev/null
-cramq=build/tools/cramq/cramq
-out=${CRAMQ_DEMO_DIR:-build/demo}
+cmake -S . -B "${CRAMQ_BUILD_DIR:-build}" -G Ninja >/dev/null
+cmake --build "${CRAMQ_BUILD_DIR:-build}" -j"$(nproc)" --target cramq >/dev/null
+cramq="${CRAMQ_BUILD_DIR:-build}"/tools/cramq/cramq
+out=${CRAMQ_DEMO_DIR:-"${CRAMQ_BUILD_DIR:-build}"/demo}
 mkdir -p "$out"
 echo "== cramq --version"
 "$cramq" --version
 echo "== cramq record: a simulated set-table episode"
 "$cramq" record --scenario set-table --seed 1 -o "$out/set-table.cramlog"
-if "$cramq" info --help >/dev/null 2>&1; then "$cramq" info "$out/set-table.cramlog"; fi
+"$cramq" info "$out/set-table.cramlog"
+echo "== cramq record: a second episode, seed 2, with the paper's bug (the same cup placed twice)"
+"$cramq" record --scenario set-table --seed 2 --bug same-object-twice -o "$out/set-table-bug.cramlog"
+echo "== cramq import: both episodes into one database"
+rm -f "$out/episodes.db"
+"$cramq" import "$out/set-table.cramlog" "$out/set-table-bug.cramlog" -d "$out/episodes.db"
 
 # -- the paper's four queries (datalog helper) --
 # On the database the steps above imported, else on the recorded or sample logs (imported on the fly).

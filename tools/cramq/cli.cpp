@@ -15,18 +15,18 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
   std::vector<Command> commands;
   // -- setup calls: one line each --
-  commands.push_back(setup_check(app));
-  commands.push_back(setup_repl(app));
-  commands.push_back(setup_query(app));
-  commands.push_back(setup_timeline(app));
   commands.push_back(setup_record(app));
   commands.push_back(setup_info(app));
-  commands.push_back(setup_verify(app));
   commands.push_back(setup_dump(app));
+  commands.push_back(setup_verify(app));
   commands.push_back(setup_convert(app));
-  commands.push_back(setup_diff(app));
   commands.push_back(setup_import(app));
+  commands.push_back(setup_query(app));
+  commands.push_back(setup_repl(app));
   commands.push_back(setup_export(app));
+  commands.push_back(setup_check(app));
+  commands.push_back(setup_diff(app));
+  commands.push_back(setup_timeline(app));
   commands.push_back(setup_version_info(app));
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());

@@ -6,18 +6,18 @@
 namespace cramq::cli {
 
 // -- commands: one line each --
-Command setup_check(CLI::App& app);
-Command setup_repl(CLI::App& app);
-Command setup_query(CLI::App& app);
-Command setup_timeline(CLI::App& app);
 Command setup_record(CLI::App& app);
 Command setup_info(CLI::App& app);
-Command setup_verify(CLI::App& app);
 Command setup_dump(CLI::App& app);
+Command setup_verify(CLI::App& app);
 Command setup_convert(CLI::App& app);
-Command setup_diff(CLI::App& app);
 Command setup_import(CLI::App& app);
+Command setup_query(CLI::App& app);
+Command setup_repl(CLI::App& app);
 Command setup_export(CLI::App& app);
+Command setup_check(CLI::App& app);
+Command setup_diff(CLI::App& app);
+Command setup_timeline(CLI::App& app);
 Command setup_version_info(CLI::App& app);
 
 }  // namespace cramq::cli
