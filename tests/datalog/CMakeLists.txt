@@ -53,3 +53,7 @@ cramq_add_test(NAME datalog_plan_tests SOURCES plan_test.cpp LIBS cramq_datalog_
 cramq_add_test(NAME datalog_engine_tests SOURCES engine_test.cpp LIBS cramq_datalog_testing GTest::gmock LABELS datalog)
 cramq_add_test(NAME datalog_cli_tests SOURCES query_cli_test.cpp LIBS cramq_datalog_testing cramq_cli GTest::gmock LABELS datalog cli)
 add_dependencies(datalog_cli_tests cramq)
+
+# The paper's four queries on sample_logs/ through the real CLI, against the README's reference answers.
+cramq_add_test(NAME datalog_sample_log_tests SOURCES sample_logs_test.cpp LIBS GTest::gmock LABELS datalog)
+add_dependencies(datalog_sample_log_tests cramq)

@@ -1,0 +1,161 @@
+// The paper's four queries, compiled and run by the real `cramq query` on the committed sample logs
+// (imported on the fly), against the reference answers of sample_logs/README.md. Those answers were
+// computed from the decoded log records by the executor's test code (tests/exec/decoded_log.cpp),
+// independently of the compiler, and SampleLogs.ReferenceAnswersMatchThisReadme pins them there.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using ::testing::ElementsAreArray;
+using ::testing::IsEmpty;
+
+constexpr const char* kQ1 =
+    "NavigatedToGrasp(nav, obj) :- TaskGoal(nav, Achieve(Loc(Robot, loc))), Subtask+(grasp, nav), "
+    "TaskGoal(grasp, Achieve(ObjectInHand(obj))). NavigatedToGrasp.";
+constexpr const char* kQ2 =
+    "GraspedGreen(obj) :- Task(t), TaskGoal(t, Achieve(ObjectInHand(obj))), TaskOutcome(t, Done), "
+    "TaskEnd(t, te), DesignatorValueAt(d, obj, te), DesignatorPropertyAt(d, Color(Green), te). GraspedGreen.";
+constexpr const char* kQ3 =
+    "UnachievedGoalError(o) :- TopLevel(tt), Task(task), Subtask(tt, task), TaskGoal(task, o), "
+    "TaskEnd(tt, t), not Holds(o, t). UnachievedGoalError.";
+constexpr const char* kQ4 =
+    "RobotAtFailure(task, cls, p) :- TaskFailureDescription(task, e), FailureClass(e, cls), "
+    "TaskEnd(task, t), Holds(Loc(Robot, p), t). RobotAtFailure.";
+
+// Splits one CSV line (RFC 4180 quoting, as `--format csv` writes it).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+// Runs `cramq query LOG --no-lib --format csv -e QUERY`; returns the data rows (header dropped).
+std::vector<std::vector<std::string>> query_rows(const std::string& log, const std::string& query) {
+  const std::string cmd = std::string(CRAMQ_CLI_PATH) + " query " + std::string(CRAMQ_SOURCE_DIR) +
+                          "/sample_logs/" + log + " --no-lib --format csv -e '" + query + "' 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer{};
+  std::size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n" << out;
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(out);
+  std::string line;
+  bool header = true;
+  while (std::getline(lines, line)) {
+    if (header) {
+      header = false;
+      continue;
+    }
+    if (!line.empty()) rows.push_back(split_csv(line));
+  }
+  return rows;
+}
+
+// The sorted values of column `column` (0 is the episode).
+std::vector<std::string> column_values(const std::vector<std::vector<std::string>>& rows,
+                                       std::size_t column) {
+  std::vector<std::string> values;
+  for (const auto& row : rows) values.push_back(row.at(column));
+  std::sort(values.begin(), values.end());
+  return values;
+}
+
+// Q4 binds p to the symbolic place (`Loc(Robot, Counter)`) as well as to the pose sample; the README
+// counts one row per failure, i.e. the pose rows.
+std::vector<std::string> failure_classes_at_poses(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::string> classes;
+  for (const auto& row : rows)
+    if (row.at(3).rfind("Pose(", 0) == 0) classes.push_back(row.at(2));
+  std::sort(classes.begin(), classes.end());
+  return classes;
+}
+
+std::vector<std::string> repeated(const std::string& value, int times) {
+  return std::vector<std::string>(static_cast<std::size_t>(times), value);
+}
+
+TEST(SampleLogQueries, CleanSetTableAnswersMatchTheReadme) {
+  EXPECT_THAT(column_values(query_rows("set-table-clean.cramlog", kQ1), 2),
+              ElementsAreArray({"Bowl1", "Cup1", "Plate1"}));
+  EXPECT_THAT(column_values(query_rows("set-table-clean.cramlog", kQ2), 1),
+              ElementsAreArray({"Bowl1", "Cup1"}));
+  EXPECT_THAT(query_rows("set-table-clean.cramlog", kQ3), IsEmpty());
+  EXPECT_THAT(query_rows("set-table-clean.cramlog", kQ4), IsEmpty());
+}
+
+TEST(SampleLogQueries, RecoveredFailuresAnswersMatchTheReadme) {
+  EXPECT_THAT(column_values(query_rows("set-table-recovered.cramlog", kQ1), 2),
+              ElementsAreArray({"Bowl1", "Bowl1", "Cup1", "Cup1", "Plate1", "Plate1"}));
+  EXPECT_THAT(column_values(query_rows("set-table-recovered.cramlog", kQ2), 1),
+              ElementsAreArray({"Bowl1", "Cup1"}));
+  EXPECT_THAT(query_rows("set-table-recovered.cramlog", kQ3), IsEmpty());
+  std::vector<std::string> expected = repeated("ManipulationFailed", 7);
+  expected.push_back("NavigationFailed");
+  expected.push_back("ObjectNotFound");
+  expected.push_back("ObjectNotFound");
+  EXPECT_THAT(failure_classes_at_poses(query_rows("set-table-recovered.cramlog", kQ4)),
+              ElementsAreArray(expected));
+}
+
+TEST(SampleLogQueries, SameObjectTwiceBugLeavesExactlyTheFirstCupUnachieved) {
+  EXPECT_THAT(column_values(query_rows("set-table-bug.cramlog", kQ1), 2),
+              ElementsAreArray({"Bowl1", "Cup1", "Cup1", "Plate1"}));
+  EXPECT_THAT(column_values(query_rows("set-table-bug.cramlog", kQ2), 1),
+              ElementsAreArray({"Bowl1", "Cup1"}));
+  EXPECT_THAT(column_values(query_rows("set-table-bug.cramlog", kQ3), 1),
+              ElementsAreArray({"Achieve(ObjectPlacedAt(Cup1, Table))"}));
+  EXPECT_THAT(query_rows("set-table-bug.cramlog", kQ4), IsEmpty());
+}
+
+TEST(SampleLogQueries, CleanTableFailsToFindTheButter) {
+  EXPECT_THAT(column_values(query_rows("clean-table.cramlog", kQ1), 2),
+              ElementsAreArray(repeated("Butter1", 4)));
+  EXPECT_THAT(query_rows("clean-table.cramlog", kQ2), IsEmpty());
+  EXPECT_THAT(column_values(query_rows("clean-table.cramlog", kQ3), 1),
+              ElementsAreArray({"Achieve(ObjectPlacedAt(Butter1, Fridge))"}));
+  EXPECT_THAT(failure_classes_at_poses(query_rows("clean-table.cramlog", kQ4)),
+              ElementsAreArray(repeated("ObjectNotFound", 4)));
+}
+
+TEST(SampleLogQueries, CrashedEpisodeAnswersFromWhatWasSalvaged) {
+  EXPECT_THAT(column_values(query_rows("set-table-crashed.cramlog", kQ1), 2),
+              ElementsAreArray({"Cup1", "Plate1"}));
+  EXPECT_THAT(column_values(query_rows("set-table-crashed.cramlog", kQ2), 1), ElementsAreArray({"Cup1"}));
+  // The top-level task never ended, so TaskEnd(tt, t) has no answer.
+  EXPECT_THAT(query_rows("set-table-crashed.cramlog", kQ3), IsEmpty());
+  EXPECT_THAT(query_rows("set-table-crashed.cramlog", kQ4), IsEmpty());
+}
+
+}  // namespace
