@@ -17,8 +17,11 @@ add_test(NAME LogCApi.CProgramLogsAndVerifiesAnEpisode COMMAND log_c_api_test ${
 set_tests_properties(LogCApi.CProgramLogsAndVerifiesAnEpisode PROPERTIES LABELS log)
 
 # The Python ctypes example logs an episode; the C++ reader (through `cramq verify`) reads it back.
+# Not in sanitizer builds: an uninstrumented python3 cannot dlopen an ASan-instrumented library (ASan
+# must be the first library loaded). The normal build runs it; the C API's memory safety is covered
+# under the sanitizers by LogCApi.CProgramLogsAndVerifiesAnEpisode.
 find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
+if(Python3_Interpreter_FOUND AND NOT CRAMQ_SANITIZE)
   add_test(NAME LogPython.CtypesExampleLogsAnEpisodeThatVerifies
     COMMAND sh -c "\"$1\" \"$2\" --lib \"$3\" \"$4\" && \"$5\" verify \"$4\" && \"$5\" info \"$4\" | grep -q 'python-demo'"
       sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/python/cramq_log.py $<TARGET_FILE:cramq_log_c>
@@ -26,5 +29,9 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(LogPython.CtypesExampleLogsAnEpisodeThatVerifies PROPERTIES LABELS log)
 endif()
 
-# The install test lives in tests/install (tests/CMakeLists.txt does not list it).
-add_subdirectory(${PROJECT_SOURCE_DIR}/tests/install ${PROJECT_BINARY_DIR}/tests/install)
+# The install test lives in tests/install (tests/CMakeLists.txt does not list it). Not in sanitizer
+# builds: its external consumer is built without -fsanitize and cannot link the instrumented libraries;
+# it tests packaging, which the normal build covers.
+if(NOT CRAMQ_SANITIZE)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/install ${PROJECT_BINARY_DIR}/tests/install)
+endif()
