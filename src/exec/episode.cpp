@@ -82,9 +82,15 @@ std::string options_json(const ScenarioOptions& options) {
   return options_object(options).dump();
 }
 
+std::string episode_name(const ScenarioOptions& options) {
+  std::string name = options.scenario + "-" + std::to_string(options.seed);
+  if (!options.bug.empty()) name += "-" + options.bug;
+  return name;
+}
+
 log::EpisodeInfo episode_info(const ScenarioOptions& options) {
   nlohmann::json meta;
-  meta["name"] = options.scenario + "-" + std::to_string(options.seed);
+  meta["name"] = episode_name(options);
   meta["scenario"] = options.scenario;
   meta["seed"] = options.seed;
   meta["options"] = options_object(options);

@@ -60,6 +60,30 @@ TEST(RecordCommand, SeveralEpisodesGoToADirectoryOneFileEach) {
   fs::remove_all(dir);
 }
 
+TEST(RecordCommand, EpisodesWithABugAreNamedAfterIt) {
+  const fs::path dir = temp_dir("bugdir");
+  std::ostringstream out, err;
+  const int code =
+      run_cli({"cramq", "record", "--scenario", "set-table", "--seed", "5", "--episodes", "2", "--objects",
+               "2", "--pose-rate", "10", "--bug", "same-object-twice", "-o", dir.string()},
+              out, err);
+  EXPECT_EQ(code, kExitOk) << err.str();
+  for (const char* name :
+       {"set-table-5-same-object-twice.cramlog", "set-table-6-same-object-twice.cramlog"}) {
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  }
+  std::ostringstream one_out, one_err;
+  const std::string one = (dir / "one.cramlog").string();
+  EXPECT_EQ(run_cli({"cramq", "record", "--scenario", "set-table", "--seed", "5", "--objects", "2",
+                     "--pose-rate", "10", "--bug", "same-object-twice", "-o", one},
+                    one_out, one_err),
+            kExitOk)
+      << one_err.str();
+  EXPECT_NE(one_out.str().find("recorded set-table-5-same-object-twice -> "), std::string::npos)
+      << one_out.str();
+  fs::remove_all(dir);
+}
+
 TEST(RecordCommand, BadOptionsAreOneLineAndBadInput) {
   std::ostringstream out, err;
   EXPECT_EQ(run_cli({"cramq", "record", "--scenario", "make-coffee", "-o", "/tmp/x.cramlog"}, out, err),

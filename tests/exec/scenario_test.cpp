@@ -243,6 +243,18 @@ TEST(Scenario, BugSameObjectTwiceLeavesExactlyTheFirstCupUnachieved) {
   EXPECT_TRUE(record_and_decode(o, "nobug").unachieved_goals().empty());
 }
 
+// An episode with an injected bug must not share its name with the correct episode of its seed:
+// `cramq diff` pairs the episodes of two databases by name.
+TEST(Scenario, EpisodeNameCarriesTheBugWhenOneIsInjected) {
+  ScenarioOptions o = quick("set-table", 2);
+  EXPECT_EQ(episode_name(o), "set-table-2");
+  o.bug = "same-object-twice";
+  EXPECT_EQ(episode_name(o), "set-table-2-same-object-twice");
+  DecodedLog d = record_and_decode(o, "bugname");
+  EXPECT_NE(d.header.metadata_json.find("\"name\":\"set-table-2-same-object-twice\""), std::string::npos)
+      << d.header.metadata_json;
+}
+
 TEST(Scenario, CleanTableFailsWithObjectNotFoundWhenTheButterIsHidden) {
   int failed = 0, succeeded = 0;
   for (std::uint64_t seed = 1; seed <= 12 && (failed == 0 || succeeded == 0); ++seed) {

@@ -35,8 +35,8 @@ std::string path(const std::string& name) {
 
 class Stdlib : public ::testing::Test {
  protected:
-  // Episodes (episodes.db): set-table-1..6 as recorded by default, set-table-11 with the
-  // same-object-twice bug, fetch-cup-1 (its search makes one `achieve` much slower than the others).
+  // Episodes (episodes.db): set-table-1..6 as recorded by default, set-table-11-same-object-twice
+  // (seed 11 with the bug), fetch-cup-1 (its search makes one `achieve` much slower than the others).
   // edited.db: set-table-1 with the perception of Plate1 cut out of the log, and set-table-1 with the
   // pick-up of Plate1 cut out (under another UUID), made with `cramq dump` / `cramq convert`.
   static void SetUpTestSuite() {
@@ -131,7 +131,7 @@ TEST_F(Stdlib, UnachievedGoalErrorFiresOnTheSameObjectTwiceBugOnly) {
   auto e = engine();
   ASSERT_TRUE(e);
   auto found = rows(*e, "UnachievedGoalError(o).");
-  ASSERT_EQ(count_for(found, "set-table-11"), 1u) << ::testing::PrintToString(found);
+  ASSERT_EQ(count_for(found, "set-table-11-same-object-twice"), 1u) << ::testing::PrintToString(found);
   EXPECT_NE(found.begin()->find("Achieve(ObjectPlacedAt(Cup"), std::string::npos) << *found.begin();
   EXPECT_NE(found.begin()->find(", Table))"), std::string::npos) << *found.begin();
   for (int seed = 1; seed <= 6; ++seed) EXPECT_EQ(count_for(found, "set-table-" + std::to_string(seed)), 0u);
@@ -141,17 +141,17 @@ TEST_F(Stdlib, ObjectManipulatedTwiceErrorNamesTheCupOfTheBug) {
   auto e = engine();
   ASSERT_TRUE(e);
   auto found = rows(*e, "ObjectManipulatedTwiceError(obj, first, second).");
-  ASSERT_EQ(count_for(found, "set-table-11"), 1u) << ::testing::PrintToString(found);
+  ASSERT_EQ(count_for(found, "set-table-11-same-object-twice"), 1u) << ::testing::PrintToString(found);
   // The bug's episode only: nothing in the correct episodes.
   EXPECT_EQ(found.size(), 1u) << ::testing::PrintToString(found);
-  EXPECT_EQ(found.begin()->rfind("set-table-11|Cup", 0), 0u) << *found.begin();
+  EXPECT_EQ(found.begin()->rfind("set-table-11-same-object-twice|Cup", 0), 0u) << *found.begin();
 }
 
 TEST_F(Stdlib, GoalUndoneErrorFindsThePlacementTheBugUndid) {
   auto e = engine();
   ASSERT_TRUE(e);
   auto found = rows(*e, "GoalUndoneError(task, s).");
-  ASSERT_EQ(count_for(found, "set-table-11"), 1u) << ::testing::PrintToString(found);
+  ASSERT_EQ(count_for(found, "set-table-11-same-object-twice"), 1u) << ::testing::PrintToString(found);
   bool placement = false;
   for (const auto& r : found) placement |= r.find("ObjectPlacedAt(Cup") != std::string::npos;
   EXPECT_TRUE(placement) << ::testing::PrintToString(found);

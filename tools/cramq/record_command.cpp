@@ -52,7 +52,7 @@ int run_record(const RecordOptions& options, std::ostream& out, std::ostream& er
   for (int i = 0; i < options.episodes; ++i) {
     exec::ScenarioOptions episode = options.scenario;
     episode.seed = options.scenario.seed + static_cast<std::uint64_t>(i);
-    const std::string name = episode.scenario + "-" + std::to_string(episode.seed) + ".cramlog";
+    const std::string name = exec::episode_name(episode) + ".cramlog";
     const std::string path = to_directory ? (fs::path(options.output) / name).string() : options.output;
     log::WriterOptions writer = exec::deterministic_writer_options(path);
     if (options.chunk_bytes > 0) writer.chunk_bytes = options.chunk_bytes;
@@ -67,9 +67,9 @@ int run_record(const RecordOptions& options, std::ostream& out, std::ostream& er
     bytes += summary->writer.bytes_written;
     failed_episodes += summary->succeeded ? 0 : 1;
     if (options.episodes == 1) {
-      out << "recorded " << episode.scenario << "-" << episode.seed << " -> " << path << ": "
-          << summary->tasks << " tasks, " << summary->failures << " failures, "
-          << format_time(summary->duration) << " simulated, " << summary->writer.events << " events, "
+      out << "recorded " << exec::episode_name(episode) << " -> " << path << ": " << summary->tasks
+          << " tasks, " << summary->failures << " failures, " << format_time(summary->duration)
+          << " simulated, " << summary->writer.events << " events, "
           << kilobytes(summary->writer.bytes_written) << "; "
           << (summary->succeeded ? "succeeded" : "FAILED with " + summary->failure_class) << "\n";
     }

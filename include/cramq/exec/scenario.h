@@ -42,7 +42,10 @@ Status validate(const ScenarioOptions& options);
 
 // The options as the JSON object stored in the episode metadata under "options".
 std::string options_json(const ScenarioOptions& options);
-// Header data: name "<scenario>-<seed>", a UUID hashed from the options, a fixed wall-clock start.
+// The episode's name: "<scenario>-<seed>", or "<scenario>-<seed>-<bug>" when a bug is injected (so an
+// episode with the bug is never mistaken for, or paired by name with, the correct one of its seed).
+std::string episode_name(const ScenarioOptions& options);
+// Header data: name episode_name(options), a UUID hashed from the options, a fixed wall-clock start.
 log::EpisodeInfo episode_info(const ScenarioOptions& options);
 
 struct EpisodeSummary {
