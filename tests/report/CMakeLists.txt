@@ -14,6 +14,6 @@ cramq_add_test(NAME report_cli_tests
 
 cramq_add_test(NAME report_recorded_tests
   SOURCES diff_recorded_test.cpp
-  LIBS nlohmann_json::nlohmann_json
+  LIBS nlohmann_json::nlohmann_json SQLite::SQLite3
   LABELS report)
 add_dependencies(report_recorded_tests cramq)
