@@ -8,6 +8,8 @@ function(cramq_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main cramq_warnings)
+  # Helpers shared across components: #include "common/temp_dir.h".
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${T_NAME} PRIVATE
     CRAMQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CRAMQ_BINARY_DIR="${PROJECT_BINARY_DIR}"

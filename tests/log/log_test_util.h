@@ -5,7 +5,6 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -14,31 +13,16 @@
 
 #include <gtest/gtest.h>
 
+#include "common/temp_dir.h"
 #include "cramq/log/reader.h"
 #include "cramq/log/writer.h"
 
 namespace cramq::log::testing {
 
-// A fresh directory under the build tree, removed when the object dies.
-class TempDir {
+// TempDir (tests/common/temp_dir.h) with the log tests' prefix.
+class TempDir : public cramq::testing::TempDir {
  public:
-  TempDir() {
-    static int counter = 0;
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = info != nullptr ? std::string(info->test_suite_name()) + "." + info->name() : "log";
-    path_ = std::filesystem::temp_directory_path() /
-            ("cramq-log-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + name);
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
+  TempDir() : cramq::testing::TempDir("cramq-log-test") {}
 };
 
 struct Report {

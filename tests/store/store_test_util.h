@@ -3,9 +3,7 @@
 #pragma once
 
 #include <sqlite3.h>
-#include <unistd.h>
 
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -13,31 +11,15 @@
 
 #include <gtest/gtest.h>
 
+#include "common/temp_dir.h"
 #include "cramq/log/writer.h"
 
 namespace cramq::store::testing {
 
-// A fresh directory, removed when the object dies.
-class TempDir {
+// TempDir (tests/common/temp_dir.h) with the store tests' prefix.
+class TempDir : public cramq::testing::TempDir {
  public:
-  TempDir() {
-    static int counter = 0;
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = info != nullptr ? std::string(info->test_suite_name()) + "." + info->name() : "store";
-    path_ = std::filesystem::temp_directory_path() /
-            ("cramq-store-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + name);
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
+  TempDir() : cramq::testing::TempDir("cramq-store-test") {}
 };
 
 using Rows = std::vector<std::vector<std::string>>;
