@@ -47,7 +47,7 @@ std::string uuid_to_string(const Uuid& uuid) {
   return s;
 }
 
-const char* record_type_name(const Record& record) {
+const char* record_type_name(std::size_t variant_index) {
   static constexpr const char* kNames[] = {"symbol",
                                            "term",
                                            "task_begin",
@@ -67,7 +67,11 @@ const char* record_type_name(const Record& record) {
   static_assert(std::size(kNames) == std::variant_size_v<Record>);
   static_assert(std::variant_size_v<Record> + format::kRecordTypeOfVariantIndexOffset - 1 ==
                 format::kLastKnownType);
-  return kNames[record.index()];
+  return variant_index < std::size(kNames) ? kNames[variant_index] : "unknown";
+}
+
+const char* record_type_name(const Record& record) {
+  return record_type_name(record.index());
 }
 
 const char* integrity_name(Integrity integrity) {

@@ -150,6 +150,15 @@ INSTANTIATE_TEST_SUITE_P(
             "designator_type"},
         BadLine{R"({"type":"header"})", "first line"}));
 
+// `cramq info` names its count rows by Record alternative index, `cramq dump` by record: one table.
+TEST(LogJsonl, RecordTypeNameByIndexIsTheNameOfThatAlternative) {
+  EXPECT_STREQ(record_type_name(Record{SymbolDef{}}), "symbol");
+  EXPECT_STREQ(record_type_name(Record{TaskBegin{}}), record_type_name(Record(TaskBegin{}).index()));
+  EXPECT_STREQ(record_type_name(Record{PoseSample{}}), "pose");
+  EXPECT_STREQ(record_type_name(Record{Annotation{}}), record_type_name(std::variant_size_v<Record> - 1));
+  EXPECT_STREQ(record_type_name(std::variant_size_v<Record>), "unknown");
+}
+
 TEST(LogJsonl, MissingInputIsNotFound) {
   TempDir dir;
   auto r = convert_jsonl_file(dir.file("nope.jsonl"), dir.file("out.cramlog"));

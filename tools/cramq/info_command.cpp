@@ -9,32 +9,11 @@
 
 #include "commands.h"
 #include "cramq/log/inspect.h"
+#include "cramq/log/records.h"
 #include "exit_codes.h"
 
 namespace cramq::cli {
 namespace {
-
-// The Record alternative names, for the counts table (index = Record alternative).
-const char* kind_name(std::size_t index) {
-  static const char* const kNames[] = {"symbol",
-                                       "term",
-                                       "task_begin",
-                                       "task_status",
-                                       "task_end",
-                                       "failure",
-                                       "fluent",
-                                       "designator_create",
-                                       "designator_property",
-                                       "designator_equate",
-                                       "designator_resolve",
-                                       "occasion_begin",
-                                       "occasion_end",
-                                       "event",
-                                       "pose",
-                                       "annotation"};
-  static_assert(std::size(kNames) == std::variant_size_v<log::Record>);
-  return kNames[index];
-}
 
 std::string iso_time(std::int64_t unix_ns) {
   std::time_t secs = static_cast<std::time_t>(unix_ns / 1'000'000'000);
@@ -72,7 +51,7 @@ int run_info(const InfoOptions& options, std::ostream& out, std::ostream& err) {
     j["last_time_ns"] = i.stats.last_time;
     j["events"] = events;
     nlohmann::ordered_json counts = nlohmann::ordered_json::object();
-    for (std::size_t k = 2; k < i.counts.size(); ++k) counts[kind_name(k)] = i.counts[k];
+    for (std::size_t k = 2; k < i.counts.size(); ++k) counts[log::record_type_name(k)] = i.counts[k];
     j["events_by_type"] = std::move(counts);
     j["symbols"] = i.counts[0];
     j["terms"] = i.counts[1];
@@ -108,8 +87,8 @@ int run_info(const InfoOptions& options, std::ostream& out, std::ostream& err) {
   row("events", std::to_string(events));
   for (std::size_t k = 2; k < i.counts.size(); ++k) {
     if (i.counts[k] == 0) continue;
-    out << "  " << std::left << std::setw(22) << kind_name(k) << std::right << std::setw(10) << i.counts[k]
-        << "\n";
+    out << "  " << std::left << std::setw(22) << log::record_type_name(k) << std::right << std::setw(10)
+        << i.counts[k] << "\n";
   }
   row("interned", std::to_string(i.counts[0]) + " symbols, " + std::to_string(i.counts[1]) + " terms");
   row("chunks", std::to_string(i.stats.chunks_read));

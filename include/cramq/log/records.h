@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -151,5 +152,8 @@ using Record = std::variant<SymbolDef, TermDef, TaskBegin, TaskStatusChange, Tas
 
 // The JSONL / `cramq dump` name of a record's type: "symbol", "term", "task_begin", ...
 const char* record_type_name(const Record& record);
+// The same by Record alternative index (`Record::index()`, as counted in `ReadStats`-style tables);
+// "unknown" for an index that is not a Record alternative. A static string: never freed.
+const char* record_type_name(std::size_t variant_index);
 
 }  // namespace cramq::log
