@@ -9,6 +9,7 @@ add_library(cramq_report
   inputs.cpp
   timeline_svg.cpp
   timeline_html.cpp
+  check_html.cpp
   check_run.cpp
   check_format.cpp)
 add_library(cramq::report ALIAS cramq_report)

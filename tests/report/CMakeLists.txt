@@ -3,7 +3,7 @@ target_link_libraries(cramq_report_testing PUBLIC cramq_core SQLite::SQLite3 GTe
 target_compile_definitions(cramq_report_testing PRIVATE CRAMQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 cramq_add_test(NAME report_tests
-  SOURCES episode_test.cpp diff_test.cpp timeline_test.cpp timeline_browser_test.cpp
+  SOURCES episode_test.cpp diff_test.cpp timeline_test.cpp timeline_browser_test.cpp check_html_test.cpp
   LIBS cramq_report cramq_report_testing nlohmann_json::nlohmann_json SQLite::SQLite3
   LABELS report)
 

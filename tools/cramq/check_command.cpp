@@ -2,16 +2,13 @@
 
 #include <unistd.h>
 
-#include <filesystem>
 #include <fstream>
-#include <map>
 #include <memory>
 
 #include "commands.h"
 #include "cramq/report/check.h"
-#include "cramq/report/episode.h"
+#include "cramq/report/check_html.h"
 #include "cramq/report/inputs.h"
-#include "cramq/report/timeline.h"
 #include "exit_codes.h"
 
 namespace cramq::cli {
@@ -23,77 +20,6 @@ Status write_file(const std::string& path, const std::string& text) {
   file.close();
   if (!file) return Status::io_error(path + ": cannot write");
   return Status::ok();
-}
-
-std::string safe_name(const std::string& s) {
-  std::string out;
-  for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
-  return out.empty() ? "episode" : out;
-}
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-Status write_html(const std::string& dir, const std::vector<report::Input>& inputs,
-                  const report::CheckReport& report) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return Status::io_error(dir + ": " + ec.message());
-  std::map<std::string, std::vector<const report::CheckCase*>> cases;  // by uuid
-  for (const report::CheckCase& c : report.cases) cases[c.episode_uuid].push_back(&c);
-  std::string index =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cramq check</title><style>"
-      "body{font-family:Arial,sans-serif;margin:16px}td,th{border:1px solid #ccc;padding:4px 8px}"
-      "table{border-collapse:collapse}.fail{color:#d62728}</style></head><body><h1>cramq check</h1>"
-      "<table><tr><th>episode</th><th>new findings</th><th>accepted</th></tr>\n";
-  for (const report::Input& input : inputs) {
-    auto episodes = report::list_episodes(input.db->handle());
-    if (!episodes) return episodes.status();
-    for (const report::EpisodeSummary& e : *episodes) {
-      report::LoadOptions load;
-      load.robot_path = true;
-      auto data = report::load_episode(input.db->handle(), e.id, load);
-      if (!data) return data.status();
-      std::vector<report::TimelineCheck> checks;
-      std::size_t fresh = 0, accepted = 0;
-      for (const report::CheckCase* c : cases[e.uuid]) {
-        report::TimelineCheck tc{c->rule, {}};
-        for (const report::Finding& f : c->findings) {
-          tc.findings.push_back((f.accepted ? "(accepted) " : "") + f.answer +
-                                (f.t >= 0 ? " at " + format_time(f.t) : std::string()));
-          (f.accepted ? accepted : fresh) += 1;
-        }
-        checks.push_back(std::move(tc));
-      }
-      const std::string file = safe_name(e.name) + "-" + e.uuid.substr(0, 8) + ".html";
-      CRAMQ_RETURN_IF_ERROR(write_file(dir + "/" + file, report::render_timeline_html(*data, checks)));
-      index += "<tr><td><a href=\"" + file + "\">" + html_escape(e.name) + "</a></td><td" +
-               (fresh > 0 ? " class=\"fail\"" : "") + ">" + std::to_string(fresh) + "</td><td>" +
-               std::to_string(accepted) + "</td></tr>\n";
-    }
-  }
-  index += "</table></body></html>\n";
-  return write_file(dir + "/index.html", index);
 }
 
 }  // namespace
@@ -156,7 +82,9 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
     }
   }
   if (!options.html_dir.empty()) {
-    if (Status s = write_html(options.html_dir, inputs, report); !s) {
+    std::vector<sqlite3*> handles;
+    for (const report::Input& input : inputs) handles.push_back(input.db->handle());
+    if (Status s = report::write_check_html(options.html_dir, handles, report); !s) {
       err << "cramq check: " << s.message() << "\n";
       return exit_code_for(s);
     }
