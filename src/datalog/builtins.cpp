@@ -28,6 +28,20 @@ const char* type_name(Type t) {
   return "unknown";
 }
 
+Type fact_column_type(const std::vector<const Expr*>& values) {
+  if (values.empty()) return Type::kTerm;
+  bool strings = true, numbers = true, times = false;
+  for (const Expr* e : values) {
+    strings = strings && e->kind == ExprKind::kString;
+    numbers =
+        numbers && (e->kind == ExprKind::kInt || e->kind == ExprKind::kFloat || e->kind == ExprKind::kTime);
+    times = times || e->kind == ExprKind::kTime;
+  }
+  if (strings) return Type::kString;
+  if (numbers) return times ? Type::kTime : Type::kNumber;
+  return Type::kTerm;
+}
+
 const std::vector<BuiltinInfo>& builtins() {
   using T = Type;
   static const std::vector<BuiltinInfo> kBuiltins = {

@@ -24,6 +24,9 @@ bool compatible(Type value, Type column) {
     return true;
   if (value == Type::kTerm && column == Type::kNumber) return true;  // via the term's number value
   if (value == Type::kNumber && column == Type::kTerm) return true;  // compared by number value
+  // A string value and a string term compare by their text.
+  if ((value == Type::kString && column == Type::kTerm) || (value == Type::kTerm && column == Type::kString))
+    return true;
   return false;
 }
 
@@ -48,7 +51,11 @@ class Checker {
   void run() {
     for (auto& [key, def] : p_.preds) {
       def.types.assign(static_cast<std::size_t>(def.arity), Type::kUnknown);
-      if (def.csv_path) def.types.assign(static_cast<std::size_t>(def.arity), Type::kTerm);
+      if (def.csv_path) {
+        def.types = def.csv_types;
+        def.types.resize(static_cast<std::size_t>(def.arity), Type::kTerm);
+      }
+      infer_fact_types(def);
     }
     // Fixpoint over types and episode-ness; both only grow, so this ends.
     for (int round = 0; round < 64; ++round) {
@@ -260,8 +267,12 @@ class Checker {
     std::vector<std::size_t> order;
     if (c.kind == ClauseKind::kFact) {
       for (std::size_t i = 0; i < c.head.args.size(); ++i) {
-        Type t = c.head.args[i].kind == ExprKind::kTime ? Type::kTime : Type::kTerm;
-        update_type(def, i, t, c.head.args[i].span, report);
+        const Expr& a = c.head.args[i];
+        Type t = a.kind == ExprKind::kString || a.kind == ExprKind::kInt || a.kind == ExprKind::kFloat ||
+                         a.kind == ExprKind::kTime
+                     ? head_constant_type(def, i, a)
+                     : Type::kTerm;
+        update_type(def, i, t, a.span, report);
       }
       return;
     }
@@ -359,8 +370,9 @@ class Checker {
             sink_.error("E041", v->span,
                         "head variable `" + v->name + "` is not bound by a positive literal of the body");
         t = expr_type(s, a);
-        if (a.kind == ExprKind::kString || a.kind == ExprKind::kInt || a.kind == ExprKind::kFloat)
-          t = Type::kTerm;
+        if (a.kind == ExprKind::kString || a.kind == ExprKind::kInt || a.kind == ExprKind::kFloat ||
+            a.kind == ExprKind::kTime)
+          t = head_constant_type(def, i, a);
       }
       update_type(def, i, t, a.span, report);
     }
@@ -373,6 +385,35 @@ class Checker {
       p_.var_types[&c] = s.types;
       clause_episodic_[&c] = episodic;
     }
+  }
+
+  // The column types the predicate's inline facts give it (fact_column_type per column).
+  void infer_fact_types(const PredicateDef& def) {
+    std::vector<std::vector<const Expr*>> columns(static_cast<std::size_t>(def.arity));
+    bool any = false;
+    for (const Clause* c : def.clauses) {
+      if (c->kind != ClauseKind::kFact) continue;
+      any = true;
+      for (std::size_t i = 0; i < c->head.args.size() && i < columns.size(); ++i)
+        columns[i].push_back(&c->head.args[i]);
+    }
+    if (!any) return;
+    std::vector<Type>& types = fact_types_[def.key()];
+    for (const auto& column : columns) types.push_back(fact_column_type(column));
+  }
+
+  // A constant in a head: a string, number or time takes the type its column has in the facts (or the
+  // CSV) when it fits there; otherwise numbers and strings are stored as terms, times as times.
+  Type head_constant_type(const PredicateDef& def, std::size_t i, const Expr& a) const {
+    Type column = Type::kUnknown;
+    if (def.csv_path && i < def.csv_types.size()) column = def.csv_types[i];
+    auto it = fact_types_.find(def.key());
+    if (column == Type::kUnknown && it != fact_types_.end() && i < it->second.size()) column = it->second[i];
+    bool number = a.kind == ExprKind::kInt || a.kind == ExprKind::kFloat || a.kind == ExprKind::kTime;
+    if (column == Type::kString && a.kind == ExprKind::kString) return Type::kString;
+    if ((column == Type::kNumber || column == Type::kTime) && number)
+      return a.kind == ExprKind::kTime ? Type::kTime : column;
+    return a.kind == ExprKind::kTime ? Type::kTime : Type::kTerm;
   }
 
   void update_type(PredicateDef& def, std::size_t i, Type t, Span at, bool report) {
@@ -540,6 +581,7 @@ class Checker {
   DiagnosticSink& sink_;
   bool changed_ = false;
   std::set<std::string> reported_conflict_;
+  std::map<std::string, std::vector<Type>> fact_types_;  // by predicate key
   std::map<const Clause*, bool> clause_episodic_;
 };
 

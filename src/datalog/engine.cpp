@@ -125,6 +125,7 @@ struct CsvData {
   std::string path;
   int arity = 0;
   std::vector<std::vector<Expr>> rows;
+  std::vector<Type> types;  // per column (fact_column_type)
 };
 
 struct QueryEngine::Impl {
@@ -167,7 +168,7 @@ struct QueryEngine::Impl {
     CompileInput in;
     in.rules = rules;
     in.main = NamedText{std::string(source_name.empty() ? "<query>" : source_name), std::string(program)};
-    for (const CsvData& c : csv) in.csv.push_back(CsvRelation{c.name, c.arity, c.path});
+    for (const CsvData& c : csv) in.csv.push_back(CsvRelation{c.name, c.arity, c.path, c.types});
     in.print_predicate = options_in.predicate.value_or("");
     in.include_dirs = library_dirs;
     in.stop_after = stop_after;
@@ -179,9 +180,11 @@ struct QueryEngine::Impl {
                                                const RunOptions& run_options, const std::string& stop_after,
                                                SqliteTermCatalog& catalog,
                                                std::vector<Diagnostic>* diagnostics, Status& status) {
+    // Only term columns hold term ids; a CSV term the database lacks becomes a program term.
     for (const CsvData& c : csv)
       for (const auto& row : c.rows)
-        for (const Expr& e : row) catalog.id(e);
+        for (std::size_t i = 0; i < row.size(); ++i)
+          if (c.types[i] == Type::kTerm) catalog.mark_stored(row[i]);
     auto comp = compile(input(program, source_name, run_options, stop_after), &catalog, dialect.get());
     if (diagnostics) *diagnostics = comp->diagnostics;
     if (!comp->ok) {
@@ -283,11 +286,7 @@ struct QueryEngine::Impl {
       CRAMQ_RETURN_IF_ERROR(exec("BEGIN"));
       for (const auto& row : c.rows) {
         std::vector<SqlParam> ps;
-        for (const Expr& e : row) {
-          SqlParam p;
-          p.i = cat.id(e);
-          ps.push_back(p);
-        }
+        for (std::size_t i = 0; i < row.size(); ++i) ps.push_back(csv_value(row[i], c.types[i], cat));
         Status s = run_with_params(ins, ps, nullptr);
         if (!s) {
           (void)exec("ROLLBACK");
@@ -324,6 +323,23 @@ struct QueryEngine::Impl {
       }
     }
     return Status::ok();
+  }
+
+  // A CSV field as the SQL value of its column's type.
+  static SqlParam csv_value(const Expr& e, Type type, SqliteTermCatalog& catalog) {
+    SqlParam p;
+    if (type == Type::kString) {
+      p.kind = SqlParam::Kind::kText;
+      p.s = e.name;
+    } else if ((type == Type::kNumber || type == Type::kTime) && e.kind == ExprKind::kFloat) {
+      p.kind = SqlParam::Kind::kReal;
+      p.d = e.fval;
+    } else if (type == Type::kNumber || type == Type::kTime) {
+      p.i = e.ival;
+    } else {
+      p.i = catalog.id(e);
+    }
+    return p;
   }
 
   std::string term_text(std::int64_t id, const SqliteTermCatalog& catalog) {
@@ -527,6 +543,11 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
       data.rows.push_back(std::move(row));
     }
     if (data.arity == 0) return Status::invalid_argument(facts.path + ": no facts");
+    for (int i = 0; i < data.arity; ++i) {
+      std::vector<const Expr*> column;
+      for (const auto& row : data.rows) column.push_back(&row[static_cast<std::size_t>(i)]);
+      data.types.push_back(fact_column_type(column));
+    }
     impl->csv.push_back(std::move(data));
   }
   std::unique_ptr<QueryEngine> engine(new QueryEngine(std::move(impl)));

@@ -105,9 +105,17 @@ std::string Lowerer::const_sql(const Expr& e, Type column) {
   }
 }
 
+std::string Lowerer::string_of(const std::string& term_sql) const {
+  return "(SELECT functor FROM " + terms_src_ + " WHERE term = " + term_sql + " AND kind = 4)";
+}
+
 void Lowerer::equate(Scope& s, const Binding& b, const std::string& sql, Type column) {
   if (b.sql == sql) return;
-  if (b.type == Type::kTerm && (column == Type::kNumber || column == Type::kTime)) {
+  if (b.type == Type::kTerm && column == Type::kString) {
+    s.where.push_back(string_of(b.sql) + " = " + sql);
+  } else if (b.type == Type::kString && column == Type::kTerm) {
+    s.where.push_back(b.sql + " = " + string_of(sql));
+  } else if (b.type == Type::kTerm && (column == Type::kNumber || column == Type::kTime)) {
     s.where.push_back(fval(b.sql) + " = " + sql);
   } else if ((b.type == Type::kNumber || b.type == Type::kTime) && column == Type::kTerm) {
     s.where.push_back(b.sql + " = " + fval(sql));
@@ -339,6 +347,9 @@ void Lowerer::lower_literal(Scope& s, const Clause& c, const Literal& l, std::si
       bool ordering = l.op != "=" && l.op != "!=";
       if (ta == Type::kTerm && tb == Type::kTerm && !ordering) {
         s.where.push_back(a + " " + op + " " + b);
+      } else if ((ta == Type::kString && tb == Type::kTerm) || (ta == Type::kTerm && tb == Type::kString)) {
+        s.where.push_back((ta == Type::kTerm ? string_of(a) : a) + " " + op + " " +
+                          (tb == Type::kTerm ? string_of(b) : b));
       } else if (ta == Type::kTerm || tb == Type::kTerm) {
         s.where.push_back(numeric(a, ta) + " " + op + " " + numeric(b, tb));
       } else {
@@ -460,28 +471,28 @@ bool Lowerer::references(const Clause& c, const std::set<std::string>& keys, int
   return n > 0;
 }
 
-void Lowerer::intern_expr(const Expr& e, bool term_position) {
+void Lowerer::intern_expr(const Expr& e, bool term_position, bool stored) {
   if (e.kind == ExprKind::kSymbol || e.kind == ExprKind::kString ||
-      (e.kind == ExprKind::kCompound && e.is_ground())) {
-    cat_.id(e);
+      (e.kind == ExprKind::kCompound && e.is_ground()) ||
+      (term_position && (e.kind == ExprKind::kInt || e.kind == ExprKind::kFloat))) {
+    if (stored)
+      cat_.mark_stored(e);
+    else
+      cat_.id(e);
     return;
   }
-  if (term_position && (e.kind == ExprKind::kInt || e.kind == ExprKind::kFloat)) {
-    cat_.id(e);
-    return;
-  }
-  for (const Expr& a : e.args) intern_expr(a, e.kind == ExprKind::kCompound);
+  for (const Expr& a : e.args) intern_expr(a, e.kind == ExprKind::kCompound, stored);
 }
 
 void Lowerer::intern_constants(const Clause& c) {
-  for (const Expr& a : c.head.args) intern_expr(a, true);
+  for (const Expr& a : c.head.args) intern_expr(a, true, true);
   if (c.kind == ClauseKind::kFact) return;
   for (const Literal& l : c.body) {
     if (l.kind == LiteralKind::kCompare) {
-      intern_expr(l.lhs, false);
-      intern_expr(l.rhs, false);
+      intern_expr(l.lhs, false, true);
+      intern_expr(l.rhs, false, true);
     } else {
-      for (const Expr& a : l.atom.args) intern_expr(a, true);
+      for (const Expr& a : l.atom.args) intern_expr(a, true, false);
     }
   }
 }

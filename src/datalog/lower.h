@@ -31,6 +31,12 @@ class TermCatalog {
  public:
   virtual ~TermCatalog() = default;
   virtual std::int64_t id(const Expr& ground) = 0;
+  // The term (its id, as id()) is stored in a relation: a fact or head argument, a CSV cell, the
+  // operand of `=`. Only stored program-only terms can reach a pattern that takes them apart, so
+  // only they need the program's terms visible in SQL; a program-only term used just to select
+  // rows of the trace simply matches nothing there.
+  virtual void mark_stored(const Expr& ground) = 0;
+  // Some stored term is program-only: the SQL must see program terms beside the database's.
   virtual bool has_program_terms() const = 0;
 };
 

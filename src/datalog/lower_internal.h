@@ -60,6 +60,8 @@ class Lowerer {
   std::string text_param(const std::string& v);
   std::string term_param(const Expr& ground) { return int_param(cat_.id(ground)); }
   std::string fval(const std::string& term_sql) const;
+  // The text of a string term (NULL for any other term), to compare it with a string value.
+  std::string string_of(const std::string& term_sql) const;
   const std::string& terms_table() const { return terms_src_; }
   const std::string& term_args_table() const { return term_args_src_; }
   // Matches pattern `e` against the value `sql` of column type `column`: binds a new variable,
@@ -82,7 +84,7 @@ class Lowerer {
   void equate(Scope& s, const Binding& b, const std::string& sql, Type column);
   std::string const_sql(const Expr& e, Type column);
   void intern_constants(const Clause& c);
-  void intern_expr(const Expr& e, bool term_position);
+  void intern_expr(const Expr& e, bool term_position, bool stored);
   void lower_literal(Scope& s, const Clause& c, const Literal& l, std::size_t index, int mask);
   void lower_atom(Scope& s, const Atom& a, int variant, std::size_t literal_index);
   std::vector<std::string> rule_selects(const PredicateDef& def, const Clause& c, bool distinct);

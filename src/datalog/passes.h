@@ -20,6 +20,7 @@ struct CsvRelation {
   std::string name;
   int arity = 0;
   std::string path;
+  std::vector<Type> types;  // per column, fact_column_type of its values
 };
 
 // Pass 3, resolve: collects predicates, binds each atom to a built-in or a user predicate (arity,

@@ -27,6 +27,12 @@ enum class Type {
 };
 const char* type_name(Type t);
 
+// The type of a fact column (inline facts and --facts CSV) from the constants in it: all quoted
+// strings make a string column (so that they can meet EpisodeName), all time literals a time column,
+// all numbers a number column (numbers and times together: time); anything else is a term column.
+// A value that is not a constant (a variable in a fact is an error elsewhere) counts as a term.
+Type fact_column_type(const std::vector<const Expr*>& values);
+
 enum class BuiltinId {
   kTask,
   kTaskGoal,
@@ -79,6 +85,7 @@ struct PredicateDef {
   const BuiltinInfo* builtin = nullptr;
   std::vector<const Clause*> clauses;   // rules and facts whose head is this predicate
   std::optional<std::string> csv_path;  // --facts
+  std::vector<Type> csv_types;          // --facts: each column's type (fact_column_type of its values)
   std::vector<Type> types;
   bool episodic = false;
   std::string doc;

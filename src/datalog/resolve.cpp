@@ -52,6 +52,7 @@ class Resolver {
     for (const CsvRelation& rel : csv) {
       PredicateDef& def = define(rel.name, rel.arity, Span{});
       def.csv_path = rel.path;
+      def.csv_types = rel.types;
     }
     // First: every head, so that bodies may use predicates defined later.
     const Clause* main_query = nullptr;

@@ -17,7 +17,10 @@ class SqliteTermCatalog final : public TermCatalog {
  public:
   explicit SqliteTermCatalog(sqlite3* db) : db_(db) {}
   std::int64_t id(const Expr& ground) override;
-  bool has_program_terms() const override { return !program_.empty(); }
+  void mark_stored(const Expr& ground) override {
+    if (id(ground) >= kProgramTermBase) stored_program_term_ = true;
+  }
+  bool has_program_terms() const override { return stored_program_term_; }
 
   struct ProgramTerm {
     std::int64_t id = 0;
@@ -39,6 +42,7 @@ class SqliteTermCatalog final : public TermCatalog {
   sqlite3* db_;
   std::map<std::string, std::int64_t> cache_;
   std::vector<ProgramTerm> program_;
+  bool stored_program_term_ = false;
 };
 
 }  // namespace cramq::datalog

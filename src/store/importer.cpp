@@ -1039,6 +1039,7 @@ Result<std::unique_ptr<Database>> import_to_temporary(const std::vector<std::str
     if (!outcome) return outcome.status();
     if (outcomes != nullptr) outcomes->push_back(std::move(outcome).value());
   }
+  CRAMQ_RETURN_IF_ERROR((*db)->update_planner_statistics());
   return db;
 }
 

@@ -92,6 +92,40 @@ TEST_F(EngineTest, CsvFactsAreARelation) {
   EXPECT_THAT(answers(*engine, "?- Weight(Loc(x, y), g)."), ElementsAre("- | Cup1 | Table | 7"));
 }
 
+// A column of quoted strings is a string column and a column of time literals a time column, so that
+// a CSV of (episode name, time) pairs can drive EpisodeName and Holds: the race's Q4.
+TEST_F(EngineTest, CsvColumnsAreTypedByTheirValues) {
+  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/query_times.csv";
+  std::ofstream(csv) << "name,t\n\"ep-1\",15s\n\"ep-1\",40000ms\n\"ep-2\",1s\n\"no-such-episode\",1s\n";
+  EngineOptions options;
+  options.facts = {FactsFile{"QueryTime", csv}};
+  auto engine = open_engine(path(), options);
+  ASSERT_NE(engine, nullptr);
+  EXPECT_THAT(answers(*engine,
+                      "RobotAt@e(t, p) :- QueryTime(n, t), EpisodeName(e, n), Holds@e(Loc(Robot, p), t)."
+                      "?- RobotAt(t, p)."),
+              ElementsAre("ep-1 | 15.000s | Counter",  // the Loc(Robot, Counter) occasion, 10-30 s
+                          "ep-1 | 15.000s | Pose(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)",
+                          "ep-1 | 40.000s | Pose(1.0, 2.0, 0.0, 1.0, 0.0, 0.0, 0.0)",
+                          "ep-2 | 1.000s | Pose(9.0, 9.0, 0.0, 1.0, 0.0, 0.0, 0.0)"));
+  // The time column takes time arithmetic and comparisons; the string column prints as text.
+  EXPECT_THAT(answers(*engine, "?- QueryTime(n, t), t + 5s > 20s."), ElementsAre("- | ep-1 | 40.000s"));
+  // A string value meets a string term by its text.
+  EXPECT_THAT(answers(*engine, "?- QueryTime(n, _), n = \"ep-2\"."), ElementsAre("- | ep-2"));
+}
+
+TEST_F(EngineTest, InlineFactColumnsAreTypedLikeCsvColumns) {
+  auto engine = open_engine(path());
+  EXPECT_THAT(answers(*engine,
+                      "At(\"ep-2\", 1s). At(\"ep-1\", 30s)."
+                      "?- At(n, t), EpisodeName(e, n), Holds@e(Loc(Robot, p), t)."),
+              ElementsAre("- | ep-1 | 30.000s | ep-1 | Pose(1.0, 2.0, 0.0, 1.0, 0.0, 0.0, 0.0)",
+                          "- | ep-2 | 1.000s | ep-2 | Pose(9.0, 9.0, 0.0, 1.0, 0.0, 0.0, 0.0)"));
+  // A column mixing atoms and numbers stays a term column.
+  EXPECT_THAT(answers(*engine, "W(Cup1, 3). W(Bowl1, Heavy). ?- W(o, w), w = 3."),
+              ElementsAre("- | Cup1 | 3"));
+}
+
 TEST_F(EngineTest, BadCsvFieldIsReportedWithLine) {
   std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/bad.csv";
   std::ofstream(csv) << "Cup1,1\nCup2,x y\n";

@@ -159,6 +159,13 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
     }
     if (damaged) worse(kExitBadInput);
   }
+  if (imported > 0) {
+    Status stats = (*db)->update_planner_statistics();
+    if (!stats) {
+      err << "cramq import: error: " << stats.message() << "\n";
+      worse(exit_code_for(stats));
+    }
+  }
   out << imported << " imported, " << present << " already present, " << failed << " failed; database "
       << options.database << "\n";
   return exit;
