@@ -275,9 +275,52 @@ void Lowerer::lower_atom(Scope& s, const Atom& a, int variant, std::size_t liter
 }
 
 namespace {
-std::string exists_sql(const Scope& sub) {
+// ` FROM a, b CROSS JOIN c ...` (see Scope::free_tables), or "" without tables. Tables that take a
+// term pattern apart also stay free while no later literal's table has been pinned: they match a
+// column of the first literal's rows (TaskGoal(t, Achieve(ObjectInHand(o))) after Task(t)), hold each
+// term once for all episodes, and starting from them (the goal terms that match, then their tasks) is
+// often the best order.
+std::string from_sql(const Scope& s, const std::string& terms, const std::string& term_args) {
+  if (s.from.empty()) return "";
+  auto is_pattern = [&](const std::string& f) {
+    return f.rfind(terms + " AS ", 0) == 0 || f.rfind(term_args + " AS ", 0) == 0;
+  };
+  std::string out = " FROM " + s.from[0];
+  bool pinned = false;
+  for (std::size_t i = 1; i < s.from.size(); ++i) {
+    pinned = pinned || (i >= s.free_tables && !is_pattern(s.from[i]));
+    out += (pinned ? " CROSS JOIN " : ", ") + s.from[i];
+  }
+  return out;
+}
+
+void vars_in(const Expr& e, std::set<std::string>& out) {
+  if (e.kind == ExprKind::kVar) out.insert(e.name);
+  for (const Expr& a : e.args) vars_in(a, out);
+}
+
+// The variables a literal mentions, with the episode variable of an atom tied to an episode.
+std::set<std::string> literal_vars(const ResolvedProgram& p, const Literal& l) {
+  std::set<std::string> out;
+  if (l.kind == LiteralKind::kCompare) {
+    vars_in(l.lhs, out);
+    vars_in(l.rhs, out);
+    return out;
+  }
+  for (const Expr& a : l.atom.args) vars_in(a, out);
+  const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size());
+  bool episodic = b ? b->episodic : false;
+  if (!b) {
+    auto it = p.preds.find(PredicateDef::key_of(l.atom.pred, l.atom.closure, l.atom.args.size()));
+    episodic = it == p.preds.end() || it->second.episodic;
+  }
+  if (episodic || l.atom.episode) out.insert(episode_var_of(l.atom));
+  return out;
+}
+
+std::string exists_sql(const Scope& sub, const std::string& terms, const std::string& term_args) {
   std::string s = "SELECT 1";
-  if (!sub.from.empty()) s += " FROM " + join(sub.from, ", ");
+  if (!sub.from.empty()) s += from_sql(sub, terms, term_args);
   if (!sub.where.empty()) s += " WHERE " + join(unique(sub.where), " AND ");
   return s;
 }
@@ -304,7 +347,7 @@ void Lowerer::lower_literal(Scope& s, const Clause& c, const Literal& l, std::si
         sub.outer = &s;
         lower_atom(sub, l.atom, v, index);
         flush_deferred(sub);
-        s.where.push_back("NOT EXISTS (" + exists_sql(sub) + ")");
+        s.where.push_back("NOT EXISTS (" + exists_sql(sub, terms_src_, term_args_src_) + ")");
       }
       return;
     }
@@ -383,7 +426,27 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
   }
   Scope s;
   const std::vector<std::size_t>& order = p_.schedule.at(&c);
-  for (std::size_t index : order) lower_literal(s, c, c.body[index], index, mask);
+  const std::size_t tail = existential_tail(def, c, order);
+  for (std::size_t n = 0; n < tail; ++n) {
+    lower_literal(s, c, c.body[order[n]], order[n], mask);
+    if (s.free_tables == static_cast<std::size_t>(-1) && !s.from.empty()) s.free_tables = s.from.size();
+  }
+  if (tail < order.size()) {
+    // A semi-join: the tail only tests the rows so far, so EXISTS stops at its first match where a join
+    // would produce every match and DISTINCT would throw the copies away.
+    flush_deferred(s);
+    Scope sub;
+    sub.outer = &s;
+    sub.free_tables = 0;
+    for (std::size_t n = tail; n < order.size(); ++n) lower_literal(sub, c, c.body[order[n]], order[n], mask);
+    flush_deferred(sub);
+    if (!sub.from.empty()) {
+      s.where.push_back("EXISTS (" + exists_sql(sub, terms_src_, term_args_src_) + ")");
+    } else {
+      // Only conditions on columns already joined (TaskEnd of a task in hand): no subquery needed.
+      for (std::size_t n = tail; n < order.size(); ++n) lower_literal(s, c, c.body[order[n]], order[n], mask);
+    }
+  }
   flush_deferred(s);
   std::string ep = "0";
   if (def.episodic) {
@@ -392,7 +455,7 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
   }
   bool aggregate = false;
   for (const Expr& a : c.head.args) aggregate |= a.kind == ExprKind::kAggregate;
-  std::string from = s.from.empty() ? "" : " FROM " + join(s.from, ", ");
+  std::string from = from_sql(s, terms_src_, term_args_src_);
   std::string where = s.where.empty() ? "" : " WHERE " + join(unique(s.where), " AND ");
   if (!aggregate) {
     std::string sel = std::string("SELECT ") + (distinct ? "DISTINCT " : "") + ep;
@@ -458,6 +521,39 @@ std::vector<std::string> Lowerer::rule_selects(const PredicateDef& def, const Cl
     out.push_back(rule_select(def, c, mask, distinct));
   }
   return out;
+}
+
+// Where the body's scheduled literals stop binding anything the head needs: from there on (to the end)
+// they are trace atoms, comparisons and negations whose new variables the head does not read, so they
+// only decide whether a row of the literals before them is an answer. order.size() when there is no
+// such tail. Aggregates range over all of the body's variables, so they keep the whole join.
+std::size_t Lowerer::existential_tail(const PredicateDef& def, const Clause& c,
+                                      const std::vector<std::size_t>& order) const {
+  for (const Expr& a : c.head.args)
+    if (a.kind == ExprKind::kAggregate) return order.size();
+  std::set<std::string> needed;
+  for (const Expr& a : c.head.args) vars_in(a, needed);
+  if (def.episodic) needed.insert(c.head.episode ? *c.head.episode : std::string(kImplicitEpisode));
+  std::size_t tail = order.size();
+  std::set<std::string> in_tail;
+  for (std::size_t n = order.size(); n-- > 1;) {
+    const Literal& l = c.body[order[n]];
+    bool eligible =
+        l.kind != LiteralKind::kAtom || find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size());
+    if (!eligible) break;
+    std::set<std::string> vars = literal_vars(p_, l);
+    in_tail.insert(vars.begin(), vars.end());
+    std::set<std::string> before;
+    for (std::size_t m = 0; m < n; ++m) {
+      std::set<std::string> v = literal_vars(p_, c.body[order[m]]);
+      before.insert(v.begin(), v.end());
+    }
+    bool ok = true;
+    for (const std::string& v : in_tail)
+      if (needed.count(v) && !before.count(v)) ok = false;
+    if (ok) tail = n;
+  }
+  return tail;
 }
 
 bool Lowerer::references(const Clause& c, const std::set<std::string>& keys, int* count) const {

@@ -201,11 +201,17 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     case BuiltinId::kDesignatorValueAt: {
       std::string dv = alias("dv");
       std::string dg = alias("dg");
-      s.from.push_back("designator_values AS " + dv);
+      // The episode's designators first, then their values (the value index crosses episodes).
       s.from.push_back("designators AS " + dg);
+      s.from.push_back("designator_values AS " + dv);
       TimeSpec ts = point(x[2]);
       bind(s, x[0], dv + ".designator", Type::kTerm);
-      bind(s, x[1], dv + ".value", Type::kTerm);
+      // A value bound by an earlier literal is an object of that literal's episode, but the same object
+      // atom (Cup1) is a value in every episode: seeking designator_values by value would visit them
+      // all, which grows with the square of the corpus. `+` keeps SQLite from that index, so it goes
+      // through the episode's designators instead (the episode is bound with the earlier literal).
+      bool value_from_earlier = x[1].kind == ExprKind::kVar && s.lookup(x[1].name) != nullptr;
+      bind(s, x[1], (value_from_earlier ? "+" : "") + dv + ".value", Type::kTerm);
       interval(ts, dv + ".t_begin", dv + ".t_end");
       s.where.push_back(dg + ".designator = " + dv + ".designator");
       bind_episode(s, a, dg + ".episode");

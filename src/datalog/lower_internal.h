@@ -32,6 +32,12 @@ struct Scope {
     std::vector<std::string> anchors;  // entity variables; any of them anchored makes the lookup redundant
   };
   std::vector<Deferred> deferred;
+  // The join order: the tables of the first literal come first, in the order the planner picks; every
+  // table after them (from index `free_tables` on) keeps the order the body was scheduled in
+  // (CROSS JOIN). Only the first literal ranges over all episodes; the later ones are seeks within
+  // its rows' episodes, and SQLite's estimates cannot see that (the same goal term, object atom or
+  // occasion recurs in every episode), so left free it picks orders that grow with the corpus squared.
+  std::size_t free_tables = static_cast<std::size_t>(-1);
 
   const Binding* lookup(const std::string& name) const {
     for (const Scope* s = this; s; s = s->outer) {
@@ -93,6 +99,8 @@ class Lowerer {
   std::string columns_list(const PredicateDef& def) const;
   std::string empty_select(const PredicateDef& def) const;
   bool references(const Clause& c, const std::set<std::string>& keys, int* count) const;
+  std::size_t existential_tail(const PredicateDef& def, const Clause& c,
+                               const std::vector<std::size_t>& order) const;
 
   const ResolvedProgram& p_;
   const SqlDialect& d_;

@@ -43,6 +43,7 @@ q3(Answers) :-
 robot_at(E, T, p(X, Y, Z, Qw, Qx, Qy, Qz)) :-
     pose(E, 'Robot', T0, X, Y, Z, Qw, Qx, Qy, Qz), T0 =< T,
     \+ ( pose(E, 'Robot', T1, _, _, _, _, _, _, _), T1 > T0, T1 =< T ).
+robot_at(E, T, P) :- occasion(E, 'Loc'('Robot', P), B, End), B =< T, T < End.
 
 q4(Answers) :-
     findall(E-T-P, (query_time(E, T), robot_at(E, T, P)), L),

@@ -69,10 +69,15 @@ bisect(Times, T, Lo, Hi, I) :-
     Mid is (Lo + Hi + 1) // 2, arg(Mid, Times, TM),
     (   TM =< T -> bisect(Times, T, Mid, Hi, I) ; Hi1 is Mid - 1, bisect(Times, T, Lo, Hi1, I) ).
 
+% Holds(Loc(Robot, p), t) also holds for the belief occasions Loc(Robot, place) (design.md); occasion/4
+% is indexed on its first two arguments by SWI's JIT indexing, and an episode has a few of them.
 q4(Answers) :-
     findall(E-T-P,
-            ( query_time(E, T), pose_key(E, Key), nb_getval(Key, Times-Values),
-              last_at_or_before(Times, T, I), arg(I, Values, P)
+            ( query_time(E, T),
+              (   pose_key(E, Key), nb_getval(Key, Times-Values),
+                  last_at_or_before(Times, T, I), arg(I, Values, P)
+              ;   occasion(E, 'Loc'('Robot', P), B, End), B =< T, T < End
+              )
             ), L),
     sort(L, Answers).
 
