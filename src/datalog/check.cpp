@@ -70,7 +70,6 @@ class Checker {
     }
     for (auto& [key, def] : p_.preds) {
       for (const Clause* c : def.clauses) analyze(def, *c, true);
-      check_episodes(def);
     }
     stratify();
   }
@@ -383,7 +382,6 @@ class Checker {
     if (report) {
       p_.schedule[&c] = order;
       p_.var_types[&c] = s.types;
-      clause_episodic_[&c] = episodic;
     }
   }
 
@@ -460,21 +458,6 @@ class Checker {
       }
       sink_.error("E040", v->span, "unsafe variable `" + v->name + "` " + what, notes);
       return;
-    }
-  }
-
-  void check_episodes(const PredicateDef& def) {
-    if (!def.episodic) return;
-    for (const Clause* c : def.clauses) {
-      auto it = clause_episodic_.find(c);
-      bool ok = c->kind != ClauseKind::kFact && it != clause_episodic_.end() && it->second;
-      if (!ok) {
-        sink_.error(
-            "E053", c->kind == ClauseKind::kFact ? c->span : c->head.span,
-            "`" + def.display() + "` is tied to an episode by its other rules, but this " +
-                (c->kind == ClauseKind::kFact ? "fact" : "rule") + " is not",
-            {"use trace predicates in every rule of `" + def.name + "`, or name the episode with `@e`"});
-      }
     }
   }
 
@@ -582,7 +565,6 @@ class Checker {
   bool changed_ = false;
   std::set<std::string> reported_conflict_;
   std::map<std::string, std::vector<Type>> fact_types_;  // by predicate key
-  std::map<const Clause*, bool> clause_episodic_;
 };
 
 }  // namespace

@@ -409,6 +409,15 @@ std::string Lowerer::columns_list(const PredicateDef& def) const {
   return s;
 }
 
+std::string Lowerer::every_episode(const PredicateDef& def, const std::string& source, bool values) const {
+  if (!def.episodic) return "SELECT * FROM " + source;
+  // VALUES names its columns column1 (the episode placeholder 0), column2, ...; a relation ep, c0, ...
+  std::string s = "SELECT e.episode";
+  for (int i = 0; i < def.arity; ++i)
+    s += values ? ", f.column" + std::to_string(i + 2) : ", f.c" + std::to_string(i);
+  return s + " FROM episodes AS e, " + source + " AS f";
+}
+
 std::string Lowerer::empty_select(const PredicateDef& def) const {
   std::string s = "SELECT 0";
   for (int i = 0; i < def.arity; ++i) s += ", NULL";
@@ -419,10 +428,12 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
   current_ = &c;
   if (c.kind == ClauseKind::kFact) {
     std::string s = "SELECT 0";
+    std::string row = "(0";
     for (std::size_t i = 0; i < c.head.args.size(); ++i) {
       s += ", " + const_sql(c.head.args[i], def.types[i]);
+      row += ", " + const_sql(c.head.args[i], def.types[i]);
     }
-    return s;
+    return def.episodic ? every_episode(def, "(VALUES " + row + "))", true) : s;
   }
   Scope s;
   const std::vector<std::size_t>& order = p_.schedule.at(&c);
@@ -451,7 +462,14 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
   std::string ep = "0";
   if (def.episodic) {
     const Binding* b = s.lookup(c.head.episode ? *c.head.episode : std::string(kImplicitEpisode));
-    ep = b ? b->sql : "0";
+    if (b) {
+      ep = b->sql;
+    } else {
+      // A rule without trace atoms in a predicate tied to episodes: it holds in every episode.
+      std::string e = alias("e");
+      s.from.push_back("episodes AS " + e);
+      ep = e + ".episode";
+    }
   }
   bool aggregate = false;
   for (const Expr& a : c.head.args) aggregate |= a.kind == ExprKind::kAggregate;
@@ -707,9 +725,10 @@ LoweredProgram Lowerer::run() {
       }
       if (!facts.empty()) {
         // VALUES keeps thousands of facts in one statement (no compound-SELECT limit).
-        base.insert(base.begin(), "SELECT * FROM (VALUES " + join(facts, ", ") + ")");
+        base.insert(base.begin(), every_episode(def, "(VALUES " + join(facts, ", ") + ")", true));
       }
-      if (def.csv_path) base.push_back("SELECT * FROM " + d_.temp_table("cramq_csv_" + sanitize(def.key())));
+      if (def.csv_path)
+        base.push_back(every_episode(def, d_.temp_table("cramq_csv_" + sanitize(def.key())), false));
       if (base.empty()) base.push_back(empty_select(def));
       std::vector<std::string> all = base;
       all.insert(all.end(), rec.begin(), rec.end());
@@ -756,7 +775,8 @@ LoweredProgram Lowerer::run() {
         if (references(*c, keys, nullptr)) continue;
         for (std::string& s : rule_selects(def, *c, false)) base.push_back(s);
       }
-      if (def.csv_path) base.push_back("SELECT * FROM " + d_.temp_table("cramq_csv_" + sanitize(def.key())));
+      if (def.csv_path)
+        base.push_back(every_episode(def, d_.temp_table("cramq_csv_" + sanitize(def.key())), false));
       if (!base.empty())
         init.statements.push_back("INSERT INTO " + rel_[k] + " " + join(base, "\n    UNION "));
       init.statements.push_back("INSERT INTO " + delta_rel_[k] + " SELECT * FROM " + rel_[k]);

@@ -98,6 +98,10 @@ class Lowerer {
   std::string relation(const std::string& key, std::size_t literal_index) const;
   std::string columns_list(const PredicateDef& def) const;
   std::string empty_select(const PredicateDef& def) const;
+  // SELECT of the rows of `source` (a VALUES list when `values`, else a relation; episode 0 first, then
+  // the columns), in every episode when `def` is tied to episodes: the facts of a predicate whose rules
+  // use the trace hold in each episode.
+  std::string every_episode(const PredicateDef& def, const std::string& source, bool values) const;
   bool references(const Clause& c, const std::set<std::string>& keys, int* count) const;
   std::size_t existential_tail(const PredicateDef& def, const Clause& c,
                                const std::vector<std::size_t>& order) const;

@@ -126,6 +126,21 @@ TEST_F(EngineTest, InlineFactColumnsAreTypedLikeCsvColumns) {
               ElementsAre("- | Cup1 | 3"));
 }
 
+// A fact, or a rule without trace atoms, in a predicate whose other rules are tied to episodes holds
+// in every episode.
+TEST_F(EngineTest, FactsOfAnEpisodeTiedPredicateHoldInEveryEpisode) {
+  auto engine = open_engine(path());
+  EXPECT_THAT(answers(*engine,
+                      "Watched(Cup1). Watched(o) :- TaskGoal(t, Achieve(ObjectInHand(o))), "
+                      "TaskOutcome(t, Failed). ?- Watched(o)."),
+              ElementsAre("ep-1 | Bowl1", "ep-1 | Cup1", "ep-2 | Cup1"));
+  EXPECT_THAT(answers(*engine, "Late(e) :- TaskEnd(t, e), e > 50s. Late(e) :- e = 99s. ?- Late(e), e > 90s."),
+              ElementsAre("ep-1 | 99.000s", "ep-1 | 100.000s", "ep-2 | 99.000s"));
+  // Also in a recursive predicate.
+  EXPECT_THAT(answers(*engine, "Reach(Counter). Reach(x) :- Reach(y), Holds(Loc(x, y), 20s). ?- Reach(x)."),
+              ElementsAre("ep-1 | Counter", "ep-1 | Robot", "ep-2 | Counter"));
+}
+
 TEST_F(EngineTest, BadCsvFieldIsReportedWithLine) {
   std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/bad.csv";
   std::ofstream(csv) << "Cup1,1\nCup2,x y\n";

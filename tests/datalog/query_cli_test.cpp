@@ -35,16 +35,19 @@ CliRun run_binary(const std::string& args) {
   return r;
 }
 
+// One database per test: ctest runs the tests of this suite as parallel processes, and a shared file
+// rebuilt by each process's setup would be rewritten under another's query.
 class QueryCliTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    TestDb db("cli");
+  void SetUp() override {
+    name_ = std::string("cli-") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    TestDb db(name_);
     kitchen_ = build_kitchen(db);
   }
-  static std::string db() { return std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/cli.db"; }
-  static Kitchen kitchen_;
+  std::string db() const { return std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + ".db"; }
+  std::string name_;
+  Kitchen kitchen_;
 };
-Kitchen QueryCliTest::kitchen_;
 
 TEST_F(QueryCliTest, PrintsATableWithTheEpisodeColumn) {
   CliRun r = run_binary(
@@ -96,7 +99,7 @@ TEST_F(QueryCliTest, SqlExplainAndDumpAfter) {
 }
 
 TEST_F(QueryCliTest, QueryFileAndLimit) {
-  std::string file = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/q.dl";
+  std::string file = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + ".dl";
   std::ofstream(file) << "% all tasks\n?- Task(t).\n";
   CliRun r = run_binary("query " + db() + " --no-lib -f " + file + " --limit 3");
   EXPECT_EQ(r.code, 0);
