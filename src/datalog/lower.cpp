@@ -339,6 +339,7 @@ void Lowerer::lower_literal(Scope& s, const Clause& c, const Literal& l, std::si
     }
     case LiteralKind::kNegated: {
       flush_deferred(s);
+      if (inline_negation(s, l.atom)) return;
       int variants = 1;
       if (const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size()))
         variants = builtin_variants(*b, l.atom);
@@ -401,6 +402,87 @@ void Lowerer::lower_literal(Scope& s, const Clause& c, const Literal& l, std::si
       return;
     }
   }
+}
+
+bool Lowerer::recursive_pred(const std::string& key) const {
+  std::set<std::string> seen;
+  std::vector<std::string> stack{key};
+  while (!stack.empty()) {
+    std::string k = stack.back();
+    stack.pop_back();
+    auto it = p_.preds.find(k);
+    if (it == p_.preds.end()) continue;
+    for (const Clause* c : it->second.clauses) {
+      if (c->kind != ClauseKind::kRule) continue;
+      for (const Literal& l : c->body) {
+        if (l.kind == LiteralKind::kCompare) continue;
+        std::string to = PredicateDef::key_of(l.atom.pred, l.atom.closure, l.atom.args.size());
+        if (to == key) return true;
+        if (p_.preds.count(to) && seen.insert(to).second) stack.push_back(to);
+      }
+    }
+  }
+  return false;
+}
+
+// `not P(args)` for a user predicate P that is not recursive, has rules only (no facts or CSV rows)
+// and no aggregates: one NOT EXISTS per rule of P, over that rule's body with its head bound to the
+// outer values. A correlated seek per outer row, where NOT EXISTS over P's CTE would compute P for the
+// whole corpus first (TopLevelFailureError's `not Recovered(e)`). Returns false when P does not
+// qualify; the caller then uses the CTE.
+bool Lowerer::inline_negation(Scope& s, const Atom& a) {
+  if (find_builtin(a.pred, a.closure, a.args.size()) || delta_literal_ != static_cast<std::size_t>(-1))
+    return false;
+  const std::string key = PredicateDef::key_of(a.pred, a.closure, a.args.size());
+  auto it = p_.preds.find(key);
+  if (it == p_.preds.end() || it->second.csv_path || it->second.closure || it->second.clauses.empty())
+    return false;
+  const PredicateDef& def = it->second;
+  for (const Clause* c : def.clauses) {
+    if (c->kind != ClauseKind::kRule || !p_.schedule.count(c)) return false;
+    for (const Expr& h : c->head.args)
+      if (h.kind == ExprKind::kAggregate || h.kind == ExprKind::kCompound || h.kind == ExprKind::kArith)
+        return false;
+    for (const Literal& l : c->body)
+      if (l.kind != LiteralKind::kCompare)
+        if (const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size()))
+          if (builtin_variants(*b, l.atom) > 1) return false;
+  }
+  if (recursive_pred(key)) return false;
+  for (const Clause* c : def.clauses) {
+    // The rule's variables live in their own scope (no outer lookups: its `t` is not the caller's `t`);
+    // its head variables start bound to the caller's values.
+    Scope sub;
+    sub.free_tables = 0;
+    std::vector<std::string> conditions;
+    for (std::size_t i = 0; i < a.args.size(); ++i) {
+      const Expr& arg = a.args[i];
+      if (arg.kind == ExprKind::kAnon) continue;
+      Type t;
+      std::string value = expr_sql(s, arg, def.types[i], &t);
+      const Expr& h = c->head.args[i];
+      if (h.kind == ExprKind::kVar && !sub.vars.count(h.name)) {
+        sub.vars[h.name] = Binding{value, t == Type::kUnknown ? def.types[i] : t};
+      } else if (h.kind == ExprKind::kVar) {
+        conditions.push_back(sub.vars[h.name].sql + " = " + value);
+      } else {
+        conditions.push_back(value + " = " + const_sql(h, def.types[i]));
+      }
+    }
+    if (def.episodic) {
+      const Binding* e = s.lookup(episode_var_of(a));
+      if (!e) return false;  // unreachable after check: a negated episode atom has its episode bound
+      sub.vars[c->head.episode ? *c->head.episode : std::string(kImplicitEpisode)] = *e;
+    }
+    const Clause* saved = current_;
+    current_ = c;
+    for (std::size_t index : p_.schedule.at(c)) lower_literal(sub, *c, c->body[index], index, 0);
+    flush_deferred(sub);
+    current_ = saved;
+    sub.where.insert(sub.where.end(), conditions.begin(), conditions.end());
+    s.where.push_back("NOT EXISTS (" + exists_sql(sub, terms_src_, term_args_src_) + ")");
+  }
+  return true;
 }
 
 std::string Lowerer::columns_list(const PredicateDef& def) const {

@@ -366,6 +366,15 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     return;
   }
   std::string oc = alias("oc");
+  if (occ.kind == ExprKind::kCompound && !occ.is_ground()) {
+    // A pattern (Loc(Robot, p)): its few matching terms first, then one seek per term on the key
+    // (term, episode, t_begin); the other way round reads every earlier occasion of the episode.
+    bind(s, occ, oc + ".term", Type::kTerm);
+    s.from.push_back("occasions AS " + oc);
+    bind_episode(s, a, oc + ".episode");
+    interval(ts, oc + ".t_begin", oc + ".t_end");
+    return;
+  }
   s.from.push_back("occasions AS " + oc);
   if (occ.kind == ExprKind::kVar && s.lookup(occ.name)) {
     // A goal read from the trace: Holds(Achieve(s), t) means Holds(s, t).

@@ -103,6 +103,8 @@ class Lowerer {
   // use the trace hold in each episode.
   std::string every_episode(const PredicateDef& def, const std::string& source, bool values) const;
   bool references(const Clause& c, const std::set<std::string>& keys, int* count) const;
+  bool inline_negation(Scope& s, const Atom& a);
+  bool recursive_pred(const std::string& key) const;
   std::size_t existential_tail(const PredicateDef& def, const Clause& c,
                                const std::vector<std::size_t>& order) const;
 
