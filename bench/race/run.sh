@@ -127,7 +127,9 @@ measure_corpus() {  # $1 = label
   local variant
   for variant in tuned naive; do
     echo "[$label] SWI-Prolog, $variant" >&2
-    /usr/bin/time -v swipl "$here/prolog/run.pl" "$variant" "$dir/facts.pl" "$dir/query_times.pl" "$runs" "$timeout" \
+    # The tuned pose index of the large corpus (15 M samples in nb_setval arrays) lives on the global
+    # stack, far beyond swipl's 1 GB default.
+    /usr/bin/time -v swipl --stack_limit=16g "$here/prolog/run.pl" "$variant" "$dir/facts.pl" "$dir/query_times.pl" "$runs" "$timeout" \
         > "$dir/$variant.out" 2> "$dir/$variant.time" || { tail -5 "$dir/$variant.time" >&2; }
     awk -v l="$label" -v v="$variant" '$1 == "load" { print l, "load", v, $2; next }
                                        { print l, v, tolower($1), $2, $3, $4 }' "$dir/$variant.out" >> "$results"

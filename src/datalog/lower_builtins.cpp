@@ -57,6 +57,8 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
   };
   auto tasks_row = [&](const char* column_for_arg1, Type t1, bool not_null) {
     std::string tk = reuse(x[0], "tk", "task");
+    const bool task_known = x[0].kind != ExprKind::kVar || s.lookup(x[0].name) != nullptr;
+    std::size_t task_table = s.from.size();
     if (tk.empty()) {
       tk = alias("tk");
       s.from.push_back("tasks AS " + tk);
@@ -65,6 +67,14 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     if (column_for_arg1) {
       if (not_null) s.where.push_back(tk + "." + column_for_arg1 + " IS NOT NULL");
       bind(s, x[1], tk + "." + column_for_arg1, t1);
+    }
+    if (!task_known && task_table + 1 < s.from.size() && s.from[task_table] == "tasks AS " + tk) {
+      // A task not yet known, matched against a pattern (TaskGoal(second, Achieve(ObjectInHand(obj)))
+      // with obj known): the pattern's few terms first, then the task by (goal, episode); the other way
+      // round reads every task of the episode. A known task (from Subtask+) is one key lookup first.
+      std::string row = s.from[task_table];
+      s.from.erase(s.from.begin() + static_cast<std::ptrdiff_t>(task_table));
+      s.from.push_back(row);
     }
     bind_episode(s, a, tk + ".episode");
     anchor(s, a, x[0]);

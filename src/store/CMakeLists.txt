@@ -1,5 +1,6 @@
 # cramq_store: the SQLite schema, the database handle and the importer (log -> tables).
 # schema.sql is embedded into the library at configure time; editing it re-runs CMake.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS schema.sql)
 file(READ "${CMAKE_CURRENT_SOURCE_DIR}/schema.sql" CRAMQ_SCHEMA_SQL)
 configure_file(schema_sql.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/schema_sql.cpp" @ONLY)
 

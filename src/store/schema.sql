@@ -64,7 +64,7 @@ CREATE TABLE tasks (
 );
 CREATE INDEX tasks_by_parent ON tasks (parent);
 CREATE INDEX tasks_top_level ON tasks (episode) WHERE parent IS NULL;
-CREATE INDEX tasks_by_goal ON tasks (goal) WHERE goal IS NOT NULL;
+CREATE INDEX tasks_by_goal ON tasks (goal, episode) WHERE goal IS NOT NULL;
 CREATE INDEX tasks_by_name ON tasks (name, episode);
 
 -- Subtask+ as a lookup: one row per (ancestor, descendant) pair with depth >= 1.
