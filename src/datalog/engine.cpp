@@ -40,6 +40,13 @@ bool read_file(const std::string& path, std::string& out) {
   return true;
 }
 
+// The first three words of a statement (`INSERT INTO temp.cramq_n_Even_1`), to name it in --explain.
+std::string statement_head(const std::string& sql) {
+  std::size_t end = 0;
+  for (int words = 0; words < 3 && end != std::string::npos; ++words) end = sql.find(' ', end + 1);
+  return sql.substr(0, end);
+}
+
 // Reads allowed everywhere; writes only to the temp schema, where the iteration driver works.
 int authorize(void*, int action, const char* a1, const char*, const char* db, const char*) {
   switch (action) {
@@ -126,6 +133,7 @@ struct CsvData {
   int arity = 0;
   std::vector<std::vector<Expr>> rows;
   std::vector<Type> types;  // per column (fact_column_type)
+  bool loaded = false;      // its temp table holds the rows for the engine's lifetime
 };
 
 struct QueryEngine::Impl {
@@ -139,7 +147,21 @@ struct QueryEngine::Impl {
   std::map<std::int64_t, std::string> episode_names;
   std::map<std::int64_t, std::string> term_texts;
 
+  // Rendering answers looks up one term, pose or episode name per distinct value: thousands per run,
+  // so the statements are prepared once.
+  sqlite3_stmt* term_lookup = nullptr;
+  sqlite3_stmt* pose_lookup = nullptr;
+  sqlite3_stmt* episode_lookup = nullptr;
+
+  sqlite3_stmt* cached(sqlite3_stmt*& st, const char* sql) {
+    if (!st) sqlite3_prepare_v2(db, sql, -1, &st, nullptr);
+    return st;
+  }
+
   ~Impl() {
+    sqlite3_finalize(term_lookup);
+    sqlite3_finalize(pose_lookup);
+    sqlite3_finalize(episode_lookup);
     if (db) {
       unregister_pose_functions(db);
       sqlite3_close_v2(db);
@@ -272,28 +294,19 @@ struct QueryEngine::Impl {
         }
       }
     }
-    for (const CsvData& c : csv) {
+    for (CsvData& c : csv) {
+      // Without term columns a CSV's rows do not depend on the run's catalog: load them once, for the
+      // engine's lifetime. Term columns may hold program-only ids, which are per run.
+      const bool per_run = std::find(c.types.begin(), c.types.end(), Type::kTerm) != c.types.end();
+      if (!per_run && c.loaded) continue;
       std::string key = PredicateDef::key_of(c.name, false, static_cast<std::size_t>(c.arity));
       std::string table;
       for (char ch : key) table += (ch == '/') ? '_' : ch;
       table = "cramq_csv_" + table;
-      cleanup.push_back("DROP TABLE IF EXISTS temp." + table);
+      if (per_run) cleanup.push_back("DROP TABLE IF EXISTS temp." + table);
       CRAMQ_RETURN_IF_ERROR(exec(dialect->create_temp_table(table, c.arity)));
-      std::string ins = "INSERT INTO temp." + table + " VALUES (0";
-      for (int i = 0; i < c.arity; ++i) ins += ", ?" + std::to_string(i + 1);
-      ins += ")";
-      SqliteTermCatalog& cat = const_cast<SqliteTermCatalog&>(catalog);
-      CRAMQ_RETURN_IF_ERROR(exec("BEGIN"));
-      for (const auto& row : c.rows) {
-        std::vector<SqlParam> ps;
-        for (std::size_t i = 0; i < row.size(); ++i) ps.push_back(csv_value(row[i], c.types[i], cat));
-        Status s = run_with_params(ins, ps, nullptr);
-        if (!s) {
-          (void)exec("ROLLBACK");
-          return s;
-        }
-      }
-      CRAMQ_RETURN_IF_ERROR(exec("COMMIT"));
+      CRAMQ_RETURN_IF_ERROR(load_csv(c, table, const_cast<SqliteTermCatalog&>(catalog)));
+      c.loaded = !per_run;
     }
     for (const std::string& t : lowered.cleanup)
       cleanup.push_back(dialect->drop_temp_table(t.substr(t.find('.') + 1)));
@@ -325,6 +338,43 @@ struct QueryEngine::Impl {
     return Status::ok();
   }
 
+  // The rows of `c` into temp.`table`, in one transaction, through one prepared INSERT.
+  Status load_csv(const CsvData& c, const std::string& table, SqliteTermCatalog& catalog) {
+    std::string ins = "INSERT INTO temp." + table + " VALUES (0";
+    for (int i = 0; i < c.arity; ++i) ins += ", ?" + std::to_string(i + 1);
+    ins += ")";
+    sqlite3_stmt* st = nullptr;
+    int rc = sqlite3_prepare_v2(db, ins.c_str(), -1, &st, nullptr);
+    if (rc != SQLITE_OK) {
+      std::string m = sqlite3_errmsg(db);
+      sqlite3_finalize(st);
+      return sql_error(rc, m);
+    }
+    CRAMQ_RETURN_IF_ERROR(exec("BEGIN"));
+    for (const auto& row : c.rows) {
+      for (std::size_t i = 0; i < row.size(); ++i) {
+        const SqlParam p = csv_value(row[i], c.types[i], catalog);
+        const int idx = static_cast<int>(i + 1);
+        if (p.kind == SqlParam::Kind::kInt)
+          sqlite3_bind_int64(st, idx, p.i);
+        else if (p.kind == SqlParam::Kind::kReal)
+          sqlite3_bind_double(st, idx, p.d);
+        else
+          sqlite3_bind_text(st, idx, p.s.c_str(), static_cast<int>(p.s.size()), SQLITE_TRANSIENT);
+      }
+      rc = sqlite3_step(st);
+      sqlite3_reset(st);
+      if (rc != SQLITE_DONE) {
+        std::string m = sqlite3_errmsg(db);
+        sqlite3_finalize(st);
+        (void)exec("ROLLBACK");
+        return sql_error(rc, m);
+      }
+    }
+    sqlite3_finalize(st);
+    return exec("COMMIT");
+  }
+
   // A CSV field as the SQL value of its column's type.
   static SqlParam csv_value(const Expr& e, Type type, SqliteTermCatalog& catalog) {
     SqlParam p;
@@ -342,6 +392,40 @@ struct QueryEngine::Impl {
     return p;
   }
 
+  // SQLite's EXPLAIN QUERY PLAN of one statement, one line per plan node, indented by depth.
+  Result<std::string> plan_of(const std::string& statement, const std::vector<SqlParam>& params) {
+    sqlite3_stmt* st = nullptr;
+    std::string sql = "EXPLAIN QUERY PLAN " + statement;
+    int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
+    if (rc != SQLITE_OK) {
+      std::string m = sqlite3_errmsg(db);
+      sqlite3_finalize(st);
+      return sql_error(rc, m);
+    }
+    const int count = sqlite3_bind_parameter_count(st);
+    for (int idx = 1; idx <= count && idx <= static_cast<int>(params.size()); ++idx) {
+      const SqlParam& p = params[static_cast<std::size_t>(idx - 1)];
+      if (p.kind == SqlParam::Kind::kInt)
+        sqlite3_bind_int64(st, idx, p.i);
+      else if (p.kind == SqlParam::Kind::kReal)
+        sqlite3_bind_double(st, idx, p.d);
+      else
+        sqlite3_bind_text(st, idx, p.s.c_str(), -1, SQLITE_TRANSIENT);
+    }
+    std::string out;
+    std::map<int, int> depth;
+    while (sqlite3_step(st) == SQLITE_ROW) {
+      int id = sqlite3_column_int(st, 0);
+      int parent = sqlite3_column_int(st, 1);
+      int d = depth.count(parent) ? depth[parent] + 1 : 0;
+      depth[id] = d;
+      out += std::string(static_cast<std::size_t>(2 * d), ' ') +
+             reinterpret_cast<const char*>(sqlite3_column_text(st, 3)) + "\n";
+    }
+    sqlite3_finalize(st);
+    return out;
+  }
+
   std::string term_text(std::int64_t id, const SqliteTermCatalog& catalog) {
     if (const std::string* t = catalog.text(id)) return *t;
     auto it = term_texts.find(id);
@@ -349,7 +433,7 @@ struct QueryEngine::Impl {
     std::string text;
     sqlite3_stmt* st = nullptr;
     if (id < 0) {
-      sqlite3_prepare_v2(db, "SELECT x, y, z, qw, qx, qy, qz FROM poses WHERE pose = ?1", -1, &st, nullptr);
+      st = cached(pose_lookup, "SELECT x, y, z, qw, qx, qy, qz FROM poses WHERE pose = ?1");
       sqlite3_bind_int64(st, 1, -id);
       if (sqlite3_step(st) == SQLITE_ROW) {
         Pose p;
@@ -362,7 +446,7 @@ struct QueryEngine::Impl {
         text = "Pose#" + std::to_string(-id);
       }
     } else {
-      sqlite3_prepare_v2(db, "SELECT text FROM terms WHERE term = ?1", -1, &st, nullptr);
+      st = cached(term_lookup, "SELECT text FROM terms WHERE term = ?1");
       sqlite3_bind_int64(st, 1, id);
       if (sqlite3_step(st) == SQLITE_ROW) {
         text = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
@@ -370,7 +454,7 @@ struct QueryEngine::Impl {
         text = "Term#" + std::to_string(id);
       }
     }
-    sqlite3_finalize(st);
+    sqlite3_reset(st);
     term_texts[id] = text;
     return text;
   }
@@ -380,11 +464,10 @@ struct QueryEngine::Impl {
     auto it = episode_names.find(id);
     if (it != episode_names.end()) return it->second;
     std::string name = "Episode#" + std::to_string(id);
-    sqlite3_stmt* st = nullptr;
-    sqlite3_prepare_v2(db, "SELECT name FROM episodes WHERE episode = ?1", -1, &st, nullptr);
+    sqlite3_stmt* st = cached(episode_lookup, "SELECT name FROM episodes WHERE episode = ?1");
     sqlite3_bind_int64(st, 1, id);
     if (sqlite3_step(st) == SQLITE_ROW) name = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-    sqlite3_finalize(st);
+    sqlite3_reset(st);
     episode_names[id] = name;
     return name;
   }
@@ -663,34 +746,30 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
   impl_->deadline.active = false;
   Status s = impl_->setup(catalog, comp->lowered, cleanup);
   std::string out;
-  if (s) {
-    sqlite3_stmt* st = nullptr;
-    std::string sql = "EXPLAIN QUERY PLAN " + comp->lowered.query;
-    int rc = sqlite3_prepare_v2(impl_->db, sql.c_str(), -1, &st, nullptr);
-    if (rc != SQLITE_OK) {
-      s = impl_->sql_error(rc, sqlite3_errmsg(impl_->db));
-    } else {
-      for (std::size_t i = 0; i < comp->lowered.params.size(); ++i) {
-        const SqlParam& p = comp->lowered.params[i];
-        int idx = static_cast<int>(i + 1);
-        if (p.kind == SqlParam::Kind::kInt)
-          sqlite3_bind_int64(st, idx, p.i);
-        else if (p.kind == SqlParam::Kind::kReal)
-          sqlite3_bind_double(st, idx, p.d);
-        else
-          sqlite3_bind_text(st, idx, p.s.c_str(), -1, SQLITE_TRANSIENT);
-      }
-      std::map<int, int> depth;
-      while (sqlite3_step(st) == SQLITE_ROW) {
-        int id = sqlite3_column_int(st, 0);
-        int parent = sqlite3_column_int(st, 1);
-        int d = depth.count(parent) ? depth[parent] + 1 : 0;
-        depth[id] = d;
-        out += std::string(static_cast<std::size_t>(2 * d), ' ') +
-               reinterpret_cast<const char*>(sqlite3_column_text(st, 3)) + "\n";
-      }
-      sqlite3_finalize(st);
+  // The iteration driver's statements first (they ran in setup, so their temp tables exist to plan
+  // against), each under a header; then the query. Without a driver, just the query's plan.
+  const LoweredProgram& lowered = comp->lowered;
+  for (std::size_t n = 0; s && n < lowered.script.size(); ++n) {
+    const ScriptStep& step = lowered.script[n];
+    for (std::size_t i = 0; s && i < step.statements.size(); ++i) {
+      const std::string& sql = step.statements[i];
+      if (sql.rfind("INSERT", 0) != 0 && sql.rfind("SELECT", 0) != 0 && sql.rfind("WITH", 0) != 0) continue;
+      out += "-- step " + std::to_string(n + 1) + (step.loop ? " (each round)" : "") + ", statement " +
+             std::to_string(i + 1) + ": " + statement_head(sql) + " ...\n";
+      Result<std::string> plan = impl_->plan_of(sql, lowered.params);
+      if (!plan)
+        s = plan.status();
+      else
+        out += *plan;
     }
+  }
+  if (s) {
+    if (!lowered.script.empty()) out += "-- query\n";
+    Result<std::string> plan = impl_->plan_of(lowered.query, lowered.params);
+    if (!plan)
+      s = plan.status();
+    else
+      out += *plan;
   }
   for (const std::string& c : cleanup) (void)impl_->exec(c);
   if (!s) return s;

@@ -22,6 +22,7 @@ CREATE TABLE episodes (
   events_dropped INTEGER NOT NULL DEFAULT 0,
   imported_at    TEXT    NOT NULL
 );
+CREATE INDEX episodes_by_name ON episodes (name);
 
 CREATE TABLE terms (
   term    INTEGER PRIMARY KEY,
@@ -66,6 +67,7 @@ CREATE INDEX tasks_by_parent ON tasks (parent);
 CREATE INDEX tasks_top_level ON tasks (episode) WHERE parent IS NULL;
 CREATE INDEX tasks_by_goal ON tasks (goal, episode) WHERE goal IS NOT NULL;
 CREATE INDEX tasks_by_name ON tasks (name, episode);
+CREATE INDEX tasks_by_outcome ON tasks (outcome, goal);
 
 -- Subtask+ as a lookup: one row per (ancestor, descendant) pair with depth >= 1.
 CREATE TABLE task_closure (

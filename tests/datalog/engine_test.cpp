@@ -141,6 +141,25 @@ TEST_F(EngineTest, FactsOfAnEpisodeTiedPredicateHoldInEveryEpisode) {
               ElementsAre("ep-1 | Counter", "ep-1 | Robot", "ep-2 | Counter"));
 }
 
+// --explain shows the plans of the iteration driver's statements too, not only the final SELECT.
+TEST_F(EngineTest, ExplainShowsEveryStatementOfTheIterationDriver) {
+  auto engine = open_engine(path());
+  const std::string program =
+      "Even(Z). Odd(y) :- Even(x), S(x, y). Even(y) :- Odd(x), S(x, y). S(Z, A). S(A, B). S(B, C). "
+      "?- Even(x).";
+  Result<std::string> plan = engine->explain(program, "<test>", {});
+  ASSERT_TRUE(plan.is_ok()) << plan.status().message();
+  EXPECT_THAT(*plan, HasSubstr("(each round), statement"));
+  EXPECT_THAT(*plan, HasSubstr("INSERT INTO temp.cramq_n_Even_1 ..."));
+  EXPECT_THAT(*plan, HasSubstr("EXCEPT"));  // a round's plan: the new rows minus the known ones
+  EXPECT_THAT(*plan, HasSubstr("-- query\nSCAN temp.cramq_r_q_Query_1"));
+  // A program without the driver: just the query's plan, no headers.
+  Result<std::string> simple = engine->explain("?- TopLevel(t).", "<test>", {});
+  ASSERT_TRUE(simple.is_ok());
+  EXPECT_THAT(*simple, ::testing::Not(HasSubstr("--")));
+  EXPECT_THAT(answers(*engine, program), ElementsAre("- | B", "- | Z"));  // Z, A, B, C alternate
+}
+
 TEST_F(EngineTest, BadCsvFieldIsReportedWithLine) {
   std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/bad.csv";
   std::ofstream(csv) << "Cup1,1\nCup2,x y\n";

@@ -123,7 +123,9 @@ class QueryEngine {
   // with `?N` placeholders and, after it, the bound parameter values as an SQL comment.
   Result<std::string> compile_sql(std::string_view program, std::string_view source_name,
                                   const RunOptions& options, std::vector<Diagnostic>* diagnostics = nullptr);
-  // SQLite's EXPLAIN QUERY PLAN of the final statement, one line per plan node, indented by depth.
+  // SQLite's EXPLAIN QUERY PLAN, one line per plan node, indented by depth: of the final statement,
+  // and, when the program needs the iteration driver, first of each of its statements (under a
+  // `-- step N, statement M: ...` header; the query then under `-- query`).
   Result<std::string> explain(std::string_view program, std::string_view source_name,
                               const RunOptions& options, std::vector<Diagnostic>* diagnostics = nullptr);
   // The text output of one compiler pass (see pass_names()).
