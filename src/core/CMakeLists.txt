@@ -2,6 +2,7 @@
 add_library(cramq_core
   status.cpp
   term.cpp
+  term_key.cpp
   time.cpp)
 add_library(cramq::core ALIAS cramq_core)
 target_include_directories(cramq_core PUBLIC

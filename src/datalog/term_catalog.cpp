@@ -1,6 +1,7 @@
 #include "term_catalog.h"
 
 #include "cramq/core/term.h"
+#include "cramq/core/term_key.h"
 #include "parser.h"
 
 namespace cramq::datalog {
@@ -37,45 +38,39 @@ const std::string* SqliteTermCatalog::text(std::int64_t id) const {
   return i < program_.size() ? &program_[i].text : nullptr;
 }
 
+// One seek on the UNIQUE terms.key: the same hash-cons key the importer interned the term by.
 std::int64_t SqliteTermCatalog::lookup(const Expr& e, const std::vector<std::int64_t>& args) {
-  std::string sql;
+  std::string key;
   switch (e.kind) {
     case ExprKind::kSymbol:
-      sql = "SELECT term FROM terms WHERE functor = ?1 AND arity = 0 AND kind = 1";
+      key = atom_key(TermKind::kAtom, e.name);
       break;
     case ExprKind::kString:
-      sql = "SELECT term FROM terms WHERE functor = ?1 AND arity = 0 AND kind = 4";
+      key = atom_key(TermKind::kString, e.name);
       break;
     case ExprKind::kInt:
     case ExprKind::kTime:
-      sql = "SELECT term FROM terms WHERE kind = 2 AND ival = ?2";
+      key = integer_key(e.ival);
       break;
     case ExprKind::kFloat:
-      sql = "SELECT term FROM terms WHERE kind = 3 AND fval = ?3";
+      key = float_key(e.fval);
       break;
     case ExprKind::kCompound:
-      sql = "SELECT t.term FROM terms t WHERE t.functor = ?1 AND t.arity = " + std::to_string(args.size()) +
-            " AND t.kind = 5";
-      for (std::size_t i = 0; i < args.size(); ++i) {
-        sql +=
-            " AND EXISTS (SELECT 1 FROM term_args a WHERE a.term = t.term AND a.pos = " + std::to_string(i) +
-            " AND a.arg = " + std::to_string(args[i]) + ")";
-      }
+      key = compound_key(e.name, args);
       break;
     default:
       return 0;
   }
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
-    sqlite3_finalize(st);
+  if (!by_key_ &&
+      sqlite3_prepare_v2(db_, "SELECT term FROM terms WHERE key = ?1", -1, &by_key_, nullptr) != SQLITE_OK) {
+    sqlite3_finalize(by_key_);
+    by_key_ = nullptr;
     return 0;
   }
-  sqlite3_bind_text(st, 1, e.name.c_str(), static_cast<int>(e.name.size()), SQLITE_TRANSIENT);
-  if (sql.find("?2") != std::string::npos) sqlite3_bind_int64(st, 2, e.ival);
-  if (sql.find("?3") != std::string::npos) sqlite3_bind_double(st, 3, e.fval);
+  sqlite3_bind_blob(by_key_, 1, key.data(), static_cast<int>(key.size()), SQLITE_TRANSIENT);
   std::int64_t id = 0;
-  if (sqlite3_step(st) == SQLITE_ROW) id = sqlite3_column_int64(st, 0);
-  sqlite3_finalize(st);
+  if (sqlite3_step(by_key_) == SQLITE_ROW) id = sqlite3_column_int64(by_key_, 0);
+  sqlite3_reset(by_key_);
   return id;
 }
 

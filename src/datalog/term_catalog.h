@@ -1,5 +1,5 @@
-// The engine's TermCatalog: finds a program's ground terms in the database's `terms` table by
-// structure (functor, arity, argument ids), and gives terms the database does not hold program-only
+// The engine's TermCatalog: finds a program's ground terms in the database's `terms` table by their
+// hash-cons key (kind, payload, argument ids), and gives terms the database does not hold program-only
 // ids, which live in temp tables for the duration of one run.
 #pragma once
 
@@ -16,6 +16,9 @@ namespace cramq::datalog {
 class SqliteTermCatalog final : public TermCatalog {
  public:
   explicit SqliteTermCatalog(sqlite3* db) : db_(db) {}
+  ~SqliteTermCatalog() override { sqlite3_finalize(by_key_); }
+  SqliteTermCatalog(const SqliteTermCatalog&) = delete;
+  SqliteTermCatalog& operator=(const SqliteTermCatalog&) = delete;
   std::int64_t id(const Expr& ground) override;
   void mark_stored(const Expr& ground) override {
     if (id(ground) >= kProgramTermBase) stored_program_term_ = true;
@@ -40,6 +43,7 @@ class SqliteTermCatalog final : public TermCatalog {
  private:
   std::int64_t lookup(const Expr& e, const std::vector<std::int64_t>& args);
   sqlite3* db_;
+  sqlite3_stmt* by_key_ = nullptr;
   std::map<std::string, std::int64_t> cache_;
   std::vector<ProgramTerm> program_;
   bool stored_program_term_ = false;

@@ -14,18 +14,11 @@
 
 #include "cramq/core/status.h"
 #include "cramq/core/term.h"
+#include "cramq/core/term_key.h"
 #include "cramq/log/records.h"
 #include "statement.h"
 
 namespace cramq::store {
-
-// The hash-cons key of a term, from its kind and payload (see docs/schema.md for the byte layout).
-std::string atom_key(TermKind kind, std::string_view name);  // kAtom, kString
-std::string integer_key(std::int64_t value);
-std::string float_key(double value);
-std::string compound_key(std::string_view functor, const std::vector<std::int64_t>& args);
-std::string designator_key(std::int64_t episode, std::uint64_t log_id);
-std::string pose_key(const Pose& pose);
 
 class TermInterner {
  public:

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cramq/core/term_key.h"
+
 #include <fstream>
 #include <sstream>
 
@@ -74,21 +76,17 @@ std::int64_t TestDb::add_term(int kind, const std::string& functor, const std::v
 }
 
 std::int64_t TestDb::atom(const std::string& name) {
-  return add_term(1, name, {}, 0, 0, name, "a:" + name);
+  return add_term(1, name, {}, 0, 0, name, atom_key(TermKind::kAtom, name));
 }
 
 std::int64_t TestDb::integer(std::int64_t v) {
-  return add_term(2, "", {}, v, static_cast<double>(v), std::to_string(v), "i:" + std::to_string(v));
+  return add_term(2, "", {}, v, static_cast<double>(v), std::to_string(v), integer_key(v));
 }
 
 std::int64_t TestDb::compound(const std::string& functor, const std::vector<std::int64_t>& args) {
   std::string text = functor + "(";
-  std::string key = "c:" + functor;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    text += (i ? ", " : "") + text_.at(args[i]);
-    key += ":" + std::to_string(args[i]);
-  }
-  return add_term(5, functor, args, 0, 0, text + ")", key);
+  for (std::size_t i = 0; i < args.size(); ++i) text += (i ? ", " : "") + text_.at(args[i]);
+  return add_term(5, functor, args, 0, 0, text + ")", compound_key(functor, args));
 }
 
 std::int64_t TestDb::episode(const std::string& name) {
@@ -162,7 +160,7 @@ void TestDb::pose_stream(std::int64_t episode, const std::string& frame,
 std::int64_t TestDb::designator(std::int64_t episode, std::int64_t t_created) {
   ++designators_;
   std::int64_t id = add_term(6, "", {}, episode, 0, "Desig#" + std::to_string(designators_),
-                             "d:" + std::to_string(episode) + ":" + std::to_string(designators_));
+                             designator_key(episode, static_cast<std::uint64_t>(designators_)));
   exec("INSERT INTO designators VALUES (" + std::to_string(id) + ", " + std::to_string(episode) + ", " +
        std::to_string(designators_) + ", 'object', " + std::to_string(t_created) + ")");
   return id;

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cramq/core/term_key.h"
+
 namespace cramq::report::testing {
 namespace {
 
@@ -100,23 +102,39 @@ std::string null_or(std::int64_t v) {
 }
 }  // namespace
 
+namespace {
+std::string blob_literal(const std::string& bytes) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string out = "X'";
+  for (unsigned char c : bytes) {
+    out += hex[c >> 4];
+    out += hex[c & 15];
+  }
+  return out + "'";
+}
+}  // namespace
+
 std::int64_t TestDatabase::intern(const Term& t) {
   const std::string text = t.to_string();
+  std::vector<std::int64_t> args;
+  for (const Term& a : t.args()) args.push_back(intern(a));
+  // The importer's hash-cons key (docs/schema.md), so that the query engine finds these terms.
+  const std::string key = t.kind() == TermKind::kInteger    ? integer_key(t.int_value())
+                          : t.kind() == TermKind::kCompound ? compound_key(t.name(), args)
+                                                            : atom_key(t.kind(), t.name());
   sqlite3_stmt* stmt = nullptr;
   sqlite3_prepare_v2(db_, "SELECT term FROM terms WHERE key = ?", -1, &stmt, nullptr);
-  sqlite3_bind_blob(stmt, 1, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_blob(stmt, 1, key.data(), static_cast<int>(key.size()), SQLITE_TRANSIENT);
   std::int64_t id = 0;
   if (sqlite3_step(stmt) == SQLITE_ROW) id = sqlite3_column_int64(stmt, 0);
   sqlite3_finalize(stmt);
   if (id != 0) return id;
-  std::vector<std::int64_t> args;
-  for (const Term& a : t.args()) args.push_back(intern(a));
   const int kind = static_cast<int>(t.kind());
   std::string ival = t.kind() == TermKind::kInteger ? std::to_string(t.int_value()) : "NULL";
   exec("INSERT INTO terms (kind, functor, arity, ival, fval, text, key) VALUES (" + std::to_string(kind) +
        ", " + (t.kind() == TermKind::kInteger ? std::string("NULL") : quote(t.name())) + ", " +
-       std::to_string(t.arity()) + ", " + ival + ", " + ival + ", " + quote(text) + ", CAST(" + quote(text) +
-       " AS BLOB))");
+       std::to_string(t.arity()) + ", " + ival + ", " + ival + ", " + quote(text) + ", " + blob_literal(key) +
+       ")");
   id = sqlite3_last_insert_rowid(db_);
   for (std::size_t i = 0; i < args.size(); ++i) {
     exec("INSERT INTO term_args VALUES (" + std::to_string(id) + ", " + std::to_string(i) + ", " +
