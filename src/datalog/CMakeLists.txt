@@ -8,6 +8,7 @@ add_library(cramq_datalog
   lexer.cpp
   lower.cpp
   lower_builtins.cpp
+  median_aggregate.cpp
   parser.cpp
   pose_functions.cpp
   resolve.cpp

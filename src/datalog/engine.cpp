@@ -14,6 +14,7 @@
 #include "cramq/core/term.h"
 #include "cramq/core/time.h"
 #include "lexer.h"
+#include "median_aggregate.h"
 #include "parser.h"
 #include "pose_functions.h"
 #include "sql_dialect.h"
@@ -553,6 +554,7 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
   sqlite3_set_authorizer(impl->db, authorize, nullptr);
   sqlite3_progress_handler(impl->db, 10000, progress, &impl->deadline);
   CRAMQ_RETURN_IF_ERROR(register_pose_functions(impl->db));
+  CRAMQ_RETURN_IF_ERROR(register_median_aggregate(impl->db));
 
   impl->library_dirs = options.library_dirs;
   if (impl->library_dirs.empty()) {

@@ -582,11 +582,12 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
       std::string v = expr_sql(s, a.args[0], Type::kUnknown, &t);
       if (a.name != "count") v = numeric(v, t);
       inner.push_back(v + " AS " + col);
-      std::string fn = a.name == "count" ? "COUNT(DISTINCT " + col + ")"
-                       : a.name == "sum" ? "SUM(" + col + ")"
-                       : a.name == "avg" ? "AVG(" + col + ")"
-                       : a.name == "min" ? "MIN(" + col + ")"
-                                         : "MAX(" + col + ")";
+      std::string fn = a.name == "count"    ? "COUNT(DISTINCT " + col + ")"
+                       : a.name == "sum"    ? "SUM(" + col + ")"
+                       : a.name == "avg"    ? "AVG(" + col + ")"
+                       : a.name == "median" ? d_.median(col)
+                       : a.name == "min"    ? "MIN(" + col + ")"
+                                            : "MAX(" + col + ")";
       outer.push_back(fn);
     } else {
       Type t;

@@ -49,7 +49,7 @@ const char* compare_text(TokenKind k) {
 }
 
 bool is_aggregate_name(const std::string& s) {
-  return s == "count" || s == "sum" || s == "min" || s == "max" || s == "avg";
+  return s == "count" || s == "sum" || s == "min" || s == "max" || s == "avg" || s == "median";
 }
 
 Span join(Span a, Span b) {

@@ -25,6 +25,9 @@ class SqlDialect {
   virtual std::string to_real(const std::string& e) const = 0;
   // A pose function over pose values (a -poses.pose or a pose term id); NULL for a non-pose.
   virtual std::string pose_function(PoseFunction f, const std::string& p, const std::string& q) const = 0;
+  // The median of `e` over a group (standard SQL has none: SQLite gets cramq_median, PostgreSQL would
+  // use percentile_cont(0.5)).
+  virtual std::string median(const std::string& e) const = 0;
 };
 
 std::unique_ptr<SqlDialect> make_sqlite_dialect();

@@ -33,6 +33,7 @@ class SqliteDialect final : public SqlDialect {
     }
     return "NULL";
   }
+  std::string median(const std::string& e) const override { return "cramq_median(" + e + ")"; }
 };
 
 }  // namespace

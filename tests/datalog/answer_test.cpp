@@ -81,6 +81,16 @@ TEST_F(AnswerTest, AggregatesGroupPerEpisode) {
       ElementsAre("ep-1 | 5 | 4.000s | 100.000s", "ep-2 | 2 | 28.000s | 40.000s"));
 }
 
+// median: the middle value, or the mean of the two middle ones (Grasp: 10 s, 15 s, 28 s; SetTable:
+// 40 s and 100 s), across episodes here.
+TEST_F(AnswerTest, MedianAggregate) {
+  EXPECT_THAT(q("M(name, median(d), count(t)) :- TaskName@e(t, name), TaskStart@e(t, s), TaskEnd@e(t, f), "
+                "d = f - s. ?- M(name, m, n)."),
+              ElementsAre("- | Grasp | 15.000s | 3", "- | Navigate | 4.000s | 1",
+                          "- | PickAndPlace | 49.000s | 1", "- | SetTable | 70.000s | 2"));
+  EXPECT_THAT(q("W(median(x)) :- X(x). X(1). X(2). X(10). X(11). ?- W(m)."), ElementsAre("- | 6.0"));  // a real: (2 + 10) / 2
+}
+
 TEST_F(AnswerTest, HoldsAtTimeDuringAndThroughout) {
   EXPECT_THAT(q("?- Holds(ObjectInHand(o), 30s)."), ElementsAre("ep-1 | Cup1"));
   EXPECT_THAT(q("?- Holds(Achieve(ObjectInHand(o)), 30s)."), ElementsAre("ep-1 | Cup1"));

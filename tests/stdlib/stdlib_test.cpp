@@ -217,15 +217,18 @@ TEST_F(Stdlib, PerceivedNotGraspedMatchesTheEventStream) {
   EXPECT_EQ(static_cast<long long>(rows(*e, "PerceivedNotGrasped(obj).").size()), expected);
 }
 
-TEST_F(Stdlib, SlowTaskIsMoreThanThreeTimesTheMeanOfItsName) {
+TEST_F(Stdlib, SlowTaskIsMoreThanThreeTimesTheMedianOfItsName) {
+  // The median per name in SQL: the middle row by duration, or the mean of the two middle rows.
   const long long expected =
       sql("WITH d AS (SELECT task, name, t_end - t_start AS d FROM tasks WHERE t_end IS NOT NULL), "
-          "m AS (SELECT name, avg(d) AS mean FROM d GROUP BY name) "
-          "SELECT count(*) FROM d JOIN m USING (name) WHERE d.d > 3 * m.mean");
+          "r AS (SELECT name, d, row_number() OVER (PARTITION BY name ORDER BY d) AS i, "
+          "             count(*) OVER (PARTITION BY name) AS n FROM d), "
+          "m AS (SELECT name, avg(d) AS median FROM r WHERE i IN ((n + 1) / 2, (n + 2) / 2) GROUP BY name) "
+          "SELECT count(*) FROM d JOIN m USING (name) WHERE d.d > 3 * m.median");
   ASSERT_GT(expected, 0) << "fetch-cup-1 has a slow achieve";
   auto e = engine();
   ASSERT_TRUE(e);
-  EXPECT_EQ(static_cast<long long>(rows(*e, "SlowTask(task, name, d, mean).").size()), expected);
+  EXPECT_EQ(static_cast<long long>(rows(*e, "SlowTask(task, name, d, median).").size()), expected);
 }
 
 TEST_F(Stdlib, NavigatedToGraspAgreesWithHandWrittenSql) {
