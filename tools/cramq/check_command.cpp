@@ -113,8 +113,9 @@ Command setup_check(CLI::App& app) {
       app.add_subcommand("check", "Run every error rule (name ending in Error) over every episode");
   sub->add_option("INPUT", options->inputs, "Databases, log files or directories of logs")->required();
   sub->add_option("--rules", options->rules, "Extra rule files (.dl)");
-  sub->add_option("--library-dir", options->library_dirs, "Directories of library rules (default: lib/)");
-  sub->add_flag("--no-library", options->no_library, "Do not load the standard library of rules");
+  sub->add_option("-L,--lib,--library-dir", options->library_dirs,
+                  "Directories of library rules (default: lib/)");
+  sub->add_flag("--no-lib,--no-library", options->no_library, "Do not load the standard library of rules");
   sub->add_option("--junit", options->junit, "Write JUnit XML here");
   sub->add_option("--json", options->json, "Write JSON here");
   sub->add_option("--markdown", options->markdown, "Write a Markdown summary here (a CI job summary)");

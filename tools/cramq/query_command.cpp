@@ -216,9 +216,9 @@ Command setup_query(CLI::App& app) {
   sub->add_option("--dump-after", options->dump_after,
                   "print what a compiler pass produced (lex, parse, resolve, check, lower)");
   sub->add_option("--facts", options->facts, "load a relation from CSV: Name=file.csv (repeatable)");
-  sub->add_option("-L,--lib", options->library_dirs,
+  sub->add_option("-L,--lib,--library-dir", options->library_dirs,
                   "rule library directory (repeatable; default: the shipped lib/)");
-  sub->add_flag("--no-lib", options->no_library, "do not load the standard library rules");
+  sub->add_flag("--no-lib,--no-library", options->no_library, "do not load the standard library rules");
   command.app = sub;
   command.run = [options](std::ostream& out, std::ostream& err) { return run_query(*options, out, err); };
   return command;

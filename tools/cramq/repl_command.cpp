@@ -378,8 +378,10 @@ Command setup_repl(CLI::App& app) {
       ->add_option("inputs", options->inputs, "An episode database, or log files / directories of logs")
       ->required();
   command.app->add_option("--facts", options->facts, "A user relation from CSV: Name=file.csv (repeatable)");
-  command.app->add_option("--lib", options->library_dirs, "Rule library directory (repeatable)");
-  command.app->add_flag("--no-library", options->no_library, "Do not load the standard library (lib/*.dl)");
+  command.app->add_option("-L,--lib,--library-dir", options->library_dirs,
+                          "Rule library directory (repeatable)");
+  command.app->add_flag("--no-lib,--no-library", options->no_library,
+                        "Do not load the standard library (lib/*.dl)");
   command.app->add_option("--timeout", options->timeout_seconds, "Stop a query after this many seconds");
   command.app->add_option("--history", options->history_file,
                           "History file (default: $CRAMQ_HISTORY, else ~/.cramq_history)");

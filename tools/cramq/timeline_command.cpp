@@ -122,7 +122,8 @@ Command setup_timeline(CLI::App& app) {
       ->check(CLI::Range(2, 1000000));
   sub->add_flag("--check", options->check, "HTML: run the error rules and show this episode's results");
   sub->add_option("--rules", options->rules, "With --check: extra rule files (.dl)");
-  sub->add_flag("--no-library", options->no_library, "With --check: do not load the standard library");
+  sub->add_flag("--no-lib,--no-library", options->no_library,
+                "With --check: do not load the standard library");
   command.app = sub;
   command.run = [options](std::ostream& out, std::ostream& err) { return run_timeline(*options, out, err); };
   return command;
