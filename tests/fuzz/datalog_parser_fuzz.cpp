@@ -19,6 +19,7 @@ class FakeCatalog final : public cramq::datalog::TermCatalog {
         ids_.try_emplace(cramq::datalog::expr_to_string(e), static_cast<std::int64_t>(ids_.size()) + 1);
     return it->second;
   }
+  void mark_stored(const cramq::datalog::Expr& e) override { id(e); }
   bool has_program_terms() const override { return false; }
 
  private:
