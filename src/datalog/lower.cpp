@@ -527,17 +527,33 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
   if (tail < order.size()) {
     // A semi-join: the tail only tests the rows so far, so EXISTS stops at its first match where a join
     // would produce every match and DISTINCT would throw the copies away.
+    // Tail literals over variables the literals before it bind (TaskOutcome(t1, Failed) of a task in
+    // hand) are conditions on those rows: they stay outside, where they filter before the EXISTS runs.
+    std::set<std::string> prefix_vars;
+    for (std::size_t n = 0; n < tail; ++n) {
+      std::set<std::string> v = literal_vars(p_, c.body[order[n]]);
+      prefix_vars.insert(v.begin(), v.end());
+    }
+    std::vector<std::size_t> inner;
+    for (std::size_t n = tail; n < order.size(); ++n) {
+      std::set<std::string> v = literal_vars(p_, c.body[order[n]]);
+      bool filter = std::includes(prefix_vars.begin(), prefix_vars.end(), v.begin(), v.end());
+      if (filter)
+        lower_literal(s, c, c.body[order[n]], order[n], mask);
+      else
+        inner.push_back(order[n]);
+    }
     flush_deferred(s);
     Scope sub;
     sub.outer = &s;
     sub.free_tables = 0;
-    for (std::size_t n = tail; n < order.size(); ++n) lower_literal(sub, c, c.body[order[n]], order[n], mask);
+    for (std::size_t index : inner) lower_literal(sub, c, c.body[index], index, mask);
     flush_deferred(sub);
     if (!sub.from.empty()) {
       s.where.push_back("EXISTS (" + exists_sql(sub, terms_src_, term_args_src_) + ")");
     } else {
-      // Only conditions on columns already joined (TaskEnd of a task in hand): no subquery needed.
-      for (std::size_t n = tail; n < order.size(); ++n) lower_literal(s, c, c.body[order[n]], order[n], mask);
+      // Only conditions on columns already joined: no subquery needed.
+      for (std::size_t index : inner) lower_literal(s, c, c.body[index], index, mask);
     }
   }
   flush_deferred(s);

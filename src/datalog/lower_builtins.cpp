@@ -65,7 +65,11 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       bind(s, x[0], tk + ".task", Type::kTask);
     }
     if (column_for_arg1) {
-      if (not_null) s.where.push_back(tk + "." + column_for_arg1 + " IS NOT NULL");
+      // Only a new variable (or `_`) needs the NULL test: equality with a value or a pattern excludes
+      // NULL already, and a redundant `IS NOT NULL` makes SQLite seek a range instead of the value.
+      const bool fresh =
+          x[1].kind == ExprKind::kAnon || (x[1].kind == ExprKind::kVar && !s.lookup(x[1].name));
+      if (not_null && fresh) s.where.push_back(tk + "." + column_for_arg1 + " IS NOT NULL");
       bind(s, x[1], tk + "." + column_for_arg1, t1);
     }
     if (!task_known && task_table + 1 < s.from.size() && s.from[task_table] == "tasks AS " + tk) {
