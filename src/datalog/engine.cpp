@@ -48,6 +48,16 @@ std::string statement_head(const std::string& sql) {
   return sql.substr(0, end);
 }
 
+// Binds one compiled parameter to position `idx` (1-based).
+void bind_param(sqlite3_stmt* st, int idx, const SqlParam& p) {
+  if (p.kind == SqlParam::Kind::kInt)
+    sqlite3_bind_int64(st, idx, p.i);
+  else if (p.kind == SqlParam::Kind::kReal)
+    sqlite3_bind_double(st, idx, p.d);
+  else
+    sqlite3_bind_text(st, idx, p.s.c_str(), static_cast<int>(p.s.size()), SQLITE_TRANSIENT);
+}
+
 // Reads allowed everywhere; writes only to the temp schema, where the iteration driver works.
 int authorize(void*, int action, const char* a1, const char*, const char* db, const char*) {
   switch (action) {
@@ -234,13 +244,7 @@ struct QueryEngine::Impl {
       }
       int count = sqlite3_bind_parameter_count(st);
       for (int i = 1; i <= count && i <= static_cast<int>(params.size()); ++i) {
-        const SqlParam& p = params[static_cast<std::size_t>(i - 1)];
-        if (p.kind == SqlParam::Kind::kInt)
-          sqlite3_bind_int64(st, i, p.i);
-        else if (p.kind == SqlParam::Kind::kReal)
-          sqlite3_bind_double(st, i, p.d);
-        else
-          sqlite3_bind_text(st, i, p.s.c_str(), static_cast<int>(p.s.size()), SQLITE_TRANSIENT);
+        bind_param(st, i, params[static_cast<std::size_t>(i - 1)]);
       }
       rc = sqlite3_step(st);
       while (rc == SQLITE_ROW) rc = sqlite3_step(st);
@@ -354,14 +358,7 @@ struct QueryEngine::Impl {
     CRAMQ_RETURN_IF_ERROR(exec("BEGIN"));
     for (const auto& row : c.rows) {
       for (std::size_t i = 0; i < row.size(); ++i) {
-        const SqlParam p = csv_value(row[i], c.types[i], catalog);
-        const int idx = static_cast<int>(i + 1);
-        if (p.kind == SqlParam::Kind::kInt)
-          sqlite3_bind_int64(st, idx, p.i);
-        else if (p.kind == SqlParam::Kind::kReal)
-          sqlite3_bind_double(st, idx, p.d);
-        else
-          sqlite3_bind_text(st, idx, p.s.c_str(), static_cast<int>(p.s.size()), SQLITE_TRANSIENT);
+        bind_param(st, static_cast<int>(i + 1), csv_value(row[i], c.types[i], catalog));
       }
       rc = sqlite3_step(st);
       sqlite3_reset(st);
@@ -405,13 +402,7 @@ struct QueryEngine::Impl {
     }
     const int count = sqlite3_bind_parameter_count(st);
     for (int idx = 1; idx <= count && idx <= static_cast<int>(params.size()); ++idx) {
-      const SqlParam& p = params[static_cast<std::size_t>(idx - 1)];
-      if (p.kind == SqlParam::Kind::kInt)
-        sqlite3_bind_int64(st, idx, p.i);
-      else if (p.kind == SqlParam::Kind::kReal)
-        sqlite3_bind_double(st, idx, p.d);
-      else
-        sqlite3_bind_text(st, idx, p.s.c_str(), -1, SQLITE_TRANSIENT);
+      bind_param(st, idx, params[static_cast<std::size_t>(idx - 1)]);
     }
     std::string out;
     std::map<int, int> depth;
@@ -802,15 +793,9 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
       s = im.sql_error(rc, sqlite3_errmsg(im.db));
     } else {
       for (std::size_t i = 0; i < lw.params.size(); ++i) {
-        const SqlParam& p = lw.params[i];
         int idx = static_cast<int>(i + 1);
         if (idx > sqlite3_bind_parameter_count(st)) break;
-        if (p.kind == SqlParam::Kind::kInt)
-          sqlite3_bind_int64(st, idx, p.i);
-        else if (p.kind == SqlParam::Kind::kReal)
-          sqlite3_bind_double(st, idx, p.d);
-        else
-          sqlite3_bind_text(st, idx, p.s.c_str(), -1, SQLITE_TRANSIENT);
+        bind_param(st, idx, lw.params[i]);
       }
       result.columns.push_back("episode");
       for (const std::string& c : lw.columns) result.columns.push_back(c);
