@@ -58,6 +58,14 @@ void bind_param(sqlite3_stmt* st, int idx, const SqlParam& p) {
     sqlite3_bind_text(st, idx, p.s.c_str(), static_cast<int>(p.s.size()), SQLITE_TRANSIENT);
 }
 
+// Binds a program's parameters to a statement of it: ?1..?N, as many as the statement uses (the
+// statements of one program share one parameter list, and each uses a prefix of it).
+void bind_params(sqlite3_stmt* st, const std::vector<SqlParam>& params) {
+  const int count = sqlite3_bind_parameter_count(st);
+  for (int idx = 1; idx <= count && idx <= static_cast<int>(params.size()); ++idx)
+    bind_param(st, idx, params[static_cast<std::size_t>(idx - 1)]);
+}
+
 // Reads allowed everywhere; writes only to the temp schema, where the iteration driver works.
 int authorize(void*, int action, const char* a1, const char*, const char* db, const char*) {
   switch (action) {
@@ -242,10 +250,7 @@ struct QueryEngine::Impl {
         sqlite3_finalize(st);
         return sql_error(rc, m + " in: " + sql.substr(0, 200));
       }
-      int count = sqlite3_bind_parameter_count(st);
-      for (int i = 1; i <= count && i <= static_cast<int>(params.size()); ++i) {
-        bind_param(st, i, params[static_cast<std::size_t>(i - 1)]);
-      }
+      bind_params(st, params);
       rc = sqlite3_step(st);
       while (rc == SQLITE_ROW) rc = sqlite3_step(st);
       sqlite3_finalize(st);
@@ -400,10 +405,7 @@ struct QueryEngine::Impl {
       sqlite3_finalize(st);
       return sql_error(rc, m);
     }
-    const int count = sqlite3_bind_parameter_count(st);
-    for (int idx = 1; idx <= count && idx <= static_cast<int>(params.size()); ++idx) {
-      bind_param(st, idx, params[static_cast<std::size_t>(idx - 1)]);
-    }
+    bind_params(st, params);
     std::string out;
     std::map<int, int> depth;
     while (sqlite3_step(st) == SQLITE_ROW) {
@@ -792,11 +794,7 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
     if (rc != SQLITE_OK) {
       s = im.sql_error(rc, sqlite3_errmsg(im.db));
     } else {
-      for (std::size_t i = 0; i < lw.params.size(); ++i) {
-        int idx = static_cast<int>(i + 1);
-        if (idx > sqlite3_bind_parameter_count(st)) break;
-        bind_param(st, idx, lw.params[i]);
-      }
+      bind_params(st, lw.params);
       result.columns.push_back("episode");
       for (const std::string& c : lw.columns) result.columns.push_back(c);
       while ((rc = sqlite3_step(st)) == SQLITE_ROW) {

@@ -509,13 +509,10 @@ std::string Lowerer::empty_select(const PredicateDef& def) const {
 std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int mask, bool distinct) {
   current_ = &c;
   if (c.kind == ClauseKind::kFact) {
-    std::string s = "SELECT 0";
-    std::string row = "(0";
-    for (std::size_t i = 0; i < c.head.args.size(); ++i) {
-      s += ", " + const_sql(c.head.args[i], def.types[i]);
-      row += ", " + const_sql(c.head.args[i], def.types[i]);
-    }
-    return def.episodic ? every_episode(def, "(VALUES " + row + "))", true) : s;
+    std::string values = "0";
+    for (std::size_t i = 0; i < c.head.args.size(); ++i)
+      values += ", " + const_sql(c.head.args[i], def.types[i]);
+    return def.episodic ? every_episode(def, "(VALUES (" + values + "))", true) : "SELECT " + values;
   }
   Scope s;
   const std::vector<std::size_t>& order = p_.schedule.at(&c);

@@ -385,12 +385,8 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     // (term, episode, t_begin); the other way round reads every earlier occasion of the episode.
     bind(s, occ, oc + ".term", Type::kTerm);
     s.from.push_back("occasions AS " + oc);
-    bind_episode(s, a, oc + ".episode");
-    interval(ts, oc + ".t_begin", oc + ".t_end");
-    return;
-  }
-  s.from.push_back("occasions AS " + oc);
-  if (occ.kind == ExprKind::kVar && s.lookup(occ.name)) {
+  } else if (occ.kind == ExprKind::kVar && s.lookup(occ.name)) {
+    s.from.push_back("occasions AS " + oc);
     // A goal read from the trace: Holds(Achieve(s), t) means Holds(s, t).
     const Binding* v = s.lookup(occ.name);
     std::string tg = alias("tg");
@@ -400,6 +396,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
                       ".functor = " + text_param("Achieve") + " AND " + tg + ".arity = 1 AND " + ta +
                       ".term = " + tg + ".term AND " + ta + ".pos = 0), " + v->sql + ")");
   } else {
+    s.from.push_back("occasions AS " + oc);
     bind(s, occ, oc + ".term", Type::kTerm);
   }
   bind_episode(s, a, oc + ".episode");
