@@ -7,6 +7,7 @@ configure_file(schema_sql.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/schema_sql.cpp" @O
 add_library(cramq_store
   database.cpp
   derived.cpp
+  planner_statistics.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/schema_sql.cpp")
 add_library(cramq::store ALIAS cramq_store)
 target_link_libraries(cramq_store PUBLIC cramq_core SQLite::SQLite3

@@ -202,9 +202,4 @@ Status Database::exec(const std::string& sql) {
   return exec_sql(db_, sql, path_);
 }
 
-Status Database::update_planner_statistics() {
-  // 1000 rows per index: the ratios the planner needs, without reading a 1 GB database.
-  return exec("PRAGMA analysis_limit = 1000; ANALYZE;");
-}
-
 }  // namespace cramq::store
