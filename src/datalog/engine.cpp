@@ -13,6 +13,7 @@
 #include "compiler.h"
 #include "cramq/core/term.h"
 #include "cramq/core/time.h"
+#include "cramq/store/database.h"
 #include "lexer.h"
 #include "median_aggregate.h"
 #include "parser.h"
@@ -532,6 +533,9 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
   }
   sqlite3_db_config(impl->db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
   sqlite3_extended_result_codes(impl->db, 1);
+  // SQLite's default page cache is 2 MB: a query over 1,000 episodes re-read its pages from the file
+  // on every run (half of race Q4's time was pread). The cache grows only as pages are read.
+  sqlite3_exec(impl->db, "PRAGMA mmap_size = 2147418112", nullptr, nullptr, nullptr);
   {
     sqlite3_stmt* st = nullptr;
     rc = sqlite3_prepare_v2(impl->db,
@@ -543,6 +547,16 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
     sqlite3_finalize(st);
     if (rc != SQLITE_OK) return Status::invalid_argument(db_path + ": not an SQLite database");
     if (tables != 5) return Status::invalid_argument(db_path + ": not a cramq database (no episode tables)");
+    int version = 0;
+    if (sqlite3_prepare_v2(impl->db, "PRAGMA user_version", -1, &st, nullptr) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW)
+      version = sqlite3_column_int(st, 0);
+    sqlite3_finalize(st);
+    // The compiled SQL reads the current schema's columns (designator_values.episode since version 2).
+    if (version < store::kSchemaVersion)
+      return Status::not_supported(db_path + ": database schema version " + std::to_string(version) +
+                                   " is older than this cramq (" + std::to_string(store::kSchemaVersion) +
+                                   ") and cannot be upgraded; re-import the logs into a new file");
   }
   sqlite3_set_authorizer(impl->db, authorize, nullptr);
   sqlite3_progress_handler(impl->db, 10000, progress, &impl->deadline);

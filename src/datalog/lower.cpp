@@ -37,6 +37,9 @@ std::vector<std::string> unique(const std::vector<std::string>& parts) {
   return out;
 }
 
+std::string from_sql(const Scope& s, const std::string& terms, const std::string& term_args);
+void vars_in(const Expr& e, std::set<std::string>& out);
+
 std::string sanitize(const std::string& key) {
   std::string s;
   for (char c : key) {
@@ -139,19 +142,8 @@ void Lowerer::bind(Scope& s, const Expr& e, const std::string& sql, Type column)
     case ExprKind::kCompound:
       if (!e.is_ground()) {
         std::string t = alias("t");
-        s.from.push_back(terms_src_ + " AS " + t);
+        match_compound(s, e, t);
         s.where.push_back(t + ".term = " + sql);
-        s.where.push_back(t + ".functor = " + text_param(e.name));
-        s.where.push_back(t + ".arity = " + std::to_string(e.args.size()));
-        s.where.push_back(t + ".kind = 5");
-        for (std::size_t i = 0; i < e.args.size(); ++i) {
-          if (e.args[i].kind == ExprKind::kAnon) continue;
-          std::string a = alias("a");
-          s.from.push_back(term_args_src_ + " AS " + a);
-          s.where.push_back(a + ".term = " + t + ".term");
-          s.where.push_back(a + ".pos = " + std::to_string(i));
-          bind(s, e.args[i], a + ".arg", Type::kTerm);
-        }
         return;
       }
       [[fallthrough]];
@@ -159,6 +151,51 @@ void Lowerer::bind(Scope& s, const Expr& e, const std::string& sql, Type column)
       s.where.push_back(sql + " = " + const_sql(e, column));
       return;
   }
+}
+
+void Lowerer::match_compound(Scope& s, const Expr& e, const std::string& t) {
+  s.from.push_back(terms_src_ + " AS " + t);
+  s.where.push_back(t + ".functor = " + text_param(e.name));
+  s.where.push_back(t + ".arity = " + std::to_string(e.args.size()));
+  s.where.push_back(t + ".kind = 5");
+  for (std::size_t i = 0; i < e.args.size(); ++i) {
+    if (e.args[i].kind == ExprKind::kAnon) continue;
+    std::string a = alias("a");
+    s.from.push_back(term_args_src_ + " AS " + a);
+    s.where.push_back(a + ".term = " + t + ".term");
+    s.where.push_back(a + ".pos = " + std::to_string(i));
+    bind(s, e.args[i], a + ".arg", Type::kTerm);
+  }
+}
+
+void Lowerer::bind_pattern_first(Scope& s, const Expr& e, const std::string& sql) {
+  std::set<std::string> vars;
+  vars_in(e, vars);
+  bool fresh = true;
+  for (const std::string& v : vars) fresh = fresh && s.lookup(v) == nullptr;
+  const bool pinned = s.free_tables != static_cast<std::size_t>(-1);
+  if (e.kind != ExprKind::kCompound || e.is_ground() || !fresh || !pinned) {
+    bind(s, e, sql, Type::kTerm);
+    return;
+  }
+  // A pattern that depends on no earlier literal, in the pinned part of the join: its matching terms
+  // are the same for every row before it, so they are found once (DISTINCT keeps SQLite from
+  // flattening the subquery back into the join) instead of once per row (Holds(Loc(Robot, p), t) at
+  // 1,000 query times walked every Loc term 1,000 times).
+  Scope inner;
+  std::string t = alias("t");
+  match_compound(inner, e, t);
+  std::string p = alias("p");
+  std::string columns = t + ".term AS term";
+  int k = 0;
+  for (const auto& [name, b] : inner.vars) {
+    std::string column = "v" + std::to_string(k++);
+    columns += ", " + b.sql + " AS " + column;
+    s.vars[name] = Binding{p + "." + column, Type::kTerm};
+  }
+  s.from.push_back("(SELECT DISTINCT " + columns + from_sql(inner, terms_src_, term_args_src_) + " WHERE " +
+                   join(unique(inner.where), " AND ") + ") AS " + p);
+  s.where.push_back(p + ".term = " + sql);
 }
 
 void Lowerer::bind_episode(Scope& s, const Atom& a, const std::string& sql) {

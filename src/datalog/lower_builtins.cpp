@@ -70,7 +70,10 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       const bool fresh =
           x[1].kind == ExprKind::kAnon || (x[1].kind == ExprKind::kVar && !s.lookup(x[1].name));
       if (not_null && fresh) s.where.push_back(tk + "." + column_for_arg1 + " IS NOT NULL");
-      bind(s, x[1], tk + "." + column_for_arg1, t1);
+      if (!task_known && t1 == Type::kTerm)
+        bind_pattern_first(s, x[1], tk + "." + column_for_arg1);
+      else
+        bind(s, x[1], tk + "." + column_for_arg1, t1);
     }
     if (!task_known && task_table + 1 < s.from.size() && s.from[task_table] == "tasks AS " + tk) {
       // A task not yet known, matched against a pattern (TaskGoal(second, Achieve(ObjectInHand(obj)))
@@ -214,21 +217,24 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     }
     case BuiltinId::kDesignatorValueAt: {
       std::string dv = alias("dv");
-      std::string dg = alias("dg");
-      // The episode's designators first, then their values (the value index crosses episodes).
-      s.from.push_back("designators AS " + dg);
-      s.from.push_back("designator_values AS " + dv);
       TimeSpec ts = point(x[2]);
+      const bool value_known = x[1].kind != ExprKind::kVar || s.lookup(x[1].name) != nullptr;
+      const bool designator_known = x[0].kind != ExprKind::kVar || s.lookup(x[0].name) != nullptr;
+      if (value_known || designator_known) {
+        // By (value, episode) or by the designator: one seek either way.
+        s.from.push_back("designator_values AS " + dv);
+      } else {
+        // Neither known: the episode's designators first, then their values.
+        std::string dg = alias("dg");
+        s.from.push_back("designators AS " + dg);
+        s.from.push_back("designator_values AS " + dv);
+        s.where.push_back(dg + ".designator = " + dv + ".designator");
+        s.where.push_back(dg + ".episode = " + dv + ".episode");
+      }
       bind(s, x[0], dv + ".designator", Type::kTerm);
-      // A value bound by an earlier literal is an object of that literal's episode, but the same object
-      // atom (Cup1) is a value in every episode: seeking designator_values by value would visit them
-      // all, which grows with the square of the corpus. `+` keeps SQLite from that index, so it goes
-      // through the episode's designators instead (the episode is bound with the earlier literal).
-      bool value_from_earlier = x[1].kind == ExprKind::kVar && s.lookup(x[1].name) != nullptr;
-      bind(s, x[1], (value_from_earlier ? "+" : "") + dv + ".value", Type::kTerm);
+      bind(s, x[1], dv + ".value", Type::kTerm);
       interval(ts, dv + ".t_begin", dv + ".t_end");
-      s.where.push_back(dg + ".designator = " + dv + ".designator");
-      bind_episode(s, a, dg + ".episode");
+      bind_episode(s, a, dv + ".episode");
       return;
     }
     case BuiltinId::kDesignatorPropertyAt: {
@@ -246,9 +252,11 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
         Type t;
         std::string d = expr_sql(s, x[0], Type::kTerm, &t);
         std::string dv = alias("dv");
+        const Binding* episode = s.lookup(episode_var_of(a));
         s.where.push_back(dn + ".designator IN (SELECT " + d + " UNION ALL SELECT " + dv +
                           ".designator FROM designator_values AS " + dv + " WHERE " + dv + ".value = " + d +
-                          " AND " + dv + ".t_begin <= " + ts.t + " AND " + ts.t + " < " + dv + ".t_end)");
+                          (episode ? " AND " + dv + ".episode = " + episode->sql : std::string()) + " AND " +
+                          dv + ".t_begin <= " + ts.t + " AND " + ts.t + " < " + dv + ".t_end)");
       } else {
         bind(s, x[0], dn + ".designator", Type::kTerm);
       }
@@ -383,7 +391,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
   if (occ.kind == ExprKind::kCompound && !occ.is_ground()) {
     // A pattern (Loc(Robot, p)): its few matching terms first, then one seek per term on the key
     // (term, episode, t_begin); the other way round reads every earlier occasion of the episode.
-    bind(s, occ, oc + ".term", Type::kTerm);
+    bind_pattern_first(s, occ, oc + ".term");
     s.from.push_back("occasions AS " + oc);
   } else if (occ.kind == ExprKind::kVar && s.lookup(occ.name)) {
     s.from.push_back("occasions AS " + oc);

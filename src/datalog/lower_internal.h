@@ -73,6 +73,10 @@ class Lowerer {
   // Matches pattern `e` against the value `sql` of column type `column`: binds a new variable,
   // compares a bound one or a constant, or matches a term pattern structurally.
   void bind(Scope& s, const Expr& e, const std::string& sql, Type column);
+  // Matches a term pattern whose terms are then looked up by the next table (Holds(Loc(Robot, p), t):
+  // the Loc(Robot, _) terms, then their occasions). Like bind, but the pattern's terms are computed
+  // once when no variable of it is bound yet and the join order is pinned here.
+  void bind_pattern_first(Scope& s, const Expr& e, const std::string& sql);
   void bind_episode(Scope& s, const Atom& a, const std::string& sql);
   void anchor(Scope& s, const Atom& a, const Expr& entity);
   void defer_episode(Scope& s, const Atom& a, const std::vector<const Expr*>& entities,
@@ -88,6 +92,8 @@ class Lowerer {
 
  private:
   void equate(Scope& s, const Binding& b, const std::string& sql, Type column);
+  // The FROM items and conditions that make `t` (a terms alias) a term matching compound `e`.
+  void match_compound(Scope& s, const Expr& e, const std::string& t);
   std::string const_sql(const Expr& e, Type column);
   void intern_constants(const Clause& c);
   void intern_expr(const Expr& e, bool term_position, bool stored);

@@ -9,6 +9,7 @@
 #include <sqlite3.h>
 
 #include "cramq/prolog/syntax.h"
+#include "cramq/store/database.h"
 #include "sqlite_util.h"
 #include "term_renderer.h"
 
@@ -176,9 +177,11 @@ Status check_schema(sqlite3* db) {
     return Status::corruption("not a cramq database: " + std::string(sqlite3_errmsg(db)));
   const int version = sqlite3_column_int(stmt.get(), 0);
   if (version == 0) return Status::invalid_argument("not a cramq database (schema version 0)");
-  if (version != 1) {
+  // The export's SQL reads only columns every version has.
+  if (version > store::kSchemaVersion) {
     return Status::not_supported("database schema version " + std::to_string(version) +
-                                 " is not supported (this cramq reads version 1)");
+                                 " is not supported (this cramq reads versions 1 to " +
+                                 std::to_string(store::kSchemaVersion) + ")");
   }
   return Status::ok();
 }

@@ -265,8 +265,7 @@ Status EpisodeImport::delete_episode(std::int64_t episode) {
       "?1)",
       "DELETE FROM designator_chain WHERE designator IN (SELECT designator FROM designators WHERE episode = "
       "?1)",
-      "DELETE FROM designator_values WHERE designator IN (SELECT designator FROM designators WHERE episode = "
-      "?1)",
+      "DELETE FROM designator_values WHERE episode = ?1",
       "DELETE FROM designators WHERE episode = ?1",
       "DELETE FROM occasions WHERE episode = ?1",
       "DELETE FROM events WHERE episode = ?1",
@@ -903,9 +902,10 @@ Status EpisodeImport::write_designators() {
     if (auto i = lookup(event.designator, "resolutions")) values[*i].push_back(Change{event.t, event.term});
   }
   Statement insert_value;
-  CRAMQ_RETURN_IF_ERROR(insert_value.prepare(
-      db_.handle(),
-      "INSERT INTO designator_values (designator, value, t_begin, t_end) VALUES (?1, ?2, ?3, ?4)"));
+  CRAMQ_RETURN_IF_ERROR(insert_value.prepare(db_.handle(),
+                                             "INSERT INTO designator_values (designator, value, t_begin, "
+                                             "t_end, episode) VALUES (?1, ?2, ?3, ?4, ?5)"));
+  insert_value.bind(5, episode_);
   for (std::size_t i = 0; i < kept.size(); ++i) {
     for (const Interval& interval : value_intervals(std::move(values[i]))) {
       insert_value.bind(1, ids[i]);

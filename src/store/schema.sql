@@ -1,4 +1,4 @@
--- cramq database schema, version 1 (PRAGMA user_version = 1). Documented in docs/schema.md.
+-- cramq database schema, version 2 (PRAGMA user_version = 2). Documented in docs/schema.md.
 -- Conventions: times are int64 ns since the episode start; intervals are half-open [t_begin, t_end) and
 -- t_end = 9223372036854775807 (kOpenEnd) when the interval never ended. Columns that hold a term
 -- (names, goals, outcomes, classes, values, occasions) hold a terms.term id. Tasks, failures and
@@ -168,12 +168,15 @@ CREATE TABLE designator_chain (
 
 CREATE TABLE designator_values (
   designator INTEGER NOT NULL,
+  episode    INTEGER NOT NULL,       -- the designator's (designators.episode), for the value index
   value      INTEGER NOT NULL,       -- term: an object atom, a pose term, ...
   t_begin    INTEGER NOT NULL,
   t_end      INTEGER NOT NULL,       -- until the next resolution of the same designator
   PRIMARY KEY (designator, t_begin)
 ) WITHOUT ROWID;
-CREATE INDEX designator_values_by_value ON designator_values (value, designator);
+-- DesignatorValueAt(d, Cup1, t) in an episode: one seek. An object atom is a value in every episode,
+-- so an index by value alone would visit all of them.
+CREATE INDEX designator_values_by_value ON designator_values (value, episode);
 
 CREATE TABLE occasions (
   episode INTEGER NOT NULL,

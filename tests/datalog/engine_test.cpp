@@ -29,6 +29,20 @@ class EngineTest : public ::testing::Test {
   Kitchen kitchen_;
 };
 
+TEST_F(EngineTest, AnOlderSchemaVersionIsRefusedWithWhatToDo) {
+  {
+    TestDb db(name_ + "_v1");
+    db.exec("PRAGMA user_version = 1");
+  }
+  auto engine = QueryEngine::open(std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + "_v1.db",
+                                  EngineOptions{});
+  ASSERT_FALSE(engine);
+  EXPECT_EQ(engine.status().code(), StatusCode::kNotSupported);
+  EXPECT_THAT(engine.status().message(),
+              HasSubstr("database schema version 1 is older than this cramq (2) and cannot be upgraded; "
+                        "re-import the logs into a new file"));
+}
+
 TEST_F(EngineTest, IncludeLoadsARuleFileFromTheLibraryDirectory) {
   EngineOptions options;
   options.library_dirs = {rules_dir()};

@@ -59,8 +59,8 @@ Kitchen build_kitchen(TestDb& db) {
   for (auto [a, b] :
        std::vector<std::pair<std::int64_t, std::int64_t>>{{d1, d1}, {d1, d2}, {d2, d1}, {d2, d2}})
     db.exec("INSERT INTO designator_chain VALUES (" + s(a) + ", " + s(b) + ", " + s(12 * kSec) + ")");
-  db.exec("INSERT INTO designator_values VALUES (" + s(d1) + ", " + s(cup) + ", " + s(15 * kSec) + ", " +
-          s(kOpen) + ")");
+  db.exec("INSERT INTO designator_values VALUES (" + s(d1) + ", " + s(k.ep1) + ", " + s(cup) + ", " +
+          s(15 * kSec) + ", " + s(kOpen) + ")");
   db.exec("INSERT INTO fluents VALUES (" + s(k.ep1) + ", " + s(db.atom("GripperState")) + ", " +
           s(db.atom("Open")) + ", 0, " + s(20 * kSec) + ")");
   db.exec("INSERT INTO fluents VALUES (" + s(k.ep1) + ", " + s(db.atom("GripperState")) + ", " +

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cramq/core/term_key.h"
+#include "cramq/store/database.h"
 
 #include <fstream>
 #include <sstream>
@@ -21,6 +22,7 @@ TestDb::TestDb(const std::string& name) {
   std::stringstream ss;
   ss << in.rdbuf();
   exec(ss.str());
+  exec("PRAGMA user_version = " + std::to_string(cramq::store::kSchemaVersion));
   exec("BEGIN");
 }
 

@@ -1,5 +1,6 @@
-// cramq export --prolog on a real SQLite database of schema version 1, loaded back into SWI-Prolog.
+// cramq export --prolog on a real SQLite database of schema version 2, loaded back into SWI-Prolog.
 #include "cramq/prolog/export.h"
+#include "cramq/store/database.h"
 
 #include <sqlite3.h>
 
@@ -55,7 +56,7 @@ class PrologExport : public ::testing::Test {
     db_path_ = (dir_ / "episodes.db").string();
     ASSERT_EQ(sqlite3_open(db_path_.c_str(), &db_), SQLITE_OK);
     exec(read_text(fs::path(CRAMQ_SOURCE_DIR) / "src/store/schema.sql"));
-    exec("PRAGMA user_version = 1");
+    exec("PRAGMA user_version = " + std::to_string(cramq::store::kSchemaVersion));
     exec(R"sql(
       INSERT INTO episodes (episode, uuid, name, scenario, wall_start_ns, duration_ns, integrity, imported_at)
         VALUES (1, '0a0b0c0d-0000-4000-8000-000000000001', 'set-table', 'set_table', 0, 9000, 'complete', 'now');
@@ -100,7 +101,7 @@ class PrologExport : public ::testing::Test {
       INSERT INTO designator_properties VALUES (10, 9, 0, 9223372036854775807);
       INSERT INTO designator_newest VALUES (10, 10, 0, 9223372036854775807);
       INSERT INTO designator_chain VALUES (10, 10, 0);
-      INSERT INTO designator_values VALUES (10, 2, 1000, 9223372036854775807);
+      INSERT INTO designator_values VALUES (10, 1, 2, 1000, 9223372036854775807);
       INSERT INTO occasions VALUES (1, 18, 0, 2000), (1, 4, 3000, 9223372036854775807);
       INSERT INTO events VALUES (1, 16, 3000);
       INSERT INTO poses (episode, frame, t, t_end, x, y, z, qw, qx, qy, qz) VALUES

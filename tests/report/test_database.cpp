@@ -1,4 +1,5 @@
 #include "test_database.h"
+#include "cramq/store/database.h"
 
 #include <cctype>
 #include <fstream>
@@ -75,7 +76,7 @@ TestDatabase::TestDatabase(const std::string& path) {
   // Fixture files need no durability; without this every row would be an fsync'ed transaction.
   exec("PRAGMA synchronous = OFF; PRAGMA journal_mode = MEMORY");
   exec(read_schema());
-  exec("PRAGMA user_version = 1");
+  exec("PRAGMA user_version = " + std::to_string(cramq::store::kSchemaVersion));
 }
 
 TestDatabase::~TestDatabase() {

@@ -159,7 +159,7 @@ TEST(ImportCli, DatabaseOfNewerSchemaIsRefused) {
   }
   CliRun run = run_cramq(dir, "import " + q(log) + " -d " + q(db));
   EXPECT_EQ(run.exit, 2);
-  EXPECT_NE(run.err.find("database schema version 9 is newer than this cramq (1)"), std::string::npos)
+  EXPECT_NE(run.err.find("database schema version 9 is newer than this cramq (2)"), std::string::npos)
       << run.err;
 }
 
