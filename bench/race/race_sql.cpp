@@ -20,6 +20,10 @@
 #include <string>
 #include <vector>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #if CRAMQ_RACE_HAVE_ENGINE
 #include "cramq/datalog/engine.h"
 #endif
@@ -119,6 +123,9 @@ int main(int argc, char** argv) {
   const std::string query_times_named = argv[5];
   const int runs = std::max(1, std::atoi(argv[6]));
   const std::vector<std::string> queries = {"q1", "q2", "q3", "q4", "q5"};
+#ifdef __GLIBC__
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);  // as cramq's main does (tools/cramq/main.cpp says why)
+#endif
 
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK ||
@@ -126,6 +133,9 @@ int main(int argc, char** argv) {
     std::cerr << "race_sql: " << db_path << ": " << sqlite3_errmsg(db) << "\n";
     return 2;
   }
+  // The connection settings of cramq's QueryEngine (src/datalog/engine.cpp), so that both sides read
+  // the file the same way.
+  sqlite3_exec(db, "PRAGMA mmap_size = 2147418112", nullptr, nullptr, nullptr);
   for (const std::string& q : queries) {
     const std::string sql = read_file(sql_dir + "/" + q + ".sql");
     std::vector<double> times;

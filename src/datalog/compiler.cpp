@@ -27,19 +27,19 @@ bool read_text(const std::string& path, std::string& out) {
   return true;
 }
 
-// Lexes and parses one source, then the files it includes (each once), into `c.units`.
-void load_unit(Compilation& c, DiagnosticSink& sink, const NamedText& text, bool is_main,
-               const std::vector<std::string>& include_dirs, std::set<std::string>& seen,
-               std::string* token_dump, std::string* parse_dump) {
-  int source = c.sources.add(text.name, text.text);
-  std::vector<Token> tokens = lex(source, c.sources.get(source).text, sink);
+// Lexes and parses one source, then the files it includes (each once), into `units`.
+void load_unit(SourceSet& sources, std::vector<std::shared_ptr<const Unit>>& units, DiagnosticSink& sink,
+               const NamedText& text, bool is_main, const std::vector<std::string>& include_dirs,
+               std::set<std::string>& seen, std::string* token_dump, std::string* parse_dump) {
+  int source = sources.add(text.name, text.text);
+  std::vector<Token> tokens = lex(source, sources.get(source).text, sink);
   if (token_dump) *token_dump += dump_tokens(tokens);
-  auto unit = std::make_unique<Unit>();
+  auto unit = std::make_shared<Unit>();
   unit->program = parse(tokens, sink);
   unit->is_main = is_main;
   if (parse_dump) *parse_dump += dump_program(unit->program);
   std::vector<Include> includes = unit->program.includes;
-  c.units.push_back(std::move(unit));
+  units.push_back(std::move(unit));
   namespace fs = std::filesystem;
   for (const Include& inc : includes) {
     std::string name = inc.name;
@@ -70,11 +70,22 @@ void load_unit(Compilation& c, DiagnosticSink& sink, const NamedText& text, bool
       sink.error("E022", inc.span, "cannot read rule file `" + found + "`");
       continue;
     }
-    load_unit(c, sink, included, false, include_dirs, seen, nullptr, nullptr);
+    load_unit(sources, units, sink, included, false, include_dirs, seen, nullptr, nullptr);
   }
 }
 
 }  // namespace
+
+std::shared_ptr<const ParsedRules> parse_rules(const std::vector<NamedText>& rules,
+                                               const std::vector<std::string>& include_dirs) {
+  auto parsed = std::make_shared<ParsedRules>();
+  DiagnosticSink sink(parsed->sources);
+  for (const NamedText& r : rules)
+    load_unit(parsed->sources, parsed->units, sink, r, false, include_dirs, parsed->included, nullptr,
+              nullptr);
+  parsed->clean = sink.diagnostics().empty();
+  return parsed;
+}
 
 std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* catalog,
                                      const SqlDialect* dialect) {
@@ -89,10 +100,16 @@ std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* cat
   // 1-2. lex, parse (rule files first; includes are parsed where they appear).
   std::set<std::string> seen;
   std::string tokens, parsed;
-  for (const NamedText& rules : input.rules) {
-    load_unit(*c, sink, rules, false, input.include_dirs, seen, nullptr, nullptr);
+  if (input.parsed_rules && input.parsed_rules->clean) {
+    // Source ids in the parsed units index this copy of their sources; the main program comes after.
+    c->sources = input.parsed_rules->sources;
+    c->units = input.parsed_rules->units;
+    seen = input.parsed_rules->included;
+  } else {
+    for (const NamedText& rules : input.rules)
+      load_unit(c->sources, c->units, sink, rules, false, input.include_dirs, seen, nullptr, nullptr);
   }
-  load_unit(*c, sink, input.main, true, input.include_dirs, seen, &tokens, &parsed);
+  load_unit(c->sources, c->units, sink, input.main, true, input.include_dirs, seen, &tokens, &parsed);
   if (finish("lex", tokens) || finish("parse", parsed) || sink.has_errors()) {
     c->diagnostics = sink.take();
     c->ok = !std::any_of(c->diagnostics.begin(), c->diagnostics.end(),

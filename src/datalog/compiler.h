@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,23 @@ struct NamedText {
   std::string text;
 };
 
+// Rule files lexed and parsed once, to be shared by many compilations (the engine keeps one for its
+// library and loaded files: re-reading them made every run cost about 2 ms before its own work).
+struct ParsedRules {
+  SourceSet sources;
+  std::vector<std::shared_ptr<const Unit>> units;
+  std::set<std::string> included;  // files loaded by an include, each once
+  bool clean = false;              // lexed and parsed without a diagnostic: only then is it used
+};
+
+std::shared_ptr<const ParsedRules> parse_rules(const std::vector<NamedText>& rules,
+                                               const std::vector<std::string>& include_dirs);
+
 struct CompileInput {
   std::vector<NamedText> rules;  // library files and loaded rule files, in load order (no queries)
-  NamedText main;                // the program being run (may hold one query)
+  // The same rules already parsed (parse_rules); used instead of `rules` when clean.
+  std::shared_ptr<const ParsedRules> parsed_rules;
+  NamedText main;  // the program being run (may hold one query)
   std::vector<CsvRelation> csv;
   std::string print_predicate;
   std::vector<std::string> include_dirs;
@@ -28,7 +43,7 @@ struct CompileInput {
 
 struct Compilation {
   SourceSet sources;
-  std::vector<std::unique_ptr<Unit>> units;
+  std::vector<std::shared_ptr<const Unit>> units;
   ResolvedProgram resolved;
   LoweredProgram lowered;
   std::vector<Diagnostic> diagnostics;

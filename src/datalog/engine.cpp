@@ -160,7 +160,8 @@ struct QueryEngine::Impl {
   sqlite3* db = nullptr;
   EngineOptions options;
   std::vector<std::string> library_dirs;
-  std::vector<NamedText> rules;  // library files, then load_rules() texts
+  std::vector<NamedText> rules;                     // library files, then load_rules() texts
+  std::shared_ptr<const ParsedRules> parsed_rules;  // `rules` parsed; reset whenever they change
   std::vector<CsvData> csv;
   std::unique_ptr<SqlDialect> dialect = make_sqlite_dialect();
   Deadline deadline;
@@ -208,7 +209,11 @@ struct QueryEngine::Impl {
   CompileInput input(std::string_view program, std::string_view source_name, const RunOptions& options_in,
                      const std::string& stop_after) {
     CompileInput in;
-    in.rules = rules;
+    if (!parsed_rules) parsed_rules = parse_rules(rules, library_dirs);
+    if (parsed_rules->clean)
+      in.parsed_rules = parsed_rules;
+    else
+      in.rules = rules;
     in.main = NamedText{std::string(source_name.empty() ? "<query>" : source_name), std::string(program)};
     for (const CsvData& c : csv) in.csv.push_back(CsvRelation{c.name, c.arity, c.path, c.types});
     in.print_predicate = options_in.predicate.value_or("");
@@ -661,10 +666,12 @@ Status QueryEngine::load_rules(std::string_view text, std::string_view source_na
                                std::vector<Diagnostic>* diagnostics) {
   NamedText t{std::string(source_name), std::string(text)};
   impl_->rules.push_back(t);
+  impl_->parsed_rules.reset();
   auto comp = compile(impl_->input("", "<none>", RunOptions{}, ""), nullptr, nullptr);
   if (diagnostics) *diagnostics = comp->diagnostics;
   if (!comp->ok) {
     impl_->rules.pop_back();
+    impl_->parsed_rules.reset();
     std::string m = render_diagnostics(comp->diagnostics);
     if (!m.empty() && m.back() == '\n') m.pop_back();
     return Status::invalid_argument(m);

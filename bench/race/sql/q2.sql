@@ -17,11 +17,8 @@ grasp_goal AS (
 SELECT DISTINCT t.episode, o.text
 FROM grasp_goal gg
 JOIN tasks t ON t.goal = gg.goal
--- The episode's designators first (a few dozen, by the UNIQUE (episode, log_id) index), then their
--- values: seeking designator_values by the object would visit the object's designators in every
--- episode (Cup1 is Cup1 everywhere), which grows with the square of the corpus.
-CROSS JOIN designators d ON d.episode = t.episode
-CROSS JOIN designator_values v ON v.designator = d.designator AND v.value = gg.obj
+-- The object's designators in the task's episode: one seek on designator_values_by_value (value, episode).
+CROSS JOIN designator_values v ON v.value = gg.obj AND v.episode = t.episode
                               AND v.t_begin <= t.t_end AND t.t_end < v.t_end
 JOIN designator_newest n ON n.designator = v.designator AND n.t_begin <= t.t_end AND t.t_end < n.t_end
 JOIN designator_properties p ON p.designator = n.newest AND p.property IN (SELECT term FROM green)
