@@ -13,6 +13,12 @@ namespace cramq::datalog {
 
 namespace {
 
+// A string, number or time written in a head: its column's type comes from the value itself.
+bool literal_constant(const Expr& e) {
+  return e.kind == ExprKind::kString || e.kind == ExprKind::kInt || e.kind == ExprKind::kFloat ||
+         e.kind == ExprKind::kTime;
+}
+
 bool numeric(Type t) {
   return t == Type::kNumber || t == Type::kTime || t == Type::kTerm || t == Type::kUnknown;
 }
@@ -267,10 +273,7 @@ class Checker {
     if (c.kind == ClauseKind::kFact) {
       for (std::size_t i = 0; i < c.head.args.size(); ++i) {
         const Expr& a = c.head.args[i];
-        Type t = a.kind == ExprKind::kString || a.kind == ExprKind::kInt || a.kind == ExprKind::kFloat ||
-                         a.kind == ExprKind::kTime
-                     ? head_constant_type(def, i, a)
-                     : Type::kTerm;
+        Type t = literal_constant(a) ? head_constant_type(def, i, a) : Type::kTerm;
         update_type(def, i, t, a.span, report);
       }
       return;
@@ -369,9 +372,7 @@ class Checker {
             sink_.error("E041", v->span,
                         "head variable `" + v->name + "` is not bound by a positive literal of the body");
         t = expr_type(s, a);
-        if (a.kind == ExprKind::kString || a.kind == ExprKind::kInt || a.kind == ExprKind::kFloat ||
-            a.kind == ExprKind::kTime)
-          t = head_constant_type(def, i, a);
+        if (literal_constant(a)) t = head_constant_type(def, i, a);
       }
       update_type(def, i, t, a.span, report);
     }

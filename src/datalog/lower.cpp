@@ -441,27 +441,6 @@ void Lowerer::lower_literal(Scope& s, const Clause& c, const Literal& l, std::si
   }
 }
 
-bool Lowerer::recursive_pred(const std::string& key) const {
-  std::set<std::string> seen;
-  std::vector<std::string> stack{key};
-  while (!stack.empty()) {
-    std::string k = stack.back();
-    stack.pop_back();
-    auto it = p_.preds.find(k);
-    if (it == p_.preds.end()) continue;
-    for (const Clause* c : it->second.clauses) {
-      if (c->kind != ClauseKind::kRule) continue;
-      for (const Literal& l : c->body) {
-        if (l.kind == LiteralKind::kCompare) continue;
-        std::string to = PredicateDef::key_of(l.atom.pred, l.atom.closure, l.atom.args.size());
-        if (to == key) return true;
-        if (p_.preds.count(to) && seen.insert(to).second) stack.push_back(to);
-      }
-    }
-  }
-  return false;
-}
-
 // `not P(args)` for a user predicate P that is not recursive, has rules only (no facts or CSV rows)
 // and no aggregates: one NOT EXISTS per rule of P, over that rule's body with its head bound to the
 // outer values. A correlated seek per outer row, where NOT EXISTS over P's CTE would compute P for the
@@ -485,7 +464,7 @@ bool Lowerer::inline_negation(Scope& s, const Atom& a) {
         if (const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size()))
           if (builtin_variants(*b, l.atom) > 1) return false;
   }
-  if (recursive_pred(key)) return false;
+  if (recursive_keys_.count(key)) return false;
   for (const Clause* c : def.clauses) {
     // The rule's variables live in their own scope (no outer lookups: its `t` is not the caller's `t`);
     // its head variables start bound to the caller's values.
@@ -553,7 +532,9 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
   }
   Scope s;
   const std::vector<std::size_t>& order = p_.schedule.at(&c);
-  const std::size_t tail = existential_tail(def, c, order);
+  std::vector<std::set<std::string>> vars;  // of each scheduled literal, in schedule order
+  for (std::size_t index : order) vars.push_back(literal_vars(p_, c.body[index]));
+  const std::size_t tail = existential_tail(def, c, order, vars);
   for (std::size_t n = 0; n < tail; ++n) {
     lower_literal(s, c, c.body[order[n]], order[n], mask);
     if (s.free_tables == static_cast<std::size_t>(-1) && !s.from.empty()) s.free_tables = s.from.size();
@@ -564,13 +545,10 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
     // Tail literals over variables the literals before it bind (TaskOutcome(t1, Failed) of a task in
     // hand) are conditions on those rows: they stay outside, where they filter before the EXISTS runs.
     std::set<std::string> prefix_vars;
-    for (std::size_t n = 0; n < tail; ++n) {
-      std::set<std::string> v = literal_vars(p_, c.body[order[n]]);
-      prefix_vars.insert(v.begin(), v.end());
-    }
+    for (std::size_t n = 0; n < tail; ++n) prefix_vars.insert(vars[n].begin(), vars[n].end());
     std::vector<std::size_t> inner;
     for (std::size_t n = tail; n < order.size(); ++n) {
-      std::set<std::string> v = literal_vars(p_, c.body[order[n]]);
+      const std::set<std::string>& v = vars[n];
       bool filter = std::includes(prefix_vars.begin(), prefix_vars.end(), v.begin(), v.end());
       if (filter)
         lower_literal(s, c, c.body[order[n]], order[n], mask);
@@ -679,12 +657,19 @@ std::vector<std::string> Lowerer::rule_selects(const PredicateDef& def, const Cl
 // only decide whether a row of the literals before them is an answer. order.size() when there is no
 // such tail. Aggregates range over all of the body's variables, so they keep the whole join.
 std::size_t Lowerer::existential_tail(const PredicateDef& def, const Clause& c,
-                                      const std::vector<std::size_t>& order) const {
+                                      const std::vector<std::size_t>& order,
+                                      const std::vector<std::set<std::string>>& vars) const {
   for (const Expr& a : c.head.args)
     if (a.kind == ExprKind::kAggregate) return order.size();
   std::set<std::string> needed;
   for (const Expr& a : c.head.args) vars_in(a, needed);
   if (def.episodic) needed.insert(c.head.episode ? *c.head.episode : std::string(kImplicitEpisode));
+  // before[n]: the variables of the literals scheduled before the n-th.
+  std::vector<std::set<std::string>> before(order.size());
+  for (std::size_t n = 1; n < order.size(); ++n) {
+    before[n] = before[n - 1];
+    before[n].insert(vars[n - 1].begin(), vars[n - 1].end());
+  }
   std::size_t tail = order.size();
   std::set<std::string> in_tail;
   for (std::size_t n = order.size(); n-- > 1;) {
@@ -692,16 +677,10 @@ std::size_t Lowerer::existential_tail(const PredicateDef& def, const Clause& c,
     bool eligible =
         l.kind != LiteralKind::kAtom || find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size());
     if (!eligible) break;
-    std::set<std::string> vars = literal_vars(p_, l);
-    in_tail.insert(vars.begin(), vars.end());
-    std::set<std::string> before;
-    for (std::size_t m = 0; m < n; ++m) {
-      std::set<std::string> v = literal_vars(p_, c.body[order[m]]);
-      before.insert(v.begin(), v.end());
-    }
+    in_tail.insert(vars[n].begin(), vars[n].end());
     bool ok = true;
     for (const std::string& v : in_tail)
-      if (needed.count(v) && !before.count(v)) ok = false;
+      if (needed.count(v) && !before[n].count(v)) ok = false;
     if (ok) tail = n;
   }
   return tail;
@@ -829,8 +808,10 @@ LoweredProgram Lowerer::run() {
     return true;
   };
   bool materialize = false;
-  for (const auto& comp : sccs)
+  for (const auto& comp : sccs) {
     if (recursive(comp) && !cte_expressible(comp)) materialize = true;
+    if (recursive(comp)) recursive_keys_.insert(comp.begin(), comp.end());
+  }
 
   std::vector<std::string> ctes;
   for (const auto& comp : sccs) {

@@ -110,9 +110,10 @@ class Lowerer {
   std::string every_episode(const PredicateDef& def, const std::string& source, bool values) const;
   bool references(const Clause& c, const std::set<std::string>& keys, int* count) const;
   bool inline_negation(Scope& s, const Atom& a);
-  bool recursive_pred(const std::string& key) const;
+  // `vars`: the variables of each scheduled literal, in schedule order.
   std::size_t existential_tail(const PredicateDef& def, const Clause& c,
-                               const std::vector<std::size_t>& order) const;
+                               const std::vector<std::size_t>& order,
+                               const std::vector<std::set<std::string>>& vars) const;
 
   const ResolvedProgram& p_;
   const SqlDialect& d_;
@@ -124,6 +125,7 @@ class Lowerer {
   std::string terms_src_ = "terms";
   std::string term_args_src_ = "term_args";
   std::map<std::string, std::string> rel_;  // predicate key -> CTE or temp table
+  std::set<std::string> recursive_keys_;    // predicates in a recursive component (run() finds them)
   // Semi-naive: in the rule being lowered, which literal reads the delta table of its predicate.
   std::size_t delta_literal_ = static_cast<std::size_t>(-1);
   std::map<std::string, std::string> delta_rel_;
