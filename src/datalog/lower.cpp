@@ -198,6 +198,15 @@ void Lowerer::bind_pattern_first(Scope& s, const Expr& e, const std::string& sql
   s.where.push_back(p + ".term = " + sql);
 }
 
+void Lowerer::bind_constant(Scope& s, const std::string& table, const std::string& column,
+                            const std::string& sql, const Expr& e) {
+  const std::int64_t id = cat_.id(e);
+  std::string condition = sql + " = " + int_param(id);
+  const double share = cat_.share(table, column, id);
+  // A value the column does not hold gets a small share, not 0: the plan must stay sane if it appears.
+  s.where.push_back(share < 0 ? condition : d_.with_share(condition, std::max(share, 1e-6)));
+}
+
 void Lowerer::bind_episode(Scope& s, const Atom& a, const std::string& sql) {
   Expr v;
   v.kind = ExprKind::kVar;

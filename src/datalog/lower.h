@@ -38,6 +38,11 @@ class TermCatalog {
   virtual void mark_stored(const Expr& ground) = 0;
   // Some stored term is program-only: the SQL must see program terms beside the database's.
   virtual bool has_program_terms() const = 0;
+  // The share (0..1) of `table`'s rows whose `column` holds term `id`, for columns of few values
+  // (tasks.outcome), or a negative number when unknown. SQLite's planner knows only each column's mean.
+  virtual double share(const std::string& /*table*/, const std::string& /*column*/, std::int64_t /*id*/) {
+    return -1.0;
+  }
 };
 
 inline constexpr std::int64_t kProgramTermBase = std::int64_t{1} << 60;

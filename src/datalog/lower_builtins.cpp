@@ -70,7 +70,9 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       const bool fresh =
           x[1].kind == ExprKind::kAnon || (x[1].kind == ExprKind::kVar && !s.lookup(x[1].name));
       if (not_null && fresh) s.where.push_back(tk + "." + column_for_arg1 + " IS NOT NULL");
-      if (!task_known && t1 == Type::kTerm)
+      if (t1 == Type::kTerm && is_ground_term(x[1]))
+        bind_constant(s, "tasks", column_for_arg1, tk + "." + column_for_arg1, x[1]);
+      else if (!task_known && t1 == Type::kTerm)
         bind_pattern_first(s, x[1], tk + "." + column_for_arg1);
       else
         bind(s, x[1], tk + "." + column_for_arg1, t1);
@@ -180,7 +182,10 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
         s.from.push_back("failures AS " + f);
         bind(s, x[0], f + ".failure", Type::kFailure);
       }
-      bind(s, x[1], f + ".class", Type::kTerm);
+      if (is_ground_term(x[1]))
+        bind_constant(s, "failures", "class", f + ".class", x[1]);
+      else
+        bind(s, x[1], f + ".class", Type::kTerm);
       bind_episode(s, a, f + ".episode");
       anchor(s, a, x[0]);
       return;

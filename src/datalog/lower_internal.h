@@ -77,6 +77,13 @@ class Lowerer {
   // the Loc(Robot, _) terms, then their occasions). Like bind, but the pattern's terms are computed
   // once when no variable of it is bound yet and the join order is pinned here.
   void bind_pattern_first(Scope& s, const Expr& e, const std::string& sql);
+  // `sql` (column `column` of `table`) equals the ground term `e`, with the term's share of the
+  // table's rows passed to the planner when the database knows it (TermCatalog::share).
+  void bind_constant(Scope& s, const std::string& table, const std::string& column, const std::string& sql,
+                     const Expr& e);
+  static bool is_ground_term(const Expr& e) {
+    return e.kind == ExprKind::kSymbol || (e.kind == ExprKind::kCompound && e.is_ground());
+  }
   void bind_episode(Scope& s, const Atom& a, const std::string& sql);
   void anchor(Scope& s, const Atom& a, const Expr& entity);
   void defer_episode(Scope& s, const Atom& a, const std::vector<const Expr*>& entities,

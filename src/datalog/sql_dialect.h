@@ -28,6 +28,8 @@ class SqlDialect {
   // The median of `e` over a group (standard SQL has none: SQLite gets cramq_median, PostgreSQL would
   // use percentile_cont(0.5)).
   virtual std::string median(const std::string& e) const = 0;
+  // `condition`, with a hint to the planner that it holds for `share` (0..1) of the rows it is tested on.
+  virtual std::string with_share(const std::string& condition, double share) const = 0;
 };
 
 std::unique_ptr<SqlDialect> make_sqlite_dialect();

@@ -1,5 +1,7 @@
 #include "sql_dialect.h"
 
+#include <cstdio>
+
 namespace cramq::datalog {
 
 namespace {
@@ -34,6 +36,12 @@ class SqliteDialect final : public SqlDialect {
     return "NULL";
   }
   std::string median(const std::string& e) const override { return "cramq_median(" + e + ")"; }
+  // likelihood() takes a constant; SQLite still uses the comparison inside for an index.
+  std::string with_share(const std::string& condition, double share) const override {
+    char number[32];
+    std::snprintf(number, sizeof number, "%.6f", share);
+    return "likelihood(" + condition + ", " + number + ")";
+  }
 };
 
 }  // namespace

@@ -24,6 +24,8 @@ class SqliteTermCatalog final : public TermCatalog {
     if (id(ground) >= kProgramTermBase) stored_program_term_ = true;
   }
   bool has_program_terms() const override { return stored_program_term_; }
+  // From the database's column_values (written by every import); -1 without it.
+  double share(const std::string& table, const std::string& column, std::int64_t id) override;
 
   struct ProgramTerm {
     std::int64_t id = 0;
@@ -47,6 +49,8 @@ class SqliteTermCatalog final : public TermCatalog {
   std::map<std::string, std::int64_t> cache_;
   std::vector<ProgramTerm> program_;
   bool stored_program_term_ = false;
+  bool shares_loaded_ = false;
+  std::map<std::string, std::map<std::int64_t, double>> shares_;  // "table.column" -> value -> share
 };
 
 }  // namespace cramq::datalog

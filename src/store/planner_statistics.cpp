@@ -1,12 +1,10 @@
 // Database::update_planner_statistics: exact sqlite_stat1 rows for every table but the pose samples,
-// corrected for skewed columns (see correct_skew).
+// and the share of rows of each value of the few-valued indexed columns (column_values).
 #include <sqlite3.h>
 
-#include <algorithm>
-#include <cctype>
 #include <cstdint>
-#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cramq/store/database.h"
@@ -19,9 +17,12 @@ namespace {
 // The table whose statistics are sampled: the pose samples are most of a database's rows (15 M in
 // 1,000 episodes), and their one index is keyed by (episode, frame, t), which sampling estimates well.
 constexpr const char* kSampledTable = "poses";
-constexpr std::size_t kEnumerationValues = 16;
+// Columns with at most this many values get their per-value shares recorded.
+constexpr std::size_t kFewValues = 64;
 
-std::string quoted(const std::string& name) { return "\"" + name + "\""; }
+std::string quoted(const std::string& name) {
+  return "\"" + name + "\"";
+}
 
 Result<std::vector<std::string>> column_strings(sqlite3* db, const std::string& sql, int column) {
   Statement stmt;
@@ -36,90 +37,66 @@ Result<std::vector<std::string>> column_strings(sqlite3* db, const std::string& 
   return out;
 }
 
-struct IndexStat {
-  std::string table, index, stat;
-};
-
-// The partial-index condition of `create_sql` ("CREATE INDEX ... WHERE parent IS NULL"), or "".
-std::string partial_condition(const std::string& create_sql) {
-  std::string upper = create_sql;
-  std::transform(upper.begin(), upper.end(), upper.begin(), [](unsigned char c) { return std::toupper(c); });
-  std::size_t at = upper.rfind(" WHERE ");
-  return at == std::string::npos ? "" : create_sql.substr(at + 7);
-}
-
-// SQLite estimates the rows of `column = ?` as rows / distinct values: the mean over values. A skewed
-// column's mean is its common value's: tasks.outcome has 278,000 Done, 6,600 Evaporated and 2,600
-// Failed in 1,000 episodes, and with the mean, 95,000, `TaskOutcome(t, Failed)` looks worse than a
-// scan of the 35,000 tasks with a goal. For columns of at most kEnumerationValues values (outcomes,
-// failure classes, task states) the estimate is the smallest value's count instead. The risk is
-// lopsided: guessing low for the common value costs an index walk instead of a table scan (at most a
-// few times slower), guessing high for a rare value costs a scan of the whole table instead of a few
-// rows. A column of many values (term functors) keeps the mean: most functors name one atom each, and
-// the smallest count, 1, would make every equality look unique.
-Result<std::int64_t> smallest_group_size(sqlite3* db, const std::string& table, const std::string& column,
-                                       const std::string& condition) {
-  std::string sql = "SELECT count(*) FROM " + quoted(table) + " WHERE " + quoted(column) + " IS NOT NULL" +
-                    (condition.empty() ? "" : " AND (" + condition + ")") + " GROUP BY " + quoted(column);
-  Statement stmt;
-  CRAMQ_RETURN_IF_ERROR(stmt.prepare(db, sql));
-  std::vector<std::int64_t> sizes;
-  while (true) {
-    Result<bool> row = stmt.step();
-    if (!row) return row.status();
-    if (!*row) break;
-    sizes.push_back(stmt.column_int(0));
-  }
-  if (sizes.empty() || sizes.size() > kEnumerationValues) return std::int64_t{0};
-  return *std::min_element(sizes.begin(), sizes.end());
-}
-
-Status correct_skew(Database& database) {
+// SQLite's statistics hold one number per index column: rows / distinct values, the mean over values.
+// A skewed column's mean is its common value's: tasks.outcome has 278,000 Done, 6,600 Evaporated and
+// 2,600 Failed in 1,000 episodes, so `TaskOutcome(t, Failed)` looks like a third of the table, and
+// the planner scans instead. The engine reads these shares and tells the planner each constant's
+// share with likelihood() (src/datalog/lower_builtins.cpp).
+Status record_value_shares(Database& database) {
   sqlite3* db = database.handle();
-  std::vector<IndexStat> stats;
+  CRAMQ_RETURN_IF_ERROR(database.exec("DELETE FROM column_values"));
+  // The leading column of every index, once per (table, column).
+  std::vector<std::pair<std::string, std::string>> columns;
   {
     Statement stmt;
     CRAMQ_RETURN_IF_ERROR(stmt.prepare(
-        db, "SELECT s.tbl, s.idx, s.stat FROM sqlite_stat1 AS s JOIN sqlite_schema AS m ON m.name = s.idx "
-            "WHERE m.type = 'index' AND s.tbl <> ?1"));
+        db,
+        "SELECT DISTINCT m.tbl_name, i.name FROM sqlite_schema AS m, pragma_index_info(m.name) AS i "
+        "WHERE m.type = 'index' AND i.seqno = 0 AND i.name IS NOT NULL AND m.tbl_name <> ?1 "
+        "ORDER BY 1, 2"));
     stmt.bind_static_text(1, kSampledTable);
     while (true) {
       Result<bool> row = stmt.step();
       if (!row) return row.status();
       if (!*row) break;
-      stats.push_back({stmt.column_text(0), stmt.column_text(1), stmt.column_text(2)});
+      columns.emplace_back(stmt.column_text(0), stmt.column_text(1));
     }
   }
-  Statement update;
-  CRAMQ_RETURN_IF_ERROR(update.prepare(db, "UPDATE sqlite_stat1 SET stat = ?1 WHERE tbl = ?2 AND idx = ?3"));
-  for (const IndexStat& s : stats) {
-    std::istringstream fields(s.stat);
-    std::vector<std::string> parts;
-    for (std::string f; fields >> f;) parts.push_back(f);
-    if (parts.size() < 2) continue;
-    const std::int64_t mean = std::atoll(parts[1].c_str());
-    if (mean <= 1) continue;  // unique already
-    Result<std::vector<std::string>> leading =
-        column_strings(db, "SELECT name FROM pragma_index_info(" + quoted(s.index) + ") WHERE seqno = 0", 0);
-    if (!leading) return leading.status();
-    if (leading->empty() || (*leading)[0].empty()) continue;  // an expression index
-    Result<std::vector<std::string>> create =
-        column_strings(db, "SELECT sql FROM sqlite_schema WHERE type = 'index' AND name = '" + s.index + "'", 0);
-    if (!create) return create.status();
-    const std::string condition = create->empty() ? "" : partial_condition((*create)[0]);
-    Result<std::int64_t> smallest = smallest_group_size(db, s.table, (*leading)[0], condition);
-    if (!smallest) return smallest.status();
-    if (*smallest <= 0 || *smallest >= mean) continue;
-    // A longer prefix cannot match more rows than its first column.
-    for (std::size_t i = 1; i < parts.size(); ++i)
-      if (std::isdigit(static_cast<unsigned char>(parts[i][0])) && std::atoll(parts[i].c_str()) > *smallest)
-        parts[i] = std::to_string(*smallest);
-    std::string stat;
-    for (const std::string& p : parts) stat += (stat.empty() ? "" : " ") + p;
-    update.bind(1, std::string_view(stat));
-    update.bind(2, std::string_view(s.table));
-    update.bind(3, std::string_view(s.index));
-    CRAMQ_RETURN_IF_ERROR(update.run());
+  Statement insert;
+  CRAMQ_RETURN_IF_ERROR(insert.prepare(db, "INSERT INTO column_values VALUES (?1, ?2, ?3, ?4, ?5)"));
+  for (const auto& [table, column] : columns) {
+    Statement groups;
+    CRAMQ_RETURN_IF_ERROR(groups.prepare(db, "SELECT " + quoted(column) + ", count(*) FROM " + quoted(table) +
+                                                 " WHERE " + quoted(column) + " IS NOT NULL GROUP BY 1"));
+    std::vector<std::pair<std::int64_t, std::int64_t>> counts;
+    std::int64_t total = 0;
+    bool few = true;
+    while (true) {
+      Result<bool> row = groups.step();
+      if (!row) return row.status();
+      if (!*row) break;
+      if (counts.size() == kFewValues || groups.column_is_null(0) ||
+          sqlite3_column_type(groups.get(), 0) != SQLITE_INTEGER) {
+        few = false;  // many values, or not term ids: the mean will do
+        break;
+      }
+      counts.emplace_back(groups.column_int(0), groups.column_int(1));
+      total += groups.column_int(1);
+    }
+    groups.reset();
+    if (!few || counts.size() < 2) continue;
+    Result<std::vector<std::string>> rows = column_strings(db, "SELECT count(*) FROM " + quoted(table), 0);
+    if (!rows) return rows.status();
+    const double all = rows->empty() ? 0.0 : std::stod((*rows)[0]);
+    if (all <= 0) continue;
+    for (const auto& [value, n] : counts) {
+      insert.bind(1, std::string_view(table));
+      insert.bind(2, std::string_view(column));
+      insert.bind(3, value);
+      insert.bind(4, n);
+      insert.bind(5, static_cast<double>(n) / all);
+      CRAMQ_RETURN_IF_ERROR(insert.run());
+    }
   }
   return Status::ok();
 }
@@ -139,9 +116,7 @@ Status Database::update_planner_statistics() {
     if (t != kSampledTable) CRAMQ_RETURN_IF_ERROR(exec("ANALYZE " + quoted(t)));
   CRAMQ_RETURN_IF_ERROR(exec(std::string("PRAGMA analysis_limit = 1000; ANALYZE ") + kSampledTable +
                              "; PRAGMA analysis_limit = 0"));
-  CRAMQ_RETURN_IF_ERROR(correct_skew(*this));
-  // Makes this connection's planner read the corrected rows.
-  return exec("ANALYZE sqlite_schema");
+  return record_value_shares(*this);
 }
 
 }  // namespace cramq::store

@@ -187,6 +187,18 @@ CREATE TABLE occasions (
 ) WITHOUT ROWID;
 CREATE INDEX occasions_by_episode ON occasions (episode, t_begin);
 
+-- The share of rows of each value in the indexed columns of few values (tasks.outcome, tasks.name,
+-- task_status.status, failures.class, ...), rewritten by every import. SQLite's own statistics hold
+-- the mean per column only; the query engine passes a constant's share to the planner.
+CREATE TABLE column_values (
+  tbl   TEXT    NOT NULL,
+  col   TEXT    NOT NULL,
+  value INTEGER NOT NULL,            -- a term id
+  rows  INTEGER NOT NULL,
+  share REAL    NOT NULL,            -- rows / the table's rows
+  PRIMARY KEY (tbl, col, value)
+) WITHOUT ROWID;
+
 CREATE TABLE events (
   episode INTEGER NOT NULL,
   term    INTEGER NOT NULL,          -- the event: PickUp(Cup1), LocChange(Robot), ...

@@ -159,3 +159,29 @@ TEST(SampleLogQueries, CrashedEpisodeAnswersFromWhatWasSalvaged) {
 }
 
 }  // namespace
+
+// The import records each outcome's share of the tasks (column_values), and the compiler passes a
+// constant's share to SQLite's planner, which otherwise assumes every outcome is a third of the tasks.
+TEST(SampleLogQueries, AnOutcomeConstantCarriesItsShareOfTheTasksIntoTheSql) {
+  const std::string cmd = std::string(CRAMQ_CLI_PATH) + " query " + std::string(CRAMQ_SOURCE_DIR) +
+                          "/sample_logs/set-table-recovered.cramlog --no-lib --sql -e " +
+                          "'Failed(t) :- TaskOutcome(t, Failed). Failed.' 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer{};
+  std::size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  // A share strictly between 0 and 1: this episode has failed tasks and others.
+  const std::size_t at = out.find("likelihood(tk1.outcome = ?1, 0.");
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_EQ(out.find("likelihood(tk1.outcome = ?1, 0.000000"), std::string::npos) << out;
+  // And the hint changes no answer: the failed tasks, as without it.
+  const auto failed =
+      query_rows("set-table-recovered.cramlog", "Failed(t) :- TaskOutcome(t, Failed). Failed.");
+  EXPECT_FALSE(failed.empty());
+  EXPECT_EQ(failed.size(),
+            query_rows("set-table-recovered.cramlog", "Failed(t) :- TaskOutcome(t, o), o = Failed. Failed.")
+                .size());
+}

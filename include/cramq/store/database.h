@@ -61,8 +61,9 @@ class Database {
   Status exec(const std::string& sql);
 
   // Refreshes the statistics SQLite's query planner reads (sqlite_stat1): exact for every table but
-  // the pose samples (sampled), with a skewed column's estimate taken from its rarest value
-  // (src/store/planner_statistics.cpp says why). About a second for 1,000 episodes. Without them the
+  // the pose samples (sampled); and column_values, each value's share of the rows in the indexed
+  // columns of at most 64 values (src/store/planner_statistics.cpp says why). About a second for
+  // 1,000 episodes. Without them the
   // planner cannot tell that tasks_by_goal matches thousands of rows per goal and task_closure's
   // primary key one, and picks quadratic join orders for the compiled queries. The importers call it
   // after each batch.
