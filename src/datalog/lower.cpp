@@ -934,7 +934,11 @@ LoweredProgram Lowerer::run() {
     out.script.push_back(loop);
     for (const std::string& k : comp) delta_rel_.erase(k);
   }
-  std::string final_select = "SELECT DISTINCT * FROM " + rel_[query->key()];
+  // The synthesized query predicate is never recursive, so its rows come from DISTINCT selects joined by
+  // UNION: already distinct, and another DISTINCT would only sort them again.
+  const bool distinct_already = query->name == "$Query";
+  std::string final_select =
+      std::string(distinct_already ? "SELECT * FROM " : "SELECT DISTINCT * FROM ") + rel_[query->key()];
   if (!materialize) {
     out.query = (ctes.empty() ? std::string() : d_.with_recursive() + "\n  " + join(ctes, ",\n  ") + "\n") +
                 final_select;

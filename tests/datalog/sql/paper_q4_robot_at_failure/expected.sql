@@ -4,5 +4,5 @@ WITH RECURSIVE
     UNION SELECT DISTINCT f8.episode, f8.task, f8.class, (-ps10.pose) FROM failures AS f8 CROSS JOIN tasks AS tk9 CROSS JOIN poses AS ps10 WHERE f8.task = tk9.task AND tk9.t_end IS NOT NULL AND f8.episode = tk9.episode AND ps10.pose = (SELECT pose FROM poses WHERE episode = f8.episode AND frame = ?2 AND t <= tk9.t_end ORDER BY t DESC LIMIT 1) AND tk9.t_end < ps10.t_end),
   r_q_Query_3(ep, c0, c1, c2) AS (
     SELECT DISTINCT u11.ep, u11.c0, u11.c1, u11.c2 FROM r_RobotAtFailure_3 AS u11)
-SELECT DISTINCT * FROM r_q_Query_3;
+SELECT * FROM r_q_Query_3;
 -- parameters: ?1="Loc" ?2=5
