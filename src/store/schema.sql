@@ -63,7 +63,8 @@ CREATE TABLE tasks (
   result  INTEGER,                   -- term; NULL: none
   UNIQUE (episode, log_id)
 );
-CREATE INDEX tasks_by_parent ON tasks (parent);
+-- Subtask(t, child) with t known: the children's goals without reading their rows.
+CREATE INDEX tasks_by_parent ON tasks (parent, episode, goal);
 CREATE INDEX tasks_top_level ON tasks (episode) WHERE parent IS NULL;
 CREATE INDEX tasks_by_goal ON tasks (goal, episode) WHERE goal IS NOT NULL;
 CREATE INDEX tasks_by_name ON tasks (name, episode);
