@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -92,8 +93,9 @@ std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* cat
   auto c = std::make_unique<Compilation>();
   DiagnosticSink sink(c->sources);
   const std::string& stop = input.stop_after;
-  auto finish = [&](const std::string& pass, const std::string& dump) {
-    if (stop == pass) c->dump = dump;
+  // `dump` is called only for the pass the caller stops after: the dumps print the whole program.
+  auto finish = [&](const std::string& pass, const std::function<std::string()>& dump) {
+    if (stop == pass) c->dump = dump();
     return stop == pass;
   };
 
@@ -109,8 +111,9 @@ std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* cat
     for (const NamedText& rules : input.rules)
       load_unit(c->sources, c->units, sink, rules, false, input.include_dirs, seen, nullptr, nullptr);
   }
-  load_unit(c->sources, c->units, sink, input.main, true, input.include_dirs, seen, &tokens, &parsed);
-  if (finish("lex", tokens) || finish("parse", parsed) || sink.has_errors()) {
+  load_unit(c->sources, c->units, sink, input.main, true, input.include_dirs, seen,
+            stop == "lex" ? &tokens : nullptr, stop == "parse" ? &parsed : nullptr);
+  if (finish("lex", [&] { return tokens; }) || finish("parse", [&] { return parsed; }) || sink.has_errors()) {
     c->diagnostics = sink.take();
     c->ok = !std::any_of(c->diagnostics.begin(), c->diagnostics.end(),
                          [](const Diagnostic& d) { return d.severity == Diagnostic::Severity::kError; });
@@ -125,7 +128,7 @@ std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* cat
     sink.error("E023", Span{}, "nothing to answer: the program has no query",
                {"add a query (`?- Body.` or `Body.`), or name a predicate to print"});
   }
-  if (finish("resolve", dump_resolved(c->resolved)) || sink.has_errors()) {
+  if (finish("resolve", [&] { return dump_resolved(c->resolved); }) || sink.has_errors()) {
     c->diagnostics = sink.take();
     c->ok = !sink.has_errors() && stop == "resolve";
     return c;
@@ -133,8 +136,8 @@ std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* cat
 
   // 4. check.
   check(c->resolved, sink);
-  if (finish("check", dump_resolved(c->resolved)) || sink.has_errors() || !catalog || !dialect ||
-      c->resolved.query_pred.empty()) {
+  if (finish("check", [&] { return dump_resolved(c->resolved); }) || sink.has_errors() || !catalog ||
+      !dialect || c->resolved.query_pred.empty()) {
     bool errors = sink.has_errors();
     c->diagnostics = sink.take();
     c->ok = !errors;
@@ -144,7 +147,7 @@ std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* cat
   // 5. lower.
   c->lowered = lower(c->resolved, *dialect, *catalog, sink);
   c->lowered_ready = !sink.has_errors();
-  finish("lower", dump_lowered(c->lowered));
+  finish("lower", [&] { return dump_lowered(c->lowered); });
   c->ok = !sink.has_errors();
   c->diagnostics = sink.take();
   return c;

@@ -168,12 +168,17 @@ void Lowerer::match_compound(Scope& s, const Expr& e, const std::string& t) {
   }
 }
 
-void Lowerer::bind_pattern_first(Scope& s, const Expr& e, const std::string& sql) {
+void Lowerer::bind_pattern_once(Scope& s, const Expr& e, const std::string& sql) {
   std::set<std::string> vars;
   vars_in(e, vars);
   bool fresh = true;
   for (const std::string& v : vars) fresh = fresh && s.lookup(v) == nullptr;
-  const bool pinned = s.free_tables != static_cast<std::size_t>(-1);
+  // Pinned as from_sql pins: a table of a later literal precedes it (pattern tables stay free until then).
+  bool pinned = false;
+  if (s.free_tables != static_cast<std::size_t>(-1))
+    for (std::size_t i = s.free_tables; i < s.from.size(); ++i)
+      pinned = pinned || (s.from[i].rfind(terms_src_ + " AS ", 0) != 0 &&
+                          s.from[i].rfind(term_args_src_ + " AS ", 0) != 0);
   if (e.kind != ExprKind::kCompound || e.is_ground() || !fresh || !pinned) {
     bind(s, e, sql, Type::kTerm);
     return;
@@ -181,7 +186,8 @@ void Lowerer::bind_pattern_first(Scope& s, const Expr& e, const std::string& sql
   // A pattern that depends on no earlier literal, in the pinned part of the join: its matching terms
   // are the same for every row before it, so they are found once (DISTINCT keeps SQLite from
   // flattening the subquery back into the join) instead of once per row (Holds(Loc(Robot, p), t) at
-  // 1,000 query times walked every Loc term 1,000 times).
+  // 1,000 query times walked every Loc term 1,000 times; a task's goal pattern cost four seeks per
+  // task where a lookup in the listed terms is one).
   Scope inner;
   std::string t = alias("t");
   match_compound(inner, e, t);

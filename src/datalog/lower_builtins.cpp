@@ -72,8 +72,8 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       if (not_null && fresh) s.where.push_back(tk + "." + column_for_arg1 + " IS NOT NULL");
       if (t1 == Type::kTerm && is_ground_term(x[1]))
         bind_constant(s, "tasks", column_for_arg1, tk + "." + column_for_arg1, x[1]);
-      else if (!task_known && t1 == Type::kTerm)
-        bind_pattern_first(s, x[1], tk + "." + column_for_arg1);
+      else if (t1 == Type::kTerm)
+        bind_pattern_once(s, x[1], tk + "." + column_for_arg1);
       else
         bind(s, x[1], tk + "." + column_for_arg1, t1);
     }
@@ -396,7 +396,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
   if (occ.kind == ExprKind::kCompound && !occ.is_ground()) {
     // A pattern (Loc(Robot, p)): its few matching terms first, then one seek per term on the key
     // (term, episode, t_begin); the other way round reads every earlier occasion of the episode.
-    bind_pattern_first(s, occ, oc + ".term");
+    bind_pattern_once(s, occ, oc + ".term");
     s.from.push_back("occasions AS " + oc);
   } else if (occ.kind == ExprKind::kVar && s.lookup(occ.name)) {
     s.from.push_back("occasions AS " + oc);

@@ -73,10 +73,11 @@ class Lowerer {
   // Matches pattern `e` against the value `sql` of column type `column`: binds a new variable,
   // compares a bound one or a constant, or matches a term pattern structurally.
   void bind(Scope& s, const Expr& e, const std::string& sql, Type column);
-  // Matches a term pattern whose terms are then looked up by the next table (Holds(Loc(Robot, p), t):
-  // the Loc(Robot, _) terms, then their occasions). Like bind, but the pattern's terms are computed
-  // once when no variable of it is bound yet and the join order is pinned here.
-  void bind_pattern_first(Scope& s, const Expr& e, const std::string& sql);
+  // Matches a term pattern against a term column. Like bind, but when no variable of the pattern is
+  // bound yet and the join order is pinned here, the matching terms are listed once per statement:
+  // either they drive the next table (Holds(Loc(Robot, p), t): the Loc(Robot, _) terms, then their
+  // occasions) or each row looks its term up among them in memory (the goal of a task from Subtask+).
+  void bind_pattern_once(Scope& s, const Expr& e, const std::string& sql);
   // `sql` (column `column` of `table`) equals the ground term `e`, with the term's share of the
   // table's rows passed to the planner when the database knows it (TermCatalog::share).
   void bind_constant(Scope& s, const std::string& table, const std::string& column, const std::string& sql,

@@ -7,7 +7,7 @@ green AS (   -- the term Color(Green)
   JOIN term_args c0 ON c0.term = c.term AND c0.pos = 0
   JOIN terms g ON g.term = c0.arg AND g.kind = 1 AND g.functor = 'Green'
   WHERE c.functor = 'Color' AND c.arity = 1),
-grasp_goal AS (
+grasp_goal AS MATERIALIZED (
   SELECT a.term AS goal, h0.arg AS obj
   FROM terms h
   JOIN term_args h0 ON h0.term = h.term AND h0.pos = 0
@@ -15,8 +15,8 @@ grasp_goal AS (
   JOIN terms a ON a.term = a0.term AND a.functor = 'Achieve' AND a.arity = 1
   WHERE h.functor = 'ObjectInHand' AND h.arity = 1)
 SELECT DISTINCT t.episode, o.text
-FROM grasp_goal gg
-JOIN tasks t ON t.goal = gg.goal
+FROM grasp_goal gg   -- a few goal terms, MATERIALIZED once; CROSS JOIN keeps them first
+CROSS JOIN tasks t ON t.goal = gg.goal
 -- The object's designators in the task's episode: one seek on designator_values_by_value (value, episode).
 CROSS JOIN designator_values v ON v.value = gg.obj AND v.episode = t.episode
                               AND v.t_begin <= t.t_end AND t.t_end < v.t_end
