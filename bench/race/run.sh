@@ -102,14 +102,15 @@ measure_corpus() {  # $1 = label
     local args=(query "$dir/episodes.db" -f "$here/dl/$q.dl" --format csv)
     [ "$q" = q4 ] && args+=(--facts "QueryTime=$dir/query_times_named.csv")  # only Q4 uses the user relation
     for i in $(seq 1 "$runs"); do
-      t0=$(date +%s%N)
+      # bash's clock (no `date` process, whose own start-up would be counted)
+      t0=${EPOCHREALTIME/[.,]/}
       if ! "$cramq" "${args[@]}" > "$dir/$q.process.csv" 2> "$dir/$q.process.err"; then
         head -3 "$dir/$q.process.err" >&2
         ok=0
         break
       fi
-      t1=$(date +%s%N)
-      times+=("$(( (t1 - t0) / 1000 ))")
+      t1=${EPOCHREALTIME/[.,]/}
+      times+=("$(( t1 - t0 ))")
     done
     if [ "$ok" = 1 ]; then
       rows=$(( $(wc -l < "$dir/$q.process.csv") - 1 ))  # minus the header line

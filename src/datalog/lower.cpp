@@ -537,6 +537,27 @@ std::string Lowerer::empty_select(const PredicateDef& def) const {
   return s + " WHERE 0";
 }
 
+// `Q(x, y) :- P(x, y).` (any order of the variables, P's episode for an episode-tied Q): the rows of P
+// again. P's relation has no duplicate rows when it is computed by rules only (facts and CSV rows may
+// repeat), so the copy needs no DISTINCT: the query predicate of `P(x, y).` is such a rule.
+bool Lowerer::renames_a_distinct_relation(const Clause& c) const {
+  if (c.kind != ClauseKind::kRule || c.body.size() != 1 || c.body[0].kind != LiteralKind::kAtom) return false;
+  const Atom& a = c.body[0].atom;
+  if (find_builtin(a.pred, a.closure, a.args.size()) || delta_literal_ != static_cast<std::size_t>(-1))
+    return false;
+  auto it = p_.preds.find(PredicateDef::key_of(a.pred, a.closure, a.args.size()));
+  if (it == p_.preds.end() || it->second.csv_path || it->second.closure) return false;
+  for (const Clause* other : it->second.clauses)
+    if (other->kind != ClauseKind::kRule) return false;
+  if (a.episode || c.head.episode || a.args.size() != c.head.args.size()) return false;
+  std::set<std::string> body_vars, head_vars;
+  for (const Expr& e : a.args)
+    if (e.kind != ExprKind::kVar || !body_vars.insert(e.name).second) return false;
+  for (const Expr& e : c.head.args)
+    if (e.kind != ExprKind::kVar || !head_vars.insert(e.name).second) return false;
+  return body_vars == head_vars;
+}
+
 std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int mask, bool distinct) {
   current_ = &c;
   if (c.kind == ClauseKind::kFact) {
@@ -601,6 +622,7 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
   std::string from = from_sql(s, terms_src_, term_args_src_);
   std::string where = s.where.empty() ? "" : " WHERE " + join(unique(s.where), " AND ");
   if (!aggregate) {
+    if (distinct && renames_a_distinct_relation(c)) distinct = false;
     std::string sel = std::string("SELECT ") + (distinct ? "DISTINCT " : "") + ep;
     for (std::size_t i = 0; i < c.head.args.size(); ++i) {
       Type t;

@@ -93,6 +93,20 @@ TEST_F(EngineTest, LoadRulesKeepsRulesForLaterRunsAndRejectsBrokenOnes) {
   EXPECT_FALSE(engine->load_rules("?- Task(t).", "<repl>").is_ok());
 }
 
+// A query that only renames a relation reads it without DISTINCT when the relation cannot hold
+// duplicates; CSV rows and facts can, and are still answered once each.
+TEST_F(EngineTest, RepeatedCsvRowsAndFactsAreAnsweredOnce) {
+  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/repeated.csv";
+  std::ofstream(csv) << "Cup1,250\nCup1,250\nBowl1,400\n";
+  EngineOptions options;
+  options.facts = {FactsFile{"Weight", csv}};
+  auto engine = open_engine(path(), options);
+  ASSERT_NE(engine, nullptr);
+  EXPECT_THAT(answers(*engine, "Weight(o, g)."), ElementsAre("- | Bowl1 | 400", "- | Cup1 | 250"));
+  EXPECT_THAT(answers(*engine, "P(1). P(1). P(2). P(x)."), ElementsAre("- | 1", "- | 2"));
+  EXPECT_THAT(answers(*engine, "P(1). P(1). Q(x) :- P(x). Q(x) :- P(x), x > 0. Q(x)."), ElementsAre("- | 1"));
+}
+
 TEST_F(EngineTest, CsvFactsAreARelation) {
   std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/weights.csv";
   std::ofstream(csv) << "object,grams\nCup1,250\nBowl1,400\n\"odd, name\",1\nLoc(Cup1, Table),7\n";

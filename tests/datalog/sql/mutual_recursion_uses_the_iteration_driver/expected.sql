@@ -25,7 +25,7 @@ INSERT INTO temp.cramq_d_Odd_1 SELECT * FROM temp.cramq_r_Odd_1;
 -- end repeat
 CREATE TEMP TABLE temp.cramq_r_q_Query_1 (ep, c0);
 WITH RECURSIVE r_q_Query_1(ep, c0) AS (
-    SELECT DISTINCT 0, u5.c0 FROM temp.cramq_r_Odd_1 AS u5)
+    SELECT 0, u5.c0 FROM temp.cramq_r_Odd_1 AS u5)
 INSERT INTO temp.cramq_r_q_Query_1 SELECT * FROM r_q_Query_1;
 SELECT * FROM temp.cramq_r_q_Query_1;
 -- parameters: ?1=1152921504606846976 ?2=1152921504606846977 ?3=1152921504606846978 ?4=1152921504606846979
