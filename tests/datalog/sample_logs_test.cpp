@@ -58,17 +58,25 @@ std::vector<std::string> split_csv(const std::string& line) {
   return fields;
 }
 
-// Runs `cramq query LOG --no-lib --format csv -e QUERY`; returns the data rows (header dropped).
-std::vector<std::vector<std::string>> query_rows(const std::string& log, const std::string& query) {
-  const std::string cmd = std::string(CRAMQ_CLI_PATH) + " query " + std::string(CRAMQ_SOURCE_DIR) +
-                          "/sample_logs/" + log + " --no-lib --format csv -e '" + query + "' 2>/dev/null";
+// Runs a shell command; returns its standard output and whether it exited with 0.
+std::string run_command(const std::string& cmd, bool* ok) {
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buffer{};
   std::size_t n;
   while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
   const int status = pclose(pipe);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n" << out;
+  *ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return out;
+}
+
+// Runs `cramq query LOG --no-lib --format csv -e QUERY`; returns the data rows (header dropped).
+std::vector<std::vector<std::string>> query_rows(const std::string& log, const std::string& query) {
+  const std::string cmd = std::string(CRAMQ_CLI_PATH) + " query " + std::string(CRAMQ_SOURCE_DIR) +
+                          "/sample_logs/" + log + " --no-lib --format csv -e '" + query + "' 2>/dev/null";
+  bool ok = false;
+  const std::string out = run_command(cmd, &ok);
+  EXPECT_TRUE(ok) << cmd << "\n" << out;
   std::vector<std::vector<std::string>> rows;
   std::istringstream lines(out);
   std::string line;
@@ -166,13 +174,9 @@ TEST(SampleLogQueries, AnOutcomeConstantCarriesItsShareOfTheTasksIntoTheSql) {
   const std::string cmd = std::string(CRAMQ_CLI_PATH) + " query " + std::string(CRAMQ_SOURCE_DIR) +
                           "/sample_logs/set-table-recovered.cramlog --no-lib --sql -e " +
                           "'Failed(t) :- TaskOutcome(t, Failed). Failed.' 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer{};
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  bool ok = false;
+  const std::string out = run_command(cmd, &ok);
+  ASSERT_TRUE(ok) << out;
   // A share strictly between 0 and 1: this episode has failed tasks and others.
   const std::size_t at = out.find("likelihood(tk1.outcome = ?1, 0.");
   ASSERT_NE(at, std::string::npos) << out;
