@@ -62,7 +62,7 @@ prepare_corpus() {  # $1 = label, $2 = episodes
     wait
     echo "[$label] recorded in $((SECONDS - t0)) s; importing" >&2
     t0=$SECONDS
-    "$cramq" import -d "$dir/episodes.db" "$dir/logs" >/dev/null
+    "$cramq" import --compact -d "$dir/episodes.db" "$dir/logs" >/dev/null
     echo "[$label] imported in $((SECONDS - t0)) s; exporting Prolog facts" >&2
     "$cramq" export --prolog "$dir/episodes.db" -o "$dir/facts.pl" -q
     # 1,000 query times spread over the episodes: episode i mod n, at a fixed fraction of its duration.

@@ -1,5 +1,6 @@
 // Database::update_planner_statistics: exact sqlite_stat1 rows for every table but the pose samples,
-// and the share of rows of each value of the few-valued indexed columns (column_values).
+// and the share of rows of each value of the few-valued indexed columns (column_values); and
+// Database::compact, the other step that readies a database for queries.
 #include <sqlite3.h>
 
 #include <cstdint>
@@ -117,6 +118,10 @@ Status Database::update_planner_statistics() {
   CRAMQ_RETURN_IF_ERROR(exec(std::string("PRAGMA analysis_limit = 1000; ANALYZE ") + kSampledTable +
                              "; PRAGMA analysis_limit = 0"));
   return record_value_shares(*this);
+}
+
+Status Database::compact() {
+  return exec("VACUUM");
 }
 
 }  // namespace cramq::store

@@ -89,6 +89,34 @@ TEST(ImportCli, ReimportIsANoOpAndReplaceImportsAgain) {
   EXPECT_EQ(episodes_in(db), 1);
 }
 
+// --compact rewrites the file after the import: no free pages are left, every row is still there,
+// and the planner statistics survive.
+TEST(ImportCli, CompactLeavesTheSameRowsInAFileWithoutFreePages) {
+  TempDir dir;
+  const std::string a = dir.file("a.cramlog"), b = dir.file("b.cramlog"), db = dir.file("x.db");
+  testing::write_pose_log(a, 1, 3, 100);
+  testing::write_pose_log(b, 2, 3, 100);
+  ASSERT_EQ(run_cramq(dir, "import " + q(a) + " " + q(b) + " -d " + q(db)).exit, 0);
+  std::vector<std::int64_t> before;
+  {
+    auto opened = Database::open(db, OpenMode::kReadWrite);
+    ASSERT_TRUE(opened);
+    // Free pages in the middle of the file, as deleting or replacing episodes leaves them.
+    ASSERT_TRUE((*opened)->exec("CREATE TABLE scratch AS SELECT * FROM poses; DROP TABLE scratch"));
+    before = testing::table_counts((*opened)->handle());
+    ASSERT_GT(count((*opened)->handle(), "PRAGMA freelist_count"), 0);
+  }
+  CliRun run = run_cramq(dir, "import --compact " + q(a) + " -d " + q(db));
+  EXPECT_EQ(run.exit, 0) << run.err;
+  EXPECT_NE(run.out.find("compacted " + db), std::string::npos) << run.out;
+  auto opened = Database::open(db, OpenMode::kReadOnly);
+  ASSERT_TRUE(opened);
+  sqlite3* h = (*opened)->handle();
+  EXPECT_EQ(count(h, "PRAGMA freelist_count"), 0);
+  EXPECT_EQ(testing::table_counts(h), before);
+  EXPECT_GT(count(h, "SELECT count(*) FROM sqlite_stat1"), 0);
+}
+
 TEST(ImportCli, DirectoryImportsEveryLogInIt) {
   TempDir dir;
   std::filesystem::create_directories(dir.file("logs"));

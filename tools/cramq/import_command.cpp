@@ -166,6 +166,15 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
       worse(exit_code_for(stats));
     }
   }
+  if (options.compact) {
+    Status compacted = (*db)->compact();
+    if (!compacted) {
+      err << "cramq import: error: " << compacted.message() << "\n";
+      worse(exit_code_for(compacted));
+    } else {
+      out << "compacted " << options.database << "\n";
+    }
+  }
   out << imported << " imported, " << present << " already present, " << failed << " failed; database "
       << options.database << "\n";
   return exit;
@@ -179,6 +188,9 @@ Command setup_import(CLI::App& app) {
   command.app->add_option("-d,--database", options->database, "Database file (created if missing)")
       ->capture_default_str();
   command.app->add_flag("--replace", options->replace, "Re-import episodes already in the database");
+  command.app->add_flag("--compact", options->compact,
+                        "Rewrite the database file at the end so that each table and index is contiguous "
+                        "(VACUUM; for a bulk import: a query process reads far fewer pages)");
   command.run = [options](std::ostream& out, std::ostream& err) {
     ImportOptions run_options = *options;
     run_options.progress = isatty(STDERR_FILENO) != 0;

@@ -13,6 +13,7 @@ struct ImportOptions {
   std::vector<std::string> inputs;       // log files and directories (their *.cramlog files)
   std::string database = "episodes.db";  // store::kDefaultDatabaseName
   bool replace = false;                  // re-import episodes whose UUID is already present
+  bool compact = false;                  // VACUUM at the end (Database::compact)
   bool progress = false;                 // draw a progress bar on `err` (setup: only when stderr is a tty)
 };
 
