@@ -38,6 +38,7 @@ std::vector<std::string> unique(const std::vector<std::string>& parts) {
 }
 
 std::string from_sql(const Scope& s, const std::string& terms, const std::string& term_args);
+bool is_pattern_table(const std::string& from_item, const std::string& terms, const std::string& term_args);
 void vars_in(const Expr& e, std::set<std::string>& out);
 
 std::string sanitize(const std::string& key) {
@@ -177,8 +178,7 @@ void Lowerer::bind_pattern_once(Scope& s, const Expr& e, const std::string& sql)
   bool pinned = false;
   if (s.free_tables != static_cast<std::size_t>(-1))
     for (std::size_t i = s.free_tables; i < s.from.size(); ++i)
-      pinned = pinned || (s.from[i].rfind(terms_src_ + " AS ", 0) != 0 &&
-                          s.from[i].rfind(term_args_src_ + " AS ", 0) != 0);
+      pinned = pinned || !is_pattern_table(s.from[i], terms_src_, term_args_src_);
   if (e.kind != ExprKind::kCompound || e.is_ground() || !fresh || !pinned) {
     bind(s, e, sql, Type::kTerm);
     return;
@@ -332,15 +332,17 @@ namespace {
 // column of the first literal's rows (TaskGoal(t, Achieve(ObjectInHand(o))) after Task(t)), hold each
 // term once for all episodes, and starting from them (the goal terms that match, then their tasks) is
 // often the best order.
+// A FROM item that takes a term pattern apart (terms or term_args).
+bool is_pattern_table(const std::string& from_item, const std::string& terms, const std::string& term_args) {
+  return from_item.rfind(terms + " AS ", 0) == 0 || from_item.rfind(term_args + " AS ", 0) == 0;
+}
+
 std::string from_sql(const Scope& s, const std::string& terms, const std::string& term_args) {
   if (s.from.empty()) return "";
-  auto is_pattern = [&](const std::string& f) {
-    return f.rfind(terms + " AS ", 0) == 0 || f.rfind(term_args + " AS ", 0) == 0;
-  };
   std::string out = " FROM " + s.from[0];
   bool pinned = false;
   for (std::size_t i = 1; i < s.from.size(); ++i) {
-    pinned = pinned || (i >= s.free_tables && !is_pattern(s.from[i]));
+    pinned = pinned || (i >= s.free_tables && !is_pattern_table(s.from[i], terms, term_args));
     out += (pinned ? " CROSS JOIN " : ", ") + s.from[i];
   }
   return out;
