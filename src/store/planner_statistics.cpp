@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -65,6 +66,7 @@ Status record_value_shares(Database& database) {
   }
   Statement insert;
   CRAMQ_RETURN_IF_ERROR(insert.prepare(db, "INSERT INTO column_values VALUES (?1, ?2, ?3, ?4, ?5)"));
+  std::map<std::string, double> table_rows;  // counted once per table, not once per column
   for (const auto& [table, column] : columns) {
     Statement groups;
     CRAMQ_RETURN_IF_ERROR(groups.prepare(db, "SELECT " + quoted(column) + ", count(*) FROM " + quoted(table) +
@@ -86,9 +88,15 @@ Status record_value_shares(Database& database) {
     }
     groups.reset();
     if (!few || counts.size() < 2) continue;
-    Result<std::vector<std::string>> rows = column_strings(db, "SELECT count(*) FROM " + quoted(table), 0);
-    if (!rows) return rows.status();
-    const double all = rows->empty() ? 0.0 : std::stod((*rows)[0]);
+    auto known = table_rows.find(table);
+    if (known == table_rows.end()) {
+      Statement rows;
+      CRAMQ_RETURN_IF_ERROR(rows.prepare(db, "SELECT count(*) FROM " + quoted(table)));
+      Result<bool> row = rows.step();
+      if (!row) return row.status();
+      known = table_rows.emplace(table, *row ? static_cast<double>(rows.column_int(0)) : 0.0).first;
+    }
+    const double all = known->second;
     if (all <= 0) continue;
     for (const auto& [value, n] : counts) {
       insert.bind(1, std::string_view(table));
