@@ -20,13 +20,8 @@
 #include <string>
 #include <vector>
 
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
-
-#if CRAMQ_RACE_HAVE_ENGINE
+#include "cramq/core/process_memory.h"
 #include "cramq/datalog/engine.h"
-#endif
 
 namespace {
 
@@ -123,9 +118,7 @@ int main(int argc, char** argv) {
   const std::string query_times_named = argv[5];
   const int runs = std::max(1, std::atoi(argv[6]));
   const std::vector<std::string> queries = {"q1", "q2", "q3", "q4", "q5"};
-#ifdef __GLIBC__
-  mallopt(M_TRIM_THRESHOLD, 64 << 20);  // as cramq's main does (tools/cramq/main.cpp says why)
-#endif
+  cramq::prepare_process_heap();  // as cramq's main does
 
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK ||
@@ -135,7 +128,7 @@ int main(int argc, char** argv) {
   }
   // The connection settings of cramq's QueryEngine (src/datalog/engine.cpp), so that both sides read
   // the file the same way.
-  sqlite3_exec(db, "PRAGMA mmap_size = 2147418112", nullptr, nullptr, nullptr);
+  sqlite3_exec(db, cramq::datalog::kReadConnectionSettings, nullptr, nullptr, nullptr);
   for (const std::string& q : queries) {
     const std::string sql = read_file(sql_dir + "/" + q + ".sql");
     std::vector<double> times;
@@ -152,7 +145,6 @@ int main(int argc, char** argv) {
   sqlite3_close(db);
   std::fprintf(stderr, "race_sql: checksum of the answers read: %zu\n", g_sink);
 
-#if CRAMQ_RACE_HAVE_ENGINE
   cramq::datalog::EngineOptions options;
   options.facts.push_back({"QueryTime", query_times_named});
   auto engine = cramq::datalog::QueryEngine::open(db_path, options);
@@ -178,10 +170,5 @@ int main(int argc, char** argv) {
     std::printf("compiled %s %.3f %lld %d\n", q.c_str(), median(times), rows, runs);
     std::fflush(stdout);
   }
-#else
-  (void)dl_dir;
-  (void)query_times_named;
-  std::fprintf(stderr, "race_sql: built without the Datalog engine: no compiled measurements\n");
-#endif
   return 0;
 }

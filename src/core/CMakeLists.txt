@@ -1,5 +1,6 @@
 # cramq_core: Status/Result, time and the Term value type, shared by every component.
 add_library(cramq_core
+  process_memory.cpp
   status.cpp
   term.cpp
   term_key.cpp

@@ -538,9 +538,7 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
   }
   sqlite3_db_config(impl->db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
   sqlite3_extended_result_codes(impl->db, 1);
-  // SQLite's default page cache is 2 MB: a query over 1,000 episodes re-read its pages from the file
-  // on every run (half of race Q4's time was pread). Mapped, the file's pages are read in place.
-  sqlite3_exec(impl->db, "PRAGMA mmap_size = 2147418112", nullptr, nullptr, nullptr);
+  sqlite3_exec(impl->db, kReadConnectionSettings, nullptr, nullptr, nullptr);
   {
     sqlite3_stmt* st = nullptr;
     rc = sqlite3_prepare_v2(impl->db,

@@ -88,6 +88,14 @@ struct FactsFile {
       path;  // CSV, one row per fact; fields parse as Datalog constants (atoms, numbers, strings, terms)
 };
 
+// The settings of the engine's SQLite connection (bench/race gives its hand-written SQL the same).
+// A 64 MB page cache, so that the queries of one engine (`cramq repl`, `cramq check`) re-read
+// nothing from the file (SQLite's default, 2 MB, held a tenth of race Q1's pages). The file is read,
+// not mapped: on the machines cramq is measured on, each fault on a mapped page costs about 24 µs
+// and a read of a cached page 3 µs, and race Q4's 1,000 pose lookups, each on a page of its own,
+// took 110 ms as a process mapped and 35 ms read.
+inline constexpr const char* kReadConnectionSettings = "PRAGMA mmap_size = 0; PRAGMA cache_size = -65536";
+
 struct EngineOptions {
   // Directories searched (in order) by `include "name"` and, if load_library, whose *.dl files are
   // loaded at open. Empty: the default, `lib/` of the source tree this cramq was built from, then
