@@ -145,6 +145,18 @@ std::vector<std::string> split_csv(const std::string& line) {
   return out;
 }
 
+// The first column of the first row of `sql`; nothing when it cannot be run (not a database).
+std::optional<int> query_int(sqlite3* db, const char* sql) {
+  sqlite3_stmt* st = nullptr;
+  std::optional<int> value;
+  if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) == SQLITE_OK) {
+    value = 0;
+    if (sqlite3_step(st) == SQLITE_ROW) value = sqlite3_column_int(st, 0);
+  }
+  sqlite3_finalize(st);
+  return value;
+}
+
 }  // namespace
 
 struct CsvData {
@@ -539,28 +551,17 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
   sqlite3_db_config(impl->db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
   sqlite3_extended_result_codes(impl->db, 1);
   sqlite3_exec(impl->db, kReadConnectionSettings, nullptr, nullptr, nullptr);
-  {
-    sqlite3_stmt* st = nullptr;
-    rc = sqlite3_prepare_v2(impl->db,
-                            "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN "
-                            "('tasks', 'terms', 'occasions', 'poses', 'task_closure')",
-                            -1, &st, nullptr);
-    int tables = 0;
-    if (rc == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW) tables = sqlite3_column_int(st, 0);
-    sqlite3_finalize(st);
-    if (rc != SQLITE_OK) return Status::invalid_argument(db_path + ": not an SQLite database");
-    if (tables != 5) return Status::invalid_argument(db_path + ": not a cramq database (no episode tables)");
-    int version = 0;
-    if (sqlite3_prepare_v2(impl->db, "PRAGMA user_version", -1, &st, nullptr) == SQLITE_OK &&
-        sqlite3_step(st) == SQLITE_ROW)
-      version = sqlite3_column_int(st, 0);
-    sqlite3_finalize(st);
-    // The compiled SQL reads the current schema's columns (designator_values.episode since version 2).
-    if (version < store::kSchemaVersion)
-      return Status::not_supported(db_path + ": database schema version " + std::to_string(version) +
-                                   " is older than this cramq (" + std::to_string(store::kSchemaVersion) +
-                                   ") and cannot be upgraded; re-import the logs into a new file");
-  }
+  std::optional<int> tables = query_int(impl->db,
+                                        "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN "
+                                        "('tasks', 'terms', 'occasions', 'poses', 'task_closure')");
+  if (!tables) return Status::invalid_argument(db_path + ": not an SQLite database");
+  if (*tables != 5) return Status::invalid_argument(db_path + ": not a cramq database (no episode tables)");
+  // The compiled SQL reads the current schema's columns (designator_values.episode since version 2).
+  const int version = query_int(impl->db, "PRAGMA user_version").value_or(0);
+  if (version < store::kSchemaVersion)
+    return Status::not_supported(db_path + ": database schema version " + std::to_string(version) +
+                                 " is older than this cramq (" + std::to_string(store::kSchemaVersion) +
+                                 ") and cannot be upgraded; re-import the logs into a new file");
   sqlite3_set_authorizer(impl->db, authorize, nullptr);
   sqlite3_progress_handler(impl->db, 10000, progress, &impl->deadline);
   CRAMQ_RETURN_IF_ERROR(register_pose_functions(impl->db));

@@ -22,6 +22,20 @@ constexpr const char* kSampledTable = "poses";
 // Columns with at most this many values get their per-value shares recorded.
 constexpr std::size_t kFewValues = 64;
 
+// The term-id columns that lead an index (src/store/schema.sql), the columns a query compares with a
+// constant term (`TaskOutcome(t, Failed)`, `FailureClass(f, ObjectNotFound)`). Ids of rows
+// (episode, task, designator) are left out: no query names one as a constant.
+constexpr std::pair<const char*, const char*> kTermColumns[] = {{"tasks", "name"},
+                                                                {"tasks", "goal"},
+                                                                {"tasks", "outcome"},
+                                                                {"task_status", "status"},
+                                                                {"failures", "class"},
+                                                                {"fluents", "value"},
+                                                                {"designator_properties", "property"},
+                                                                {"designator_values", "value"},
+                                                                {"occasions", "term"},
+                                                                {"events", "term"}};
+
 std::string quoted(const std::string& name) {
   return "\"" + name + "\"";
 }
@@ -47,27 +61,10 @@ Result<std::vector<std::string>> column_strings(sqlite3* db, const std::string& 
 Status record_value_shares(Database& database) {
   sqlite3* db = database.handle();
   CRAMQ_RETURN_IF_ERROR(database.exec("DELETE FROM column_values"));
-  // The leading column of every index, once per (table, column).
-  std::vector<std::pair<std::string, std::string>> columns;
-  {
-    Statement stmt;
-    CRAMQ_RETURN_IF_ERROR(stmt.prepare(
-        db,
-        "SELECT DISTINCT m.tbl_name, i.name FROM sqlite_schema AS m, pragma_index_info(m.name) AS i "
-        "WHERE m.type = 'index' AND i.seqno = 0 AND i.name IS NOT NULL AND m.tbl_name <> ?1 "
-        "ORDER BY 1, 2"));
-    stmt.bind_static_text(1, kSampledTable);
-    while (true) {
-      Result<bool> row = stmt.step();
-      if (!row) return row.status();
-      if (!*row) break;
-      columns.emplace_back(stmt.column_text(0), stmt.column_text(1));
-    }
-  }
   Statement insert;
   CRAMQ_RETURN_IF_ERROR(insert.prepare(db, "INSERT INTO column_values VALUES (?1, ?2, ?3, ?4, ?5)"));
   std::map<std::string, double> table_rows;  // counted once per table, not once per column
-  for (const auto& [table, column] : columns) {
+  for (const auto& [table, column] : kTermColumns) {
     Statement groups;
     CRAMQ_RETURN_IF_ERROR(groups.prepare(db, "SELECT " + quoted(column) + ", count(*) FROM " + quoted(table) +
                                                  " WHERE " + quoted(column) + " IS NOT NULL GROUP BY 1"));
@@ -78,9 +75,8 @@ Status record_value_shares(Database& database) {
       Result<bool> row = groups.step();
       if (!row) return row.status();
       if (!*row) break;
-      if (counts.size() == kFewValues || groups.column_is_null(0) ||
-          sqlite3_column_type(groups.get(), 0) != SQLITE_INTEGER) {
-        few = false;  // many values, or not term ids: the mean will do
+      if (counts.size() == kFewValues) {
+        few = false;  // many values: the mean will do
         break;
       }
       counts.emplace_back(groups.column_int(0), groups.column_int(1));

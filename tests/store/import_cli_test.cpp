@@ -117,6 +117,36 @@ TEST(ImportCli, CompactLeavesTheSameRowsInAFileWithoutFreePages) {
   EXPECT_GT(count(h, "SELECT count(*) FROM sqlite_stat1"), 0);
 }
 
+// column_values holds the shares of term columns only, and for tasks.outcome they are the real ones.
+TEST(ImportCli, ColumnValuesHoldEachOutcomesShareOfTheTasksAndNoRowIds) {
+  TempDir dir;
+  const std::string db = dir.file("x.db");
+  const std::string logs = std::string(CRAMQ_SOURCE_DIR) + "/sample_logs/";
+  ASSERT_EQ(run_cramq(dir, "import " + q(logs + "set-table-bug.cramlog") + " " +
+                               q(logs + "set-table-recovered.cramlog") + " -d " + q(db))
+                .exit,
+            0);
+  auto opened = Database::open(db, OpenMode::kReadOnly);
+  ASSERT_TRUE(opened);
+  sqlite3* h = (*opened)->handle();
+  for (const auto& row : testing::rows(h, "SELECT DISTINCT tbl || '.' || col FROM column_values"))
+    EXPECT_NE(std::string(".name.goal.outcome.status.class.value.property.term")
+                  .find(row[0].substr(row[0].find('.'))),
+              std::string::npos)
+        << row[0] << " is not a term column";
+  EXPECT_EQ(count(h, "SELECT count(*) FROM column_values WHERE col IN ('episode', 'task', 'designator')"), 0);
+  // Each outcome's rows and share, against a count of the tasks themselves.
+  const auto expected = testing::rows(
+      h,
+      "SELECT outcome, count(*), printf('%.6f', count(*) * 1.0 / (SELECT count(*) FROM tasks)) FROM tasks "
+      "WHERE outcome IS NOT NULL GROUP BY outcome ORDER BY outcome");
+  ASSERT_GE(expected.size(), 2u);
+  EXPECT_EQ(testing::rows(h,
+                          "SELECT value, rows, printf('%.6f', share) FROM column_values "
+                          "WHERE tbl = 'tasks' AND col = 'outcome' ORDER BY value"),
+            expected);
+}
+
 TEST(ImportCli, DirectoryImportsEveryLogInIt) {
   TempDir dir;
   std::filesystem::create_directories(dir.file("logs"));
