@@ -240,6 +240,8 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       bind(s, x[1], dv + ".value", Type::kTerm);
       interval(ts, dv + ".t_begin", dv + ".t_end");
       bind_episode(s, a, dv + ".episode");
+      anchor(s, a, x[0]);
+      if (x[0].kind == ExprKind::kVar) s.designators.insert(x[0].name);
       return;
     }
     case BuiltinId::kDesignatorPropertyAt: {
@@ -250,10 +252,16 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       std::string dg = alias("dg");
       s.from.push_back("designator_newest AS " + dn);
       s.from.push_back("designator_properties AS " + dp);
-      s.from.push_back("designators AS " + dg);
       TimeSpec ts = point(x[2]);
       bool d_bound = x[0].kind != ExprKind::kVar || s.lookup(x[0].name);
-      if (d_bound && x[0].kind != ExprKind::kAnon) {
+      // A designator read from a designator column of a row that bound this episode (say by
+      // DesignatorValueAt) is known to be one, and to be of the episode: one seek, no episode join.
+      const bool d_designator = d_bound && x[0].kind == ExprKind::kVar && s.is_designator(x[0].name);
+      const bool d_anchored = d_designator && s.anchored(episode_var_of(a), x[0].name);
+      if (!d_anchored) s.from.push_back("designators AS " + dg);
+      if (d_designator) {
+        s.where.push_back(dn + ".designator = " + expr_sql(s, x[0], Type::kTerm, nullptr));
+      } else if (d_bound && x[0].kind != ExprKind::kAnon) {
         Type t;
         std::string d = expr_sql(s, x[0], Type::kTerm, &t);
         std::string dv = alias("dv");
@@ -264,13 +272,17 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
                           dv + ".t_begin <= " + ts.t + " AND " + ts.t + " < " + dv + ".t_end)");
       } else {
         bind(s, x[0], dn + ".designator", Type::kTerm);
+        if (x[0].kind == ExprKind::kVar) s.designators.insert(x[0].name);
       }
       interval(ts, dn + ".t_begin", dn + ".t_end");
       s.where.push_back(dp + ".designator = " + dn + ".newest");
       bind(s, x[1], dp + ".property", Type::kTerm);
       interval(ts, dp + ".t_begin", dp + ".t_end");
-      s.where.push_back(dg + ".designator = " + dn + ".designator");
-      bind_episode(s, a, dg + ".episode");
+      if (!d_anchored) {
+        s.where.push_back(dg + ".designator = " + dn + ".designator");
+        bind_episode(s, a, dg + ".episode");
+        anchor(s, a, x[0]);
+      }
       return;
     }
     case BuiltinId::kOccurs: {

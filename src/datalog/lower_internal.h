@@ -26,6 +26,8 @@ struct Scope {
   // (episode variable, entity variable) pairs where the entity was read from a row that also bound
   // the episode: a table keyed by that entity needs no episode join.
   std::set<std::pair<std::string, std::string>> anchors;
+  // Variables read from a designator column: they hold a designator, never an object atom.
+  std::set<std::string> designators;
   struct Deferred {
     std::string episode_var;
     std::string lookup;                // SQL giving the episode from the entity
@@ -45,6 +47,11 @@ struct Scope {
       if (it != s->vars.end()) return &it->second;
     }
     return nullptr;
+  }
+  bool is_designator(const std::string& name) const {
+    for (const Scope* s = this; s; s = s->outer)
+      if (s->designators.count(name)) return true;
+    return false;
   }
   bool anchored(const std::string& episode_var, const std::string& entity) const {
     for (const Scope* s = this; s; s = s->outer)

@@ -88,7 +88,8 @@ TEST_F(AnswerTest, MedianAggregate) {
                 "d = f - s. ?- M(name, m, n)."),
               ElementsAre("- | Grasp | 15.000s | 3", "- | Navigate | 4.000s | 1",
                           "- | PickAndPlace | 49.000s | 1", "- | SetTable | 70.000s | 2"));
-  EXPECT_THAT(q("W(median(x)) :- X(x). X(1). X(2). X(10). X(11). ?- W(m)."), ElementsAre("- | 6.0"));  // a real: (2 + 10) / 2
+  EXPECT_THAT(q("W(median(x)) :- X(x). X(1). X(2). X(10). X(11). ?- W(m)."),
+              ElementsAre("- | 6.0"));  // a real: (2 + 10) / 2
 }
 
 TEST_F(AnswerTest, HoldsAtTimeDuringAndThroughout) {
@@ -157,6 +158,12 @@ TEST_F(AnswerTest, FluentsEventsAndDesignators) {
   // Before the equate only d1's own description counts.
   EXPECT_THAT(q("?- DesignatorPropertyAt(d, Color(c), 10s)."), ElementsAre());
   EXPECT_THAT(q("?- DesignatorPropertyAt(Cup1, Color(c), 16s)."), ElementsAre("ep-1 | Green"));
+  // A designator read by DesignatorValueAt: its own chain, in its own episode only.
+  EXPECT_THAT(q("?- DesignatorValueAt(d, Cup1, 16s), DesignatorPropertyAt(d, Color(c), 16s)."),
+              ElementsAre("ep-1 | Desig#1 | Green"));
+  EXPECT_THAT(
+      q("?- DesignatorValueAt@e1(d, Cup1, 16s), DesignatorPropertyAt@e2(d, Color(c), 16s), e1 != e2."),
+      ElementsAre());
 }
 
 TEST_F(AnswerTest, NegationAndComparisons) {
