@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
   const std::string db_path = argv[1], sql_dir = argv[2], dl_dir = argv[3], query_times = argv[4];
   const std::string query_times_named = argv[5];
   const int runs = std::max(1, std::atoi(argv[6]));
-  const std::vector<std::string> queries = {"q1", "q2", "q3", "q4", "q5"};
+  const std::vector<std::string> queries = {getenv("QQ")};
   cramq::prepare_process_heap();  // as cramq's main does
 
   sqlite3* db = nullptr;

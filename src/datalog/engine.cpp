@@ -177,8 +177,11 @@ struct QueryEngine::Impl {
   std::vector<CsvData> csv;
   std::unique_ptr<SqlDialect> dialect = make_sqlite_dialect();
   Deadline deadline;
-  std::map<std::int64_t, std::string> episode_names;
-  std::map<std::int64_t, std::string> term_texts;
+  // Rendered values by id, for the engine's lifetime (an id's text never changes). Node-based, so the
+  // references render() copies from stay valid.
+  std::unordered_map<std::int64_t, std::string> episode_names;
+  std::unordered_map<std::int64_t, std::string> term_texts;
+  ColumnShares shares;
 
   // Rendering answers looks up one term, pose or episode name per distinct value: thousands per run,
   // so the statements are prepared once.
@@ -438,7 +441,7 @@ struct QueryEngine::Impl {
     return out;
   }
 
-  std::string term_text(std::int64_t id, const SqliteTermCatalog& catalog) {
+  const std::string& term_text(std::int64_t id, const SqliteTermCatalog& catalog) {
     if (const std::string* t = catalog.text(id)) return *t;
     auto it = term_texts.find(id);
     if (it != term_texts.end()) return it->second;
@@ -467,12 +470,12 @@ struct QueryEngine::Impl {
       }
     }
     sqlite3_reset(st);
-    term_texts[id] = text;
-    return text;
+    return term_texts.emplace(id, std::move(text)).first->second;
   }
 
-  std::string episode_name(std::int64_t id) {
-    if (id == 0) return "-";
+  const std::string& episode_name(std::int64_t id) {
+    static const std::string kNoEpisode = "-";
+    if (id == 0) return kNoEpisode;
     auto it = episode_names.find(id);
     if (it != episode_names.end()) return it->second;
     std::string name = "Episode#" + std::to_string(id);
@@ -480,8 +483,7 @@ struct QueryEngine::Impl {
     sqlite3_bind_int64(st, 1, id);
     if (sqlite3_step(st) == SQLITE_ROW) name = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
     sqlite3_reset(st);
-    episode_names[id] = name;
-    return name;
+    return episode_names.emplace(id, std::move(name)).first->second;
   }
 
   Value render(sqlite3_stmt* st, int col, Type type, const SqliteTermCatalog& catalog) {
@@ -562,6 +564,7 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
     return Status::not_supported(db_path + ": database schema version " + std::to_string(version) +
                                  " is older than this cramq (" + std::to_string(store::kSchemaVersion) +
                                  ") and cannot be upgraded; re-import the logs into a new file");
+  impl->shares.load(impl->db);
   sqlite3_set_authorizer(impl->db, authorize, nullptr);
   sqlite3_progress_handler(impl->db, 10000, progress, &impl->deadline);
   CRAMQ_RETURN_IF_ERROR(register_pose_functions(impl->db));
@@ -727,7 +730,7 @@ Result<std::vector<PredicateInfo>> QueryEngine::predicates(std::string_view prog
 Result<std::string> QueryEngine::compile_sql(std::string_view program, std::string_view source_name,
                                              const RunOptions& options,
                                              std::vector<Diagnostic>* diagnostics) {
-  SqliteTermCatalog catalog(impl_->db);
+  SqliteTermCatalog catalog(impl_->db, impl_->shares);
   Status status;
   auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status);
   if (!status) return status;
@@ -743,7 +746,7 @@ Result<std::string> QueryEngine::dump_after(std::string_view pass, std::string_v
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
     return Status::invalid_argument("unknown pass `" + std::string(pass) + "` (passes: " + list + ")");
   }
-  SqliteTermCatalog catalog(impl_->db);
+  SqliteTermCatalog catalog(impl_->db, impl_->shares);
   Status status;
   auto comp =
       impl_->compile_program(program, source_name, options, std::string(pass), catalog, diagnostics, status);
@@ -753,7 +756,7 @@ Result<std::string> QueryEngine::dump_after(std::string_view pass, std::string_v
 
 Result<std::string> QueryEngine::explain(std::string_view program, std::string_view source_name,
                                          const RunOptions& options, std::vector<Diagnostic>* diagnostics) {
-  SqliteTermCatalog catalog(impl_->db);
+  SqliteTermCatalog catalog(impl_->db, impl_->shares);
   Status status;
   auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status);
   if (!status) return status;
@@ -793,7 +796,7 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
 
 Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view source_name,
                                      const RunOptions& options, std::vector<Diagnostic>* diagnostics) {
-  SqliteTermCatalog catalog(impl_->db);
+  SqliteTermCatalog catalog(impl_->db, impl_->shares);
   Status status;
   auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status);
   if (!status) return status;
@@ -819,6 +822,7 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
       for (const std::string& c : lw.columns) result.columns.push_back(c);
       while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
         std::vector<Value> row;
+        row.reserve(1 + lw.column_types.size());
         row.push_back(im.render(st, 0, Type::kEpisode, catalog));
         for (std::size_t c = 0; c < lw.column_types.size(); ++c)
           row.push_back(im.render(st, static_cast<int>(c + 1), lw.column_types[c], catalog));

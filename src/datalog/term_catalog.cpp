@@ -106,21 +106,21 @@ std::int64_t SqliteTermCatalog::id(const Expr& e) {
   return found;
 }
 
-double SqliteTermCatalog::share(const std::string& table, const std::string& column, std::int64_t id) {
-  if (!shares_loaded_) {
-    shares_loaded_ = true;
-    sqlite3_stmt* st = nullptr;
-    // Absent from databases imported before column_values existed: then nothing is known.
-    if (sqlite3_prepare_v2(db_, "SELECT tbl, col, value, share FROM column_values", -1, &st, nullptr) ==
-        SQLITE_OK) {
-      while (sqlite3_step(st) == SQLITE_ROW) {
-        std::string key = std::string(reinterpret_cast<const char*>(sqlite3_column_text(st, 0))) + "." +
-                          reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
-        shares_[key][sqlite3_column_int64(st, 2)] = sqlite3_column_double(st, 3);
-      }
+void ColumnShares::load(sqlite3* db) {
+  shares_.clear();
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_prepare_v2(db, "SELECT tbl, col, value, share FROM column_values", -1, &st, nullptr) ==
+      SQLITE_OK) {
+    while (sqlite3_step(st) == SQLITE_ROW) {
+      std::string key = std::string(reinterpret_cast<const char*>(sqlite3_column_text(st, 0))) + "." +
+                        reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
+      shares_[key][sqlite3_column_int64(st, 2)] = sqlite3_column_double(st, 3);
     }
-    sqlite3_finalize(st);
   }
+  sqlite3_finalize(st);
+}
+
+double ColumnShares::share(const std::string& table, const std::string& column, std::int64_t id) const {
   auto column_it = shares_.find(table + "." + column);
   if (column_it == shares_.end()) return -1.0;
   auto value_it = column_it->second.find(id);

@@ -13,9 +13,23 @@
 
 namespace cramq::datalog {
 
+// A database's column_values (each few-valued term column's share of rows per value), read once per
+// engine: an import writes them, a query only reads them.
+class ColumnShares {
+ public:
+  // Absent from databases imported before column_values existed: then nothing is known.
+  void load(sqlite3* db);
+  // The share of `table.column`'s rows that hold `id`; 0 for a value not recorded in a recorded
+  // column; -1 when the column is not recorded.
+  double share(const std::string& table, const std::string& column, std::int64_t id) const;
+
+ private:
+  std::map<std::string, std::map<std::int64_t, double>> shares_;  // "table.column" -> value -> share
+};
+
 class SqliteTermCatalog final : public TermCatalog {
  public:
-  explicit SqliteTermCatalog(sqlite3* db) : db_(db) {}
+  SqliteTermCatalog(sqlite3* db, const ColumnShares& shares) : db_(db), shares_(shares) {}
   ~SqliteTermCatalog() override { sqlite3_finalize(by_key_); }
   SqliteTermCatalog(const SqliteTermCatalog&) = delete;
   SqliteTermCatalog& operator=(const SqliteTermCatalog&) = delete;
@@ -24,8 +38,9 @@ class SqliteTermCatalog final : public TermCatalog {
     if (id(ground) >= kProgramTermBase) stored_program_term_ = true;
   }
   bool has_program_terms() const override { return stored_program_term_; }
-  // From the database's column_values (written by every import); -1 without it.
-  double share(const std::string& table, const std::string& column, std::int64_t id) override;
+  double share(const std::string& table, const std::string& column, std::int64_t id) override {
+    return shares_.share(table, column, id);
+  }
 
   struct ProgramTerm {
     std::int64_t id = 0;
@@ -49,8 +64,7 @@ class SqliteTermCatalog final : public TermCatalog {
   std::map<std::string, std::int64_t> cache_;
   std::vector<ProgramTerm> program_;
   bool stored_program_term_ = false;
-  bool shares_loaded_ = false;
-  std::map<std::string, std::map<std::int64_t, double>> shares_;  // "table.column" -> value -> share
+  const ColumnShares& shares_;
 };
 
 }  // namespace cramq::datalog
