@@ -7,7 +7,7 @@
 // query_times; QUERY_TIMES_NAMED_CSV has the same times as Datalog constants (`"set-table-7",123ns`),
 // which the engine loads as the user relation QueryTime (as `cramq query --facts` does). Prints one line per
 // measurement:
-//   <side> <query> <median ms> <answer rows> <runs>
+//   <side> <query> <median ms> <answer rows> <runs> <SQLite virtual-machine steps of the last run>
 // Every run steps through all rows and reads every column (numbers as numbers, text as text).
 #include <sqlite3.h>
 
@@ -67,8 +67,8 @@ bool load_query_times(sqlite3* db, const std::string& csv) {
 // A checksum over everything read, printed at the end so that the reads cannot be optimized away.
 std::size_t g_sink = 0;
 
-// Runs `sql` once; returns the number of rows or -1 on error.
-long long run_sql(sqlite3* db, const std::string& sql) {
+// Runs `sql` once; returns the number of rows or -1 on error, and the statement's VM steps.
+long long run_sql(sqlite3* db, const std::string& sql, long long& vm_steps) {
   sqlite3_stmt* stmt = nullptr;
   if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr) != SQLITE_OK) {
     std::cerr << "race_sql: " << sqlite3_errmsg(db) << "\n";
@@ -101,6 +101,7 @@ long long run_sql(sqlite3* db, const std::string& sql) {
     std::cerr << "race_sql: " << sqlite3_errmsg(db) << "\n";
     rows = -1;
   }
+  vm_steps = sqlite3_stmt_status(stmt, SQLITE_STMTSTATUS_VM_STEP, 0);
   sqlite3_finalize(stmt);
   // Keeps the text conversions from being optimized away.
   g_sink += bytes;
@@ -117,7 +118,7 @@ int main(int argc, char** argv) {
   const std::string db_path = argv[1], sql_dir = argv[2], dl_dir = argv[3], query_times = argv[4];
   const std::string query_times_named = argv[5];
   const int runs = std::max(1, std::atoi(argv[6]));
-  const std::vector<std::string> queries = {getenv("QQ")};
+  const std::vector<std::string> queries = {"q1", "q2", "q3", "q4", "q5"};
   cramq::prepare_process_heap();  // as cramq's main does
 
   sqlite3* db = nullptr;
@@ -132,14 +133,14 @@ int main(int argc, char** argv) {
   for (const std::string& q : queries) {
     const std::string sql = read_file(sql_dir + "/" + q + ".sql");
     std::vector<double> times;
-    long long rows = 0;
+    long long rows = 0, vm_steps = 0;
     for (int i = 0; i < runs; ++i) {
       const double t0 = now_ms();
-      rows = run_sql(db, sql);
+      rows = run_sql(db, sql, vm_steps);
       times.push_back(now_ms() - t0);
       if (rows < 0) break;
     }
-    std::printf("hand %s %.3f %lld %d\n", q.c_str(), median(times), rows, runs);
+    std::printf("hand %s %.3f %lld %d %lld\n", q.c_str(), median(times), rows, runs, vm_steps);
     std::fflush(stdout);
   }
   sqlite3_close(db);
@@ -155,7 +156,7 @@ int main(int argc, char** argv) {
   for (const std::string& q : queries) {
     const std::string program = read_file(dl_dir + "/" + q + ".dl");
     std::vector<double> times;
-    long long rows = -1;
+    long long rows = -1, vm_steps = 0;
     for (int i = 0; i < runs; ++i) {
       const double t0 = now_ms();
       auto result = (*engine)->run(program, q + ".dl", {});
@@ -166,8 +167,9 @@ int main(int argc, char** argv) {
         break;
       }
       rows = static_cast<long long>(result->rows.size());
+      vm_steps = result->vm_steps;
     }
-    std::printf("compiled %s %.3f %lld %d\n", q.c_str(), median(times), rows, runs);
+    std::printf("compiled %s %.3f %lld %d %lld\n", q.c_str(), median(times), rows, runs, vm_steps);
     std::fflush(stdout);
   }
   return 0;

@@ -12,6 +12,7 @@ SIDES = ["hand", "compiled", "process", "tuned", "naive"]
 def parse(path):
     corpus = defaultdict(dict)
     times = {}  # (label, side, q) -> (ms or None, answers)
+    steps = {}  # (label, side, q) -> SQLite VM steps (hand and compiled only)
     loads, peaks = {}, defaultdict(dict)
     for line in open(path):
         f = line.split()
@@ -26,7 +27,9 @@ def parse(path):
         elif f[1] in SIDES and len(f) >= 5:
             ms = None if f[3] in ("timeout", "error") else float(f[3])
             times[(f[0], f[1], f[2])] = (ms, f[4] if f[3] != "timeout" else "-", f[3])
-    return corpus, times, loads, peaks
+            if len(f) >= 7:
+                steps[(f[0], f[1], f[2])] = int(f[6])
+    return corpus, times, loads, peaks, steps
 
 
 def fmt_ms(entry):
@@ -45,7 +48,7 @@ def ratio(a, b):
 
 
 def table(path, command):
-    corpus, times, loads, peaks = parse(path)
+    corpus, times, loads, peaks, steps = parse(path)
     out = [f"Command: `{command}`", ""]
     for label in ("small", "large"):
         c = corpus.get(label, {})
@@ -74,6 +77,19 @@ def table(path, command):
     for q in QUERIES:
         cells = [ratio(times.get(("large", s, q)), times.get(("small", s, q))) for s in SIDES]
         out.append(f"| {q.upper()} | " + " | ".join(cells) + " |")
+    if steps:
+        out += ["", "SQLite virtual-machine steps of one run (the work done; unlike time, the machine's load does "
+                "not change it; compiled counts the engine's statements):", "",
+                "| query | hand small | hand large | growth | compiled small | compiled large | growth "
+                "| compiled / hand (large) |", "|---|---|---|---|---|---|---|---|"]
+
+        def grow(a, b):
+            return f"{a / b:.2f}x" if a is not None and b else "n/a"
+        for q in QUERIES:
+            hs, hl = steps.get(("small", "hand", q)), steps.get(("large", "hand", q))
+            cs, cl = steps.get(("small", "compiled", q)), steps.get(("large", "compiled", q))
+            out.append(f"| {q.upper()} | {hs or 'n/a'} | {hl or 'n/a'} | {grow(hl, hs)} | {cs or 'n/a'} | "
+                       f"{cl or 'n/a'} | {grow(cl, cs)} | {grow(cl, hl)} |")
     out += ["", "Prolog load time (consult of the exported facts + index build, not in the query times) and peak "
             "memory (max RSS, MiB) per process:", ""]
     for label in ("small", "large"):

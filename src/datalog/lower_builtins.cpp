@@ -85,7 +85,11 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       s.from.erase(s.from.begin() + static_cast<std::ptrdiff_t>(task_table));
       s.from.push_back(row);
     }
-    bind_episode(s, a, tk + ".episode");
+    // A task already known to be of this episode needs no comparison: a task's row names one episode,
+    // and Subtask+ over 287,000 tasks compared it on every closure row (race Q1: a third more steps).
+    const bool anchored =
+        task_known && x[0].kind == ExprKind::kVar && s.anchored(episode_var_of(a), x[0].name);
+    if (!anchored) bind_episode(s, a, tk + ".episode");
     anchor(s, a, x[0]);
     return tk;
   };
@@ -163,6 +167,11 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       bind(s, x[1], tc + ".descendant", Type::kTask);
       // Both ends are in one episode; take it from an end already read from `tasks` if there is one.
       defer_episode(s, a, {&x[0], &x[1]}, "(SELECT episode FROM tasks WHERE task = " + tc + ".ancestor)");
+      if ((x[0].kind == ExprKind::kVar && s.anchored(episode_var_of(a), x[0].name)) ||
+          (x[1].kind == ExprKind::kVar && s.anchored(episode_var_of(a), x[1].name))) {
+        anchor(s, a, x[0]);
+        anchor(s, a, x[1]);
+      }
       return;
     }
     case BuiltinId::kTaskFailureDescription: {

@@ -69,6 +69,9 @@ struct QueryResult {
   std::vector<std::vector<Value>> rows;  // sorted by the rendered text, column by column
   bool truncated = false;                // true when RunOptions::limit cut rows off
   std::vector<Diagnostic> warnings;
+  // SQLite virtual-machine steps of the run's statements (the query and any iteration driver): a
+  // measure of the work done that, unlike time, the machine's load does not change.
+  std::int64_t vm_steps = 0;
 };
 
 // A predicate visible to a program: built-in, from the library, from load_rules(), or from the
