@@ -107,6 +107,21 @@ TEST_F(EngineTest, RepeatedCsvRowsAndFactsAreAnsweredOnce) {
   EXPECT_THAT(answers(*engine, "P(1). P(1). Q(x) :- P(x). Q(x) :- P(x), x > 0. Q(x)."), ElementsAre("- | 1"));
 }
 
+// vm_steps counts the work of the run's statements: more rows read, more steps, and the same query the
+// same steps.
+TEST_F(EngineTest, ARunCountsTheVirtualMachineStepsOfItsStatements) {
+  auto engine = open_engine(path());
+  ASSERT_NE(engine, nullptr);
+  auto one = engine->run("?- TaskName(t, Grasp), TaskOutcome(t, Done).", "q", {});
+  auto all = engine->run("?- Task(t), TaskName(t, n).", "q", {});
+  ASSERT_TRUE(one && all);
+  EXPECT_GT(one->vm_steps, 0);
+  EXPECT_GT(all->vm_steps, one->vm_steps);
+  auto again = engine->run("?- Task(t), TaskName(t, n).", "q", {});
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->vm_steps, all->vm_steps);  // the same work, whatever the machine's load
+}
+
 TEST_F(EngineTest, CsvFactsAreARelation) {
   std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/weights.csv";
   std::ofstream(csv) << "object,grams\nCup1,250\nBowl1,400\n\"odd, name\",1\nLoc(Cup1, Table),7\n";
