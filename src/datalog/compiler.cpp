@@ -38,6 +38,7 @@ void load_unit(SourceSet& sources, std::vector<std::shared_ptr<const Unit>>& uni
   auto unit = std::make_shared<Unit>();
   unit->program = parse(tokens, sink);
   unit->is_main = is_main;
+  unit->library = text.library;
   if (parse_dump) *parse_dump += dump_program(unit->program);
   std::vector<Include> includes = unit->program.includes;
   units.push_back(std::move(unit));
@@ -67,6 +68,7 @@ void load_unit(SourceSet& sources, std::vector<std::shared_ptr<const Unit>>& uni
     if (!seen.insert(found).second) continue;
     NamedText included;
     included.name = found;
+    included.library = text.library;
     if (!read_text(found, included.text)) {
       sink.error("E022", inc.span, "cannot read rule file `" + found + "`");
       continue;
@@ -75,6 +77,54 @@ void load_unit(SourceSet& sources, std::vector<std::shared_ptr<const Unit>>& uni
   }
 }
 
+// The predicates a program can reach: every predicate named in a unit outside the library (and the one
+// to print), and, through the library's rules for those, the predicates those rules use.
+std::set<std::string> reachable_predicates(const std::vector<std::shared_ptr<const Unit>>& units,
+                                           const std::string& print_predicate) {
+  std::set<std::string> needed;
+  auto add_clause = [&](const Clause& c) {
+    if (c.kind != ClauseKind::kQuery) needed.insert(c.head.pred);
+    for (const Literal& l : c.body)
+      if (l.kind != LiteralKind::kCompare) needed.insert(l.atom.pred);
+  };
+  for (const auto& u : units)
+    if (!u->library)
+      for (const Clause& c : u->program.clauses) add_clause(c);
+  if (!print_predicate.empty()) needed.insert(print_predicate);
+  for (std::size_t before = 0; before != needed.size();) {
+    before = needed.size();
+    for (const auto& u : units)
+      if (u->library)
+        for (const Clause& c : u->program.clauses)
+          if (needed.count(c.head.pred)) add_clause(c);
+  }
+  return needed;
+}
+
+// `units` with the library's unreachable rules left out (a library unit that keeps all of its rules
+// is shared, not copied).
+std::vector<std::shared_ptr<const Unit>> without_unreachable_library_rules(
+    const std::vector<std::shared_ptr<const Unit>>& units, const std::string& print_predicate) {
+  const std::set<std::string> needed = reachable_predicates(units, print_predicate);
+  std::vector<std::shared_ptr<const Unit>> out;
+  for (const auto& u : units) {
+    const auto& clauses = u->program.clauses;
+    const bool all = !u->library || std::all_of(clauses.begin(), clauses.end(), [&](const Clause& c) {
+      return needed.count(c.head.pred) > 0;
+    });
+    if (all) {
+      out.push_back(u);
+      continue;
+    }
+    auto kept = std::make_shared<Unit>();
+    kept->library = true;
+    kept->program.includes = u->program.includes;
+    for (const Clause& c : clauses)
+      if (needed.count(c.head.pred)) kept->program.clauses.push_back(c);
+    if (!kept->program.clauses.empty()) out.push_back(std::move(kept));
+  }
+  return out;
+}
 }  // namespace
 
 std::shared_ptr<const ParsedRules> parse_rules(const std::vector<NamedText>& rules,
@@ -88,8 +138,10 @@ std::shared_ptr<const ParsedRules> parse_rules(const std::vector<NamedText>& rul
   return parsed;
 }
 
-std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* catalog,
-                                     const SqlDialect* dialect) {
+namespace {
+
+std::unique_ptr<Compilation> compile_units(const CompileInput& input, TermCatalog* catalog,
+                                           const SqlDialect* dialect, bool prune_library) {
   auto c = std::make_unique<Compilation>();
   DiagnosticSink sink(c->sources);
   const std::string& stop = input.stop_after;
@@ -119,6 +171,7 @@ std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* cat
                          [](const Diagnostic& d) { return d.severity == Diagnostic::Severity::kError; });
     return c;
   }
+  if (prune_library) c->units = without_unreachable_library_rules(c->units, input.print_predicate);
   std::vector<const Unit*> units;
   for (const auto& u : c->units) units.push_back(u.get());
 
@@ -150,6 +203,20 @@ std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* cat
   finish("lower", [&] { return dump_lowered(c->lowered); });
   c->ok = !sink.has_errors();
   c->diagnostics = sink.take();
+  return c;
+}
+
+}  // namespace
+
+std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* catalog,
+                                     const SqlDialect* dialect) {
+  // A run compiles only the library rules its program reaches: checking and lowering all of them
+  // took about 0.2 ms of every query. Pass dumps and predicate listings see the whole library.
+  const bool prune = catalog && dialect && input.stop_after.empty();
+  auto c = compile_units(input, catalog, dialect, prune);
+  // With an error, compile again with everything, so that the diagnostics are those of the whole
+  // program ("did you mean" names library predicates the program does not reach).
+  if (prune && !c->ok) return compile_units(input, catalog, dialect, false);
   return c;
 }
 

@@ -15,6 +15,9 @@ namespace cramq::datalog {
 struct NamedText {
   std::string name;
   std::string text;
+  // The installed standard library (lib/*.dl): a compilation leaves out its rules that the program
+  // cannot reach. Rule files a user loads are always compiled whole, so that their errors show.
+  bool library = false;
 };
 
 // Rule files lexed and parsed once, to be shared by many compilations (the engine keeps one for its

@@ -592,6 +592,7 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
       for (const std::string& f : files) {
         NamedText t;
         t.name = f;
+        t.library = true;
         if (!read_file(f, t.text)) return Status::io_error(f + ": cannot read");
         impl->rules.push_back(std::move(t));
       }

@@ -14,6 +14,7 @@ namespace cramq::datalog {
 struct Unit {
   Program program;
   bool is_main = false;  // only the main unit may contain a query
+  bool library = false;  // from the installed library (NamedText::library), or included by it
 };
 
 struct CsvRelation {

@@ -122,6 +122,31 @@ TEST_F(EngineTest, ARunCountsTheVirtualMachineStepsOfItsStatements) {
   EXPECT_EQ(again->vm_steps, all->vm_steps);  // the same work, whatever the machine's load
 }
 
+// A query compiles only the library rules it reaches (QueryEngine::open checked them all); through
+// them it reaches rules of the library it does not name, and its errors are those of the whole
+// program: "did you mean" names library predicates it does not reach.
+TEST_F(EngineTest, AQueryCompilesTheLibraryRulesItReachesAndReportsErrorsWithAllOfThem) {
+  const std::string dir = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/pruned-library";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/lib.dl") << "% Grasps.\nGraspTask(t) :- TaskName(t, Grasp).\n"
+                                    "FailedGraspTask(t) :- GraspTask(t), TaskOutcome(t, Failed).\n"
+                                    "NavigationTask(t) :- TaskName(t, Navigate).\n";
+  EngineOptions options;
+  options.library_dirs = {dir};
+  options.load_library = true;
+  auto engine = QueryEngine::open(path(), options);
+  ASSERT_TRUE(engine.is_ok()) << engine.status().message();
+  EXPECT_THAT(answers(**engine, "?- FailedGraspTask(t)."),
+              ElementsAre("ep-1 | Task#" + std::to_string(kitchen_.grasp_bowl),
+                          "ep-2 | Task#" + std::to_string(kitchen_.grasp_cup2)));
+  auto misspelt = (*engine)->run("?- FailedGraspTask(t), NavigationTsk(t).", "q", {});
+  ASSERT_FALSE(misspelt.is_ok());
+  EXPECT_THAT(misspelt.status().message(), HasSubstr("did you mean `NavigationTask`?"));
+  auto wrong_arity = (*engine)->run("?- NavigationTask(t, x).", "q", {});
+  ASSERT_FALSE(wrong_arity.is_ok());
+  EXPECT_THAT(wrong_arity.status().message(), HasSubstr("NavigationTask"));
+}
+
 TEST_F(EngineTest, CsvFactsAreARelation) {
   std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/weights.csv";
   std::ofstream(csv) << "object,grams\nCup1,250\nBowl1,400\n\"odd, name\",1\nLoc(Cup1, Table),7\n";
