@@ -853,6 +853,7 @@ LoweredProgram Lowerer::run() {
   }
 
   std::vector<std::string> ctes;
+  std::map<std::string, std::pair<std::size_t, std::string>> cte_of;  // key -> (index in ctes, body)
   for (const auto& comp : sccs) {
     std::set<std::string> keys(comp.begin(), comp.end());
     for (const std::string& k : comp)
@@ -890,6 +891,7 @@ LoweredProgram Lowerer::run() {
       rel_[comp[0]] = materialized;
       std::string cte = name + "(" + columns_list(def) + ") AS (\n    " + body + ")";
       if (!materialize) {
+        if (!recursive(comp)) cte_of[comp[0]] = {ctes.size(), body};
         ctes.push_back(cte);
       } else {
         ScriptStep create;
@@ -969,6 +971,26 @@ LoweredProgram Lowerer::run() {
   const bool distinct_already = query->name == "$Query";
   std::string final_select =
       std::string(distinct_already ? "SELECT * FROM " : "SELECT DISTINCT * FROM ") + rel_[query->key()];
+  if (!materialize && distinct_already && query->clauses.size() == 1) {
+    // `R(x, y).` asks for the rows of one relation: R's own SELECT is the statement. As a CTE, SQLite
+    // runs a DISTINCT relation as a co-routine and copies every row out of it (race Q1: 7% of the
+    // steps). Both CTEs go; R's dependencies stay.
+    const Clause& c = *query->clauses[0];
+    const auto renamed =
+        renames_a_distinct_relation(c)
+            ? cte_of.find(PredicateDef::key_of(c.body[0].atom.pred, false, c.body[0].atom.args.size()))
+            : cte_of.end();
+    const auto self = cte_of.find(query->key());
+    bool in_order = renamed != cte_of.end() && self != cte_of.end();
+    for (std::size_t i = 0; in_order && i < c.head.args.size(); ++i)
+      in_order = c.head.args[i].name == c.body[0].atom.args[i].name;
+    if (in_order) {
+      final_select = renamed->second.second;
+      for (std::size_t index : {std::max(renamed->second.first, self->second.first),
+                                std::min(renamed->second.first, self->second.first)})
+        ctes.erase(ctes.begin() + static_cast<std::ptrdiff_t>(index));
+    }
+  }
   if (!materialize) {
     out.query = (ctes.empty() ? std::string() : d_.with_recursive() + "\n  " + join(ctes, ",\n  ") + "\n") +
                 final_select;
