@@ -80,7 +80,8 @@ int authorize(void*, int action, const char* a1, const char*, const char* db, co
     case SQLITE_DROP_TEMP_TABLE:
     case SQLITE_DROP_TEMP_VIEW:
     case SQLITE_DROP_TEMP_INDEX:
-    case SQLITE_TRANSACTION:  // batches the CSV rows into temp tables; the main schema stays read-only
+    case SQLITE_TRANSACTION:  // a run's read transaction; the main schema stays read-only
+    case SQLITE_SAVEPOINT:    // batches the CSV rows into temp tables within it
       return SQLITE_OK;
     case SQLITE_INSERT:
     case SQLITE_DELETE:
@@ -383,7 +384,8 @@ struct QueryEngine::Impl {
       sqlite3_finalize(st);
       return sql_error(rc, m);
     }
-    CRAMQ_RETURN_IF_ERROR(exec("BEGIN"));
+    // A savepoint, not BEGIN: a run holds its read transaction open (QueryEngine::run).
+    CRAMQ_RETURN_IF_ERROR(exec("SAVEPOINT cramq_csv"));
     for (const auto& row : c.rows) {
       for (std::size_t i = 0; i < row.size(); ++i) {
         bind_param(st, static_cast<int>(i + 1), csv_value(row[i], c.types[i], catalog));
@@ -393,12 +395,12 @@ struct QueryEngine::Impl {
       if (rc != SQLITE_DONE) {
         std::string m = sqlite3_errmsg(db);
         sqlite3_finalize(st);
-        (void)exec("ROLLBACK");
+        (void)exec("ROLLBACK TO cramq_csv; RELEASE cramq_csv");
         return sql_error(rc, m);
       }
     }
     sqlite3_finalize(st);
-    return exec("COMMIT");
+    return exec("RELEASE cramq_csv");
   }
 
   // A CSV field as the SQL value of its column's type.
@@ -799,6 +801,19 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
 
 Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view source_name,
                                      const RunOptions& options, std::vector<Diagnostic>* diagnostics) {
+  // One read transaction for the whole run: every statement of it (the constants' lookups, the
+  // query, the answers' texts) sees one snapshot while an import may be writing, and SQLite locks
+  // the file once instead of once per statement. Committed, not rolled back, on every path: the temp
+  // tables a run creates for CSV facts stay for the engine's lifetime.
+  const bool own_transaction = sqlite3_get_autocommit(impl_->db) != 0;
+  if (own_transaction) (void)impl_->exec("BEGIN");
+  struct EndTransaction {
+    Impl* im;
+    bool own;
+    ~EndTransaction() {
+      if (own && !im->exec("COMMIT")) (void)im->exec("ROLLBACK");
+    }
+  } end_transaction{impl_.get(), own_transaction};
   SqliteTermCatalog catalog(impl_->db, impl_->shares);
   Status status;
   auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status);
