@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sqlite3.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -145,6 +147,33 @@ TEST_F(EngineTest, AQueryCompilesTheLibraryRulesItReachesAndReportsErrorsWithAll
   auto wrong_arity = (*engine)->run("?- NavigationTask(t, x).", "q", {});
   ASSERT_FALSE(wrong_arity.is_ok());
   EXPECT_THAT(wrong_arity.status().message(), HasSubstr("NavigationTask"));
+}
+
+// A run reads in one transaction and ends it: the next run sees what was written in between (an
+// import into the same file), and CSV facts loaded by a run stay for the next.
+TEST_F(EngineTest, EachRunSeesTheDatabaseAsItIsWhenTheRunStarts) {
+  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/between_runs.csv";
+  std::ofstream(csv) << "Cup1,250\n";
+  EngineOptions options;
+  options.facts = {FactsFile{"Weight", csv}};
+  auto engine = open_engine(path(), options);
+  ASSERT_NE(engine, nullptr);
+  EXPECT_THAT(answers(*engine, "?- Episode(e), EpisodeName(e, n)."), ::testing::SizeIs(2));
+  EXPECT_THAT(answers(*engine, "?- Weight(o, g)."), ElementsAre("- | Cup1 | 250"));
+  {
+    sqlite3* writer = nullptr;
+    ASSERT_EQ(sqlite3_open(path().c_str(), &writer), SQLITE_OK);
+    EXPECT_EQ(
+        sqlite3_exec(writer,
+                     "INSERT INTO episodes (uuid, name, wall_start_ns, duration_ns, integrity, imported_at) "
+                     "VALUES ('between-runs', 'ep-3', 0, 0, 'complete', 'now')",
+                     nullptr, nullptr, nullptr),
+        SQLITE_OK)
+        << sqlite3_errmsg(writer);
+    sqlite3_close(writer);
+  }
+  EXPECT_THAT(answers(*engine, "?- Episode(e), EpisodeName(e, n)."), ::testing::SizeIs(3));
+  EXPECT_THAT(answers(*engine, "?- Weight(o, g)."), ElementsAre("- | Cup1 | 250"));
 }
 
 TEST_F(EngineTest, CsvFactsAreARelation) {
