@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Formats bench/race/run.sh's results file as a Markdown table; --write FILE puts it into FILE
-between the race markers (appending the section when it is not there yet)."""
+between the race markers (appending the section when it is not there yet); --readme FILE puts the
+command and the main table between README's race-table markers."""
 import sys
 from collections import defaultdict
 
@@ -115,9 +116,30 @@ def write(doc, text):
     open(doc, "w").write(content)
 
 
+README_BEGIN, README_END = "<!-- race-table:begin -->", "<!-- race-table:end -->"
+
+
+def write_readme(readme, text):
+    """Puts the command and the main table (not the growth, steps and load details) between README's
+    markers, which must be there already."""
+    lines = text.split("\n")
+    end = lines.index("", lines.index("|---|---|---|---|---|---|---|---|---|---|"))
+    short = "\n".join(lines[:end]) + ("\n\nGrowth with the corpus, SQLite VM steps, Prolog load times and peak memory: "
+                                       "`docs/performance.md`.\n")
+    content = open(readme).read()
+    head, rest = content.split(README_BEGIN, 1)
+    tail = rest.split(README_END, 1)[1]
+    open(readme, "w").write(f"{head}{README_BEGIN}\n{short}{README_END}{tail}")
+
+
 if __name__ == "__main__":
     text = table(sys.argv[1], sys.argv[2])
-    if len(sys.argv) > 4 and sys.argv[3] == "--write":
-        write(sys.argv[4], text)
-    else:
+    args = sys.argv[3:]
+    if not args:
         sys.stdout.write(text)
+    while len(args) >= 2:
+        if args[0] == "--write":
+            write(args[1], text)
+        elif args[0] == "--readme":
+            write_readme(args[1], text)
+        args = args[2:]

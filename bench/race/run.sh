@@ -12,7 +12,8 @@
 #   process   `cramq query DB -f qN.dl` as a process, from start to last answer row
 #   tuned     bench/race/prolog/tuned.pl in swipl (load time, incl. index build, reported apart)
 #   naive     bench/race/prolog/naive.pl in swipl, each query bounded by the timeout
-# Prints one table; with --docs, writes it into docs/performance.md (section "The race").
+# Prints one table; with --docs, writes it into docs/performance.md (section "The race") and the main
+# table into README.md (between its race-table markers).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
@@ -149,6 +150,7 @@ command_line="bench/race/run.sh --episodes $episodes --runs $runs --timeout $tim
 table="$(python3 "$here/report.py" "$results" "$command_line")"
 echo "$table"
 if [ "$docs" = 1 ]; then
-  python3 "$here/report.py" "$results" "$command_line" --write "$repo/docs/performance.md"
-  echo "run.sh: wrote the table into docs/performance.md" >&2
+  python3 "$here/report.py" "$results" "$command_line" --write "$repo/docs/performance.md" \
+      --readme "$repo/README.md"
+  echo "run.sh: wrote the table into docs/performance.md and README.md" >&2
 fi

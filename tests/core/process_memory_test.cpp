@@ -14,9 +14,19 @@
 #include <unistd.h>
 #endif
 
+// AddressSanitizer replaces malloc: the heap is not glibc's (GCC says so with __SANITIZE_ADDRESS__,
+// clang with __has_feature).
+#if defined(__SANITIZE_ADDRESS__)
+#define CRAMQ_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CRAMQ_TEST_ASAN 1
+#endif
+#endif
+
 namespace {
 
-#if defined(__GLIBC__) && defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__GLIBC__) && defined(__linux__) && !defined(CRAMQ_TEST_ASAN)
 std::string file_text(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
