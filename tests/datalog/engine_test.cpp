@@ -27,6 +27,16 @@ class EngineTest : public ::testing::Test {
   }
   std::string path() const { return std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + ".db"; }
   std::string rules_dir() const { return std::string(CRAMQ_SOURCE_DIR) + "/tests/datalog/rules"; }
+  // An engine on the kitchen database with `csv_text`, written to `file` in the build tree, as the
+  // user relation `predicate` (what `cramq query --facts predicate=file` loads).
+  std::unique_ptr<QueryEngine> engine_with_facts(const std::string& predicate, const std::string& file,
+                                                 const std::string& csv_text) {
+    const std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + file;
+    std::ofstream(csv) << csv_text;
+    EngineOptions options;
+    options.facts = {FactsFile{predicate, csv}};
+    return open_engine(path(), options);
+  }
   std::string name_;
   Kitchen kitchen_;
 };
@@ -98,11 +108,7 @@ TEST_F(EngineTest, LoadRulesKeepsRulesForLaterRunsAndRejectsBrokenOnes) {
 // A query that only renames a relation reads it without DISTINCT when the relation cannot hold
 // duplicates; CSV rows and facts can, and are still answered once each.
 TEST_F(EngineTest, RepeatedCsvRowsAndFactsAreAnsweredOnce) {
-  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/repeated.csv";
-  std::ofstream(csv) << "Cup1,250\nCup1,250\nBowl1,400\n";
-  EngineOptions options;
-  options.facts = {FactsFile{"Weight", csv}};
-  auto engine = open_engine(path(), options);
+  auto engine = engine_with_facts("Weight", "repeated.csv", "Cup1,250\nCup1,250\nBowl1,400\n");
   ASSERT_NE(engine, nullptr);
   EXPECT_THAT(answers(*engine, "Weight(o, g)."), ElementsAre("- | Bowl1 | 400", "- | Cup1 | 250"));
   EXPECT_THAT(answers(*engine, "P(1). P(1). P(2). P(x)."), ElementsAre("- | 1", "- | 2"));
@@ -152,11 +158,7 @@ TEST_F(EngineTest, AQueryCompilesTheLibraryRulesItReachesAndReportsErrorsWithAll
 // A run reads in one transaction and ends it: the next run sees what was written in between (an
 // import into the same file), and CSV facts loaded by a run stay for the next.
 TEST_F(EngineTest, EachRunSeesTheDatabaseAsItIsWhenTheRunStarts) {
-  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/between_runs.csv";
-  std::ofstream(csv) << "Cup1,250\n";
-  EngineOptions options;
-  options.facts = {FactsFile{"Weight", csv}};
-  auto engine = open_engine(path(), options);
+  auto engine = engine_with_facts("Weight", "between_runs.csv", "Cup1,250\n");
   ASSERT_NE(engine, nullptr);
   EXPECT_THAT(answers(*engine, "?- Episode(e), EpisodeName(e, n)."), ::testing::SizeIs(2));
   EXPECT_THAT(answers(*engine, "?- Weight(o, g)."), ElementsAre("- | Cup1 | 250"));
@@ -177,11 +179,8 @@ TEST_F(EngineTest, EachRunSeesTheDatabaseAsItIsWhenTheRunStarts) {
 }
 
 TEST_F(EngineTest, CsvFactsAreARelation) {
-  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/weights.csv";
-  std::ofstream(csv) << "object,grams\nCup1,250\nBowl1,400\n\"odd, name\",1\nLoc(Cup1, Table),7\n";
-  EngineOptions options;
-  options.facts = {FactsFile{"Weight", csv}};
-  auto engine = open_engine(path(), options);
+  auto engine = engine_with_facts("Weight", "weights.csv",
+                                  "object,grams\nCup1,250\nBowl1,400\n\"odd, name\",1\nLoc(Cup1, Table),7\n");
   ASSERT_NE(engine, nullptr);
   EXPECT_THAT(answers(*engine, "?- Weight(o, g), g > 300."), ElementsAre("- | Bowl1 | 400"));
   EXPECT_THAT(answers(*engine, "?- Weight(o, g), Holds(ObjectInHand(o), 30s)."),
@@ -192,11 +191,9 @@ TEST_F(EngineTest, CsvFactsAreARelation) {
 // A column of quoted strings is a string column and a column of time literals a time column, so that
 // a CSV of (episode name, time) pairs can drive EpisodeName and Holds: the race's Q4.
 TEST_F(EngineTest, CsvColumnsAreTypedByTheirValues) {
-  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/query_times.csv";
-  std::ofstream(csv) << "name,t\n\"ep-1\",15s\n\"ep-1\",40000ms\n\"ep-2\",1s\n\"no-such-episode\",1s\n";
-  EngineOptions options;
-  options.facts = {FactsFile{"QueryTime", csv}};
-  auto engine = open_engine(path(), options);
+  auto engine =
+      engine_with_facts("QueryTime", "query_times.csv",
+                        "name,t\n\"ep-1\",15s\n\"ep-1\",40000ms\n\"ep-2\",1s\n\"no-such-episode\",1s\n");
   ASSERT_NE(engine, nullptr);
   EXPECT_THAT(answers(*engine,
                       "RobotAt@e(t, p) :- QueryTime(n, t), EpisodeName(e, n), Holds@e(Loc(Robot, p), t)."
