@@ -327,16 +327,16 @@ void Lowerer::lower_atom(Scope& s, const Atom& a, int variant, std::size_t liter
 }
 
 namespace {
-// ` FROM a, b CROSS JOIN c ...` (see Scope::free_tables), or "" without tables. Tables that take a
-// term pattern apart also stay free while no later literal's table has been pinned: they match a
-// column of the first literal's rows (TaskGoal(t, Achieve(ObjectInHand(o))) after Task(t)), hold each
-// term once for all episodes, and starting from them (the goal terms that match, then their tasks) is
-// often the best order.
 // A FROM item that takes a term pattern apart (terms or term_args).
 bool is_pattern_table(const std::string& from_item, const std::string& terms, const std::string& term_args) {
   return from_item.rfind(terms + " AS ", 0) == 0 || from_item.rfind(term_args + " AS ", 0) == 0;
 }
 
+// ` FROM a, b CROSS JOIN c ...` (see Scope::free_tables), or "" without tables. Tables that take a
+// term pattern apart also stay free while no later literal's table has been pinned: they match a
+// column of the first literal's rows (TaskGoal(t, Achieve(ObjectInHand(o))) after Task(t)), hold each
+// term once for all episodes, and starting from them (the goal terms that match, then their tasks) is
+// often the best order.
 std::string from_sql(const Scope& s, const std::string& terms, const std::string& term_args) {
   if (s.from.empty()) return "";
   std::string out = " FROM " + s.from[0];
@@ -558,6 +558,18 @@ bool Lowerer::renames_a_distinct_relation(const Clause& c) const {
   for (const Expr& e : c.head.args)
     if (e.kind != ExprKind::kVar || !head_vars.insert(e.name).second) return false;
   return body_vars == head_vars;
+}
+
+// The key of R when the query is `$Query(x, y) :- R(x, y).` with the variables in R's order and R not
+// recursive (its relation is one CTE); "" otherwise.
+std::string Lowerer::relation_asked_for(const PredicateDef& query) const {
+  if (query.clauses.size() != 1 || !renames_a_distinct_relation(*query.clauses[0])) return "";
+  const Clause& c = *query.clauses[0];
+  const Atom& a = c.body[0].atom;
+  for (std::size_t i = 0; i < c.head.args.size(); ++i)
+    if (c.head.args[i].name != a.args[i].name) return "";
+  const std::string key = PredicateDef::key_of(a.pred, a.closure, a.args.size());
+  return recursive_keys_.count(key) ? "" : key;
 }
 
 std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int mask, bool distinct) {
@@ -852,8 +864,15 @@ LoweredProgram Lowerer::run() {
     if (recursive(comp)) recursive_keys_.insert(comp.begin(), comp.end());
   }
 
+  // The synthesized query predicate is never recursive, so its rows come from DISTINCT selects joined by
+  // UNION: already distinct, and another DISTINCT would only sort them again.
+  const bool distinct_already = query->name == "$Query";
+  // `R(x, y).` asks for the rows of one relation: R's own SELECT is the statement, and neither R nor
+  // the query gets a CTE. As a CTE, SQLite runs a DISTINCT relation as a co-routine and copies every
+  // row out of it (race Q1: 7% of the steps).
+  const std::string asked = !materialize && distinct_already ? relation_asked_for(*query) : std::string();
+  std::string asked_select;
   std::vector<std::string> ctes;
-  std::map<std::string, std::pair<std::size_t, std::string>> cte_of;  // key -> (index in ctes, body)
   for (const auto& comp : sccs) {
     std::set<std::string> keys(comp.begin(), comp.end());
     for (const std::string& k : comp)
@@ -891,8 +910,10 @@ LoweredProgram Lowerer::run() {
       rel_[comp[0]] = materialized;
       std::string cte = name + "(" + columns_list(def) + ") AS (\n    " + body + ")";
       if (!materialize) {
-        if (!recursive(comp)) cte_of[comp[0]] = {ctes.size(), body};
-        ctes.push_back(cte);
+        if (comp[0] == asked)
+          asked_select = body;
+        else if (asked.empty() || comp[0] != query->key())
+          ctes.push_back(cte);
       } else {
         ScriptStep create;
         create.statements.push_back(d_.create_temp_table(rel_[comp[0]], def.arity));
@@ -966,31 +987,10 @@ LoweredProgram Lowerer::run() {
     out.script.push_back(loop);
     for (const std::string& k : comp) delta_rel_.erase(k);
   }
-  // The synthesized query predicate is never recursive, so its rows come from DISTINCT selects joined by
-  // UNION: already distinct, and another DISTINCT would only sort them again.
-  const bool distinct_already = query->name == "$Query";
   std::string final_select =
-      std::string(distinct_already ? "SELECT * FROM " : "SELECT DISTINCT * FROM ") + rel_[query->key()];
-  if (!materialize && distinct_already && query->clauses.size() == 1) {
-    // `R(x, y).` asks for the rows of one relation: R's own SELECT is the statement. As a CTE, SQLite
-    // runs a DISTINCT relation as a co-routine and copies every row out of it (race Q1: 7% of the
-    // steps). Both CTEs go; R's dependencies stay.
-    const Clause& c = *query->clauses[0];
-    const auto renamed =
-        renames_a_distinct_relation(c)
-            ? cte_of.find(PredicateDef::key_of(c.body[0].atom.pred, false, c.body[0].atom.args.size()))
-            : cte_of.end();
-    const auto self = cte_of.find(query->key());
-    bool in_order = renamed != cte_of.end() && self != cte_of.end();
-    for (std::size_t i = 0; in_order && i < c.head.args.size(); ++i)
-      in_order = c.head.args[i].name == c.body[0].atom.args[i].name;
-    if (in_order) {
-      final_select = renamed->second.second;
-      for (std::size_t index : {std::max(renamed->second.first, self->second.first),
-                                std::min(renamed->second.first, self->second.first)})
-        ctes.erase(ctes.begin() + static_cast<std::ptrdiff_t>(index));
-    }
-  }
+      !asked.empty()
+          ? asked_select
+          : std::string(distinct_already ? "SELECT * FROM " : "SELECT DISTINCT * FROM ") + rel_[query->key()];
   if (!materialize) {
     out.query = (ctes.empty() ? std::string() : d_.with_recursive() + "\n  " + join(ctes, ",\n  ") + "\n") +
                 final_select;

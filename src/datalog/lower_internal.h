@@ -126,6 +126,7 @@ class Lowerer {
   bool references(const Clause& c, const std::set<std::string>& keys, int* count) const;
   bool inline_negation(Scope& s, const Atom& a);
   bool renames_a_distinct_relation(const Clause& c) const;
+  std::string relation_asked_for(const PredicateDef& query) const;
   // `vars`: the variables of each scheduled literal, in schedule order.
   std::size_t existential_tail(const PredicateDef& def, const Clause& c,
                                const std::vector<std::size_t>& order,
