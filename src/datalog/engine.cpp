@@ -183,7 +183,6 @@ struct QueryEngine::Impl {
   std::unordered_map<std::int64_t, std::string> episode_names;
   std::unordered_map<std::int64_t, std::string> term_texts;
   ColumnShares shares;
-  std::int64_t vm_steps = 0;  // of the current run's statements
 
   // Rendering answers looks up one term, pose or episode name per distinct value: thousands per run,
   // so the statements are prepared once.
@@ -262,8 +261,10 @@ struct QueryEngine::Impl {
     return comp;
   }
 
+  // Creates a run's temp tables and runs its iteration driver; adds the VM steps of the statements it
+  // runs to `vm_steps` when given.
   Status setup(const SqliteTermCatalog& catalog, const LoweredProgram& lowered,
-               std::vector<std::string>& cleanup) {
+               std::vector<std::string>& cleanup, std::int64_t* vm_steps = nullptr) {
     auto run_with_params = [&](const std::string& sql, const std::vector<SqlParam>& params,
                                int* changes) -> Status {
       sqlite3_stmt* st = nullptr;
@@ -276,7 +277,7 @@ struct QueryEngine::Impl {
       bind_params(st, params);
       rc = sqlite3_step(st);
       while (rc == SQLITE_ROW) rc = sqlite3_step(st);
-      vm_steps += sqlite3_stmt_status(st, SQLITE_STMTSTATUS_VM_STEP, 0);
+      if (vm_steps) *vm_steps += sqlite3_stmt_status(st, SQLITE_STMTSTATUS_VM_STEP, 0);
       sqlite3_finalize(st);
       if (rc != SQLITE_DONE) return sql_error(rc, sqlite3_errmsg(db));
       if (changes) *changes = sqlite3_changes(db);
@@ -827,8 +828,7 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
   QueryResult result;
   for (const Diagnostic& d : comp->diagnostics)
     if (d.severity != Diagnostic::Severity::kError) result.warnings.push_back(d);
-  im.vm_steps = 0;
-  Status s = im.setup(catalog, comp->lowered, cleanup);
+  Status s = im.setup(catalog, comp->lowered, cleanup, &result.vm_steps);
   const LoweredProgram& lw = comp->lowered;
   if (s) {
     sqlite3_stmt* st = nullptr;
@@ -848,11 +848,10 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
         result.rows.push_back(std::move(row));
       }
       if (rc != SQLITE_DONE) s = im.sql_error(rc, sqlite3_errmsg(im.db));
-      im.vm_steps += sqlite3_stmt_status(st, SQLITE_STMTSTATUS_VM_STEP, 0);
+      result.vm_steps += sqlite3_stmt_status(st, SQLITE_STMTSTATUS_VM_STEP, 0);
       sqlite3_finalize(st);
     }
   }
-  result.vm_steps = im.vm_steps;
   im.deadline.active = false;
   for (const std::string& c : cleanup) (void)im.exec(c);
   if (!s) return s;
