@@ -125,6 +125,7 @@ std::vector<std::shared_ptr<const Unit>> without_unreachable_library_rules(
   }
   return out;
 }
+
 }  // namespace
 
 std::shared_ptr<const ParsedRules> parse_rules(const std::vector<NamedText>& rules,

@@ -86,11 +86,9 @@ Status record_value_shares(Database& database) {
     if (!few || counts.size() < 2) continue;
     auto known = table_rows.find(table);
     if (known == table_rows.end()) {
-      Statement rows;
-      CRAMQ_RETURN_IF_ERROR(rows.prepare(db, "SELECT count(*) FROM " + quoted(table)));
-      Result<bool> row = rows.step();
-      if (!row) return row.status();
-      known = table_rows.emplace(table, *row ? static_cast<double>(rows.column_int(0)) : 0.0).first;
+      Result<std::vector<std::string>> rows = column_strings(db, "SELECT count(*) FROM " + quoted(table), 0);
+      if (!rows) return rows.status();
+      known = table_rows.emplace(table, rows->empty() ? 0.0 : std::stod((*rows)[0])).first;
     }
     const double all = known->second;
     if (all <= 0) continue;
