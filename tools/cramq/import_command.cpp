@@ -190,7 +190,7 @@ Command setup_import(CLI::App& app) {
   command.app->add_flag("--replace", options->replace, "Re-import episodes already in the database");
   command.app->add_flag("--compact", options->compact,
                         "Rewrite the database file at the end so that each table and index is contiguous "
-                        "(VACUUM; for a bulk import: a query process reads far fewer pages)");
+                        "(VACUUM; for a bulk import: queries then read pages that lie together)");
   command.run = [options](std::ostream& out, std::ostream& err) {
     ImportOptions run_options = *options;
     run_options.progress = isatty(STDERR_FILENO) != 0;
