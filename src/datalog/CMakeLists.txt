@@ -3,6 +3,8 @@ add_library(cramq_datalog
   builtins.cpp
   check.cpp
   compiler.cpp
+  connection.cpp
+  csv_facts.cpp
   diagnostics.cpp
   engine.cpp
   lexer.cpp
@@ -13,7 +15,9 @@ add_library(cramq_datalog
   pose_functions.cpp
   resolve.cpp
   sqlite_dialect.cpp
-  term_catalog.cpp)
+  table_names.cpp
+  term_catalog.cpp
+  value_renderer.cpp)
 add_library(cramq::datalog ALIAS cramq_datalog)
 target_link_libraries(cramq_datalog PUBLIC cramq_core PRIVATE SQLite::SQLite3 cramq_warnings)
 target_compile_definitions(cramq_datalog PRIVATE

@@ -11,15 +11,14 @@
 #include <sstream>
 
 #include "compiler.h"
+#include "connection.h"
 #include "cramq/core/term.h"
 #include "cramq/core/time.h"
 #include "cramq/store/database.h"
-#include "lexer.h"
-#include "median_aggregate.h"
-#include "parser.h"
-#include "pose_functions.h"
+#include "csv_facts.h"
 #include "sql_dialect.h"
 #include "term_catalog.h"
+#include "value_renderer.h"
 
 namespace cramq::datalog {
 
@@ -49,103 +48,6 @@ std::string statement_head(const std::string& sql) {
   return sql.substr(0, end);
 }
 
-// Binds one compiled parameter to position `idx` (1-based).
-void bind_param(sqlite3_stmt* st, int idx, const SqlParam& p) {
-  if (p.kind == SqlParam::Kind::kInt)
-    sqlite3_bind_int64(st, idx, p.i);
-  else if (p.kind == SqlParam::Kind::kReal)
-    sqlite3_bind_double(st, idx, p.d);
-  else
-    sqlite3_bind_text(st, idx, p.s.c_str(), static_cast<int>(p.s.size()), SQLITE_TRANSIENT);
-}
-
-// Binds a program's parameters to a statement of it: ?1..?N, as many as the statement uses (the
-// statements of one program share one parameter list, and each uses a prefix of it).
-void bind_params(sqlite3_stmt* st, const std::vector<SqlParam>& params) {
-  const int count = sqlite3_bind_parameter_count(st);
-  for (int idx = 1; idx <= count && idx <= static_cast<int>(params.size()); ++idx)
-    bind_param(st, idx, params[static_cast<std::size_t>(idx - 1)]);
-}
-
-// Reads allowed everywhere; writes only to the temp schema, where the iteration driver works.
-int authorize(void*, int action, const char* a1, const char*, const char* db, const char*) {
-  switch (action) {
-    case SQLITE_SELECT:
-    case SQLITE_READ:
-    case SQLITE_FUNCTION:
-    case SQLITE_RECURSIVE:
-    case SQLITE_CREATE_TEMP_TABLE:
-    case SQLITE_CREATE_TEMP_VIEW:
-    case SQLITE_CREATE_TEMP_INDEX:
-    case SQLITE_DROP_TEMP_TABLE:
-    case SQLITE_DROP_TEMP_VIEW:
-    case SQLITE_DROP_TEMP_INDEX:
-    case SQLITE_TRANSACTION:  // a run's read transaction; the main schema stays read-only
-    case SQLITE_SAVEPOINT:    // batches the CSV rows into temp tables within it
-      return SQLITE_OK;
-    case SQLITE_INSERT:
-    case SQLITE_DELETE:
-    case SQLITE_UPDATE:
-      if (db && std::string(db) == "temp") return SQLITE_OK;
-      return SQLITE_DENY;
-    case SQLITE_PRAGMA:
-      // Only the schema-free read the engine itself uses for its sanity check.
-      if (a1 && std::string(a1) == "user_version") return SQLITE_OK;
-      return SQLITE_DENY;
-    default:
-      return SQLITE_DENY;
-  }
-}
-
-struct Deadline {
-  std::chrono::steady_clock::time_point end;
-  bool active = false;
-  bool fired = false;
-};
-
-int progress(void* p) {
-  auto* d = static_cast<Deadline*>(p);
-  if (d->active && std::chrono::steady_clock::now() > d->end) {
-    d->fired = true;
-    return 1;
-  }
-  return 0;
-}
-
-// One CSV line -> fields, splitting at commas outside quotes and parentheses (terms contain commas).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  int depth = 0;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    char c = line[i];
-    if (quoted) {
-      cur += c;
-      if (c == '\\' && i + 1 < line.size())
-        cur += line[++i];
-      else if (c == '"')
-        quoted = false;
-      continue;
-    }
-    if (c == '"') quoted = true;
-    if (c == '(') ++depth;
-    if (c == ')') --depth;
-    if (c == ',' && depth == 0) {
-      out.push_back(cur);
-      cur.clear();
-      continue;
-    }
-    cur += c;
-  }
-  out.push_back(cur);
-  for (std::string& f : out) {
-    while (!f.empty() && (f.back() == ' ' || f.back() == '\r' || f.back() == '\t')) f.pop_back();
-    while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.erase(f.begin());
-  }
-  return out;
-}
-
 // The first column of the first row of `sql`; nothing when it cannot be run (not a database).
 std::optional<int> query_int(sqlite3* db, const char* sql) {
   sqlite3_stmt* st = nullptr;
@@ -160,15 +62,6 @@ std::optional<int> query_int(sqlite3* db, const char* sql) {
 
 }  // namespace
 
-struct CsvData {
-  std::string name;
-  std::string path;
-  int arity = 0;
-  std::vector<std::vector<Expr>> rows;
-  std::vector<Type> types;  // per column (fact_column_type)
-  bool loaded = false;      // its temp table holds the rows for the engine's lifetime
-};
-
 struct QueryEngine::Impl {
   sqlite3* db = nullptr;
   EngineOptions options;
@@ -178,48 +71,29 @@ struct QueryEngine::Impl {
   std::vector<CsvData> csv;
   std::unique_ptr<SqlDialect> dialect = make_sqlite_dialect();
   Deadline deadline;
-  // Rendered values by id, for the engine's lifetime (an id's text never changes). Node-based, so the
-  // references render() copies from stay valid.
-  std::unordered_map<std::int64_t, std::string> episode_names;
-  std::unordered_map<std::int64_t, std::string> term_texts;
   ColumnShares shares;
-
-  // Rendering answers looks up one term, pose or episode name per distinct value: thousands per run,
-  // so the statements are prepared once.
-  sqlite3_stmt* term_lookup = nullptr;
-  sqlite3_stmt* pose_lookup = nullptr;
-  sqlite3_stmt* episode_lookup = nullptr;
-
-  sqlite3_stmt* cached(sqlite3_stmt*& st, const char* sql) {
-    if (!st) sqlite3_prepare_v2(db, sql, -1, &st, nullptr);
-    return st;
-  }
+  std::unique_ptr<ValueRenderer> renderer;  // for the engine's lifetime: it caches texts by id
 
   ~Impl() {
-    sqlite3_finalize(term_lookup);
-    sqlite3_finalize(pose_lookup);
-    sqlite3_finalize(episode_lookup);
+    renderer.reset();  // finalizes its statements before the connection closes
     if (db) {
-      unregister_pose_functions(db);
+      release_connection(db);
       sqlite3_close_v2(db);
     }
   }
 
-  Status exec(const std::string& sql) {
-    char* msg = nullptr;
-    int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &msg);
-    std::string m = msg ? msg : "";
-    sqlite3_free(msg);
-    if (rc != SQLITE_OK) return sql_error(rc, m);
-    return Status::ok();
-  }
-
-  Status sql_error(int rc, const std::string& message) {
-    if (rc == SQLITE_INTERRUPT && deadline.fired) {
+  // A statement failed: a timeout when the deadline interrupted it, else the error as it is.
+  Status checked(Status status) const {
+    if (!status && deadline.fired) {
       return Status::timeout("query timed out after " + format_float(options.timeout_seconds) +
                              " s (raise it with --timeout)");
     }
-    return Status::internal("SQLite: " + message);
+    return status;
+  }
+  Status exec(const std::string& sql) { return checked(run_statement(db, sql)); }
+  Status sql_error(const std::string& context = {}) const {
+    Status s = sqlite_error(db);
+    return checked(context.empty() ? s : Status(s.code(), s.message() + " in: " + context.substr(0, 200)));
   }
 
   CompileInput input(std::string_view program, std::string_view source_name, const RunOptions& options_in,
@@ -270,16 +144,16 @@ struct QueryEngine::Impl {
       sqlite3_stmt* st = nullptr;
       int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
       if (rc != SQLITE_OK) {
-        std::string m = sqlite3_errmsg(db);
         sqlite3_finalize(st);
-        return sql_error(rc, m + " in: " + sql.substr(0, 200));
+        return sql_error(sql);
       }
       bind_params(st, params);
       rc = sqlite3_step(st);
       while (rc == SQLITE_ROW) rc = sqlite3_step(st);
       if (vm_steps) *vm_steps += sqlite3_stmt_status(st, SQLITE_STMTSTATUS_VM_STEP, 0);
+      Status status = rc == SQLITE_DONE ? Status::ok() : sql_error();
       sqlite3_finalize(st);
-      if (rc != SQLITE_DONE) return sql_error(rc, sqlite3_errmsg(db));
+      CRAMQ_RETURN_IF_ERROR(status);
       if (changes) *changes = sqlite3_changes(db);
       return Status::ok();
     };
@@ -332,16 +206,11 @@ struct QueryEngine::Impl {
     for (CsvData& c : csv) {
       // Without term columns a CSV's rows do not depend on the run's catalog: load them once, for the
       // engine's lifetime. Term columns may hold program-only ids, which are per run.
-      const bool per_run = std::find(c.types.begin(), c.types.end(), Type::kTerm) != c.types.end();
-      if (!per_run && c.loaded) continue;
-      std::string key = PredicateDef::key_of(c.name, false, static_cast<std::size_t>(c.arity));
-      std::string table;
-      for (char ch : key) table += (ch == '/') ? '_' : ch;
-      table = "cramq_csv_" + table;
-      if (per_run) cleanup.push_back("DROP TABLE IF EXISTS temp." + table);
-      CRAMQ_RETURN_IF_ERROR(exec(dialect->create_temp_table(table, c.arity)));
-      CRAMQ_RETURN_IF_ERROR(load_csv(c, table, const_cast<SqliteTermCatalog&>(catalog)));
-      c.loaded = !per_run;
+      if (!c.per_run() && c.loaded) continue;
+      if (c.per_run()) cleanup.push_back(dialect->drop_temp_table(c.table()));
+      CRAMQ_RETURN_IF_ERROR(checked(load_facts(db, c, dialect->create_temp_table(c.table(), c.arity),
+                                               const_cast<SqliteTermCatalog&>(catalog))));
+      c.loaded = !c.per_run();
     }
     for (const std::string& t : lowered.cleanup)
       cleanup.push_back(dialect->drop_temp_table(t.substr(t.find('.') + 1)));
@@ -357,10 +226,7 @@ struct QueryEngine::Impl {
       // there are finitely many, so this ends; the deadline bounds it in time.
       while (true) {
         // Rounds of small statements may never reach the progress handler; check between rounds too.
-        if (deadline.active && std::chrono::steady_clock::now() > deadline.end) {
-          deadline.fired = true;
-          return sql_error(SQLITE_INTERRUPT, "interrupted");
-        }
+        if (deadline.expired()) return checked(Status::internal("interrupted"));
         long long added = 0;
         for (std::size_t i = 0; i < step.statements.size(); ++i) {
           int changes = 0;
@@ -373,63 +239,14 @@ struct QueryEngine::Impl {
     return Status::ok();
   }
 
-  // The rows of `c` into temp.`table`, in one transaction, through one prepared INSERT.
-  Status load_csv(const CsvData& c, const std::string& table, SqliteTermCatalog& catalog) {
-    std::string ins = "INSERT INTO temp." + table + " VALUES (0";
-    for (int i = 0; i < c.arity; ++i) ins += ", ?" + std::to_string(i + 1);
-    ins += ")";
-    sqlite3_stmt* st = nullptr;
-    int rc = sqlite3_prepare_v2(db, ins.c_str(), -1, &st, nullptr);
-    if (rc != SQLITE_OK) {
-      std::string m = sqlite3_errmsg(db);
-      sqlite3_finalize(st);
-      return sql_error(rc, m);
-    }
-    // A savepoint, not BEGIN: a run holds its read transaction open (QueryEngine::run).
-    CRAMQ_RETURN_IF_ERROR(exec("SAVEPOINT cramq_csv"));
-    for (const auto& row : c.rows) {
-      for (std::size_t i = 0; i < row.size(); ++i) {
-        bind_param(st, static_cast<int>(i + 1), csv_value(row[i], c.types[i], catalog));
-      }
-      rc = sqlite3_step(st);
-      sqlite3_reset(st);
-      if (rc != SQLITE_DONE) {
-        std::string m = sqlite3_errmsg(db);
-        sqlite3_finalize(st);
-        (void)exec("ROLLBACK TO cramq_csv; RELEASE cramq_csv");
-        return sql_error(rc, m);
-      }
-    }
-    sqlite3_finalize(st);
-    return exec("RELEASE cramq_csv");
-  }
-
-  // A CSV field as the SQL value of its column's type.
-  static SqlParam csv_value(const Expr& e, Type type, SqliteTermCatalog& catalog) {
-    SqlParam p;
-    if (type == Type::kString) {
-      p.kind = SqlParam::Kind::kText;
-      p.s = e.name;
-    } else if ((type == Type::kNumber || type == Type::kTime) && e.kind == ExprKind::kFloat) {
-      p.kind = SqlParam::Kind::kReal;
-      p.d = e.fval;
-    } else if (type == Type::kNumber || type == Type::kTime) {
-      p.i = e.ival;
-    } else {
-      p.i = catalog.id(e);
-    }
-    return p;
-  }
-
   // SQLite's EXPLAIN QUERY PLAN of one statement, one line per plan node, indented by depth.
   Result<std::string> plan_of(const std::string& statement, const std::vector<SqlParam>& params) {
     sqlite3_stmt* st = nullptr;
     std::string sql = "EXPLAIN QUERY PLAN " + statement;
     int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
     if (rc != SQLITE_OK) {
-      std::string m = sqlite3_errmsg(db);
       sqlite3_finalize(st);
-      return sql_error(rc, m);
+      return sql_error();
     }
     bind_params(st, params);
     std::string out;
@@ -444,96 +261,6 @@ struct QueryEngine::Impl {
     }
     sqlite3_finalize(st);
     return out;
-  }
-
-  const std::string& term_text(std::int64_t id, const SqliteTermCatalog& catalog) {
-    if (const std::string* t = catalog.text(id)) return *t;
-    auto it = term_texts.find(id);
-    if (it != term_texts.end()) return it->second;
-    std::string text;
-    sqlite3_stmt* st = nullptr;
-    if (id < 0) {
-      st = cached(pose_lookup, "SELECT x, y, z, qw, qx, qy, qz FROM poses WHERE pose = ?1");
-      sqlite3_bind_int64(st, 1, -id);
-      if (sqlite3_step(st) == SQLITE_ROW) {
-        Pose p;
-        p.position = Eigen::Vector3d(sqlite3_column_double(st, 0), sqlite3_column_double(st, 1),
-                                     sqlite3_column_double(st, 2));
-        p.orientation = Eigen::Quaterniond(sqlite3_column_double(st, 3), sqlite3_column_double(st, 4),
-                                           sqlite3_column_double(st, 5), sqlite3_column_double(st, 6));
-        text = Term::pose(p).to_string();
-      } else {
-        text = "Pose#" + std::to_string(-id);
-      }
-    } else {
-      st = cached(term_lookup, "SELECT text FROM terms WHERE term = ?1");
-      sqlite3_bind_int64(st, 1, id);
-      if (sqlite3_step(st) == SQLITE_ROW) {
-        text = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-      } else {
-        text = "Term#" + std::to_string(id);
-      }
-    }
-    sqlite3_reset(st);
-    return term_texts.emplace(id, std::move(text)).first->second;
-  }
-
-  const std::string& episode_name(std::int64_t id) {
-    static const std::string kNoEpisode = "-";
-    if (id == 0) return kNoEpisode;
-    auto it = episode_names.find(id);
-    if (it != episode_names.end()) return it->second;
-    std::string name = "Episode#" + std::to_string(id);
-    sqlite3_stmt* st = cached(episode_lookup, "SELECT name FROM episodes WHERE episode = ?1");
-    sqlite3_bind_int64(st, 1, id);
-    if (sqlite3_step(st) == SQLITE_ROW) name = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-    sqlite3_reset(st);
-    return episode_names.emplace(id, std::move(name)).first->second;
-  }
-
-  Value render(sqlite3_stmt* st, int col, Type type, const SqliteTermCatalog& catalog) {
-    Value v;
-    int sqltype = sqlite3_column_type(st, col);
-    if (sqltype == SQLITE_NULL) return v;
-    v.id = sqlite3_column_int64(st, col);
-    v.number = sqlite3_column_double(st, col);
-    switch (type) {
-      case Type::kEpisode:
-        v.kind = ValueKind::kEpisode;
-        v.text = episode_name(v.id);
-        break;
-      case Type::kTerm:
-      case Type::kUnknown:
-        v.kind = v.id < 0 ? ValueKind::kPose : ValueKind::kTerm;
-        v.text = term_text(v.id, catalog);
-        break;
-      case Type::kTime:
-        v.kind = ValueKind::kTime;
-        if (sqltype == SQLITE_FLOAT) v.id = static_cast<std::int64_t>(std::llround(v.number));
-        v.text = format_time(v.id);
-        break;
-      case Type::kNumber:
-        v.kind = ValueKind::kNumber;
-        if (sqltype == SQLITE_INTEGER) {
-          v.text = std::to_string(v.id);
-        } else {
-          v.text = format_float(v.number);
-        }
-        break;
-      case Type::kTask:
-        v.kind = ValueKind::kTask;
-        v.text = "Task#" + std::to_string(v.id);
-        break;
-      case Type::kFailure:
-        v.kind = ValueKind::kFailure;
-        v.text = "Failure#" + std::to_string(v.id);
-        break;
-      case Type::kString:
-        v.kind = ValueKind::kString;
-        v.text = reinterpret_cast<const char*>(sqlite3_column_text(st, col));
-        break;
-    }
-    return v;
   }
 };
 
@@ -555,9 +282,8 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
     std::string m = impl->db ? sqlite3_errmsg(impl->db) : "cannot open";
     return Status::io_error(db_path + ": " + m);
   }
-  sqlite3_db_config(impl->db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
-  sqlite3_extended_result_codes(impl->db, 1);
-  sqlite3_exec(impl->db, kReadConnectionSettings, nullptr, nullptr, nullptr);
+  (void)run_statement(impl->db, "PRAGMA mmap_size = 0");
+  (void)run_statement(impl->db, "PRAGMA cache_size = -65536");
   std::optional<int> tables = query_int(impl->db,
                                         "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN "
                                         "('tasks', 'terms', 'occasions', 'poses', 'task_closure')");
@@ -570,10 +296,8 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
                                  " is older than this cramq (" + std::to_string(store::kSchemaVersion) +
                                  ") and cannot be upgraded; re-import the logs into a new file");
   impl->shares.load(impl->db);
-  sqlite3_set_authorizer(impl->db, authorize, nullptr);
-  sqlite3_progress_handler(impl->db, 10000, progress, &impl->deadline);
-  CRAMQ_RETURN_IF_ERROR(register_pose_functions(impl->db));
-  CRAMQ_RETURN_IF_ERROR(register_median_aggregate(impl->db));
+  CRAMQ_RETURN_IF_ERROR(prepare_connection(impl->db, &impl->deadline));
+  impl->renderer = std::make_unique<ValueRenderer>(impl->db);
 
   impl->library_dirs = options.library_dirs;
   if (impl->library_dirs.empty()) {
@@ -603,57 +327,9 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
     }
   }
   for (const FactsFile& facts : options.facts) {
-    CsvData data;
-    data.name = facts.predicate;
-    data.path = facts.path;
-    if (facts.predicate.empty() || !(facts.predicate[0] >= 'A' && facts.predicate[0] <= 'Z'))
-      return Status::invalid_argument("--facts " + facts.predicate + "=" + facts.path +
-                                      ": the relation name must be Capitalized");
-    std::string text;
-    if (!read_file(facts.path, text)) return Status::not_found(facts.path + ": cannot read facts file");
-    std::istringstream lines(text);
-    std::string line;
-    int line_no = 0;
-    SourceSet sources;
-    while (std::getline(lines, line)) {
-      ++line_no;
-      if (line.empty() || line == "\r" || line[0] == '#') continue;
-      std::vector<std::string> fields = split_csv(line);
-      if (data.arity == 0) {
-        data.arity = static_cast<int>(fields.size());
-        // A header row: every field a lowercase name (a constant is never lowercase).
-        bool header = std::all_of(fields.begin(), fields.end(), [](const std::string& f) {
-          return !f.empty() && f[0] >= 'a' && f[0] <= 'z';
-        });
-        if (header) continue;
-      }
-      if (static_cast<int>(fields.size()) != data.arity)
-        return Status::invalid_argument(facts.path + ":" + std::to_string(line_no) + ": " +
-                                        std::to_string(fields.size()) + " fields, expected " +
-                                        std::to_string(data.arity));
-      std::vector<Expr> row;
-      for (const std::string& f : fields) {
-        int src = sources.add(facts.path, f);
-        DiagnosticSink sink(sources);
-        std::vector<Token> tokens = lex(src, sources.get(src).text, sink);
-        std::optional<Expr> e = sink.has_errors() ? std::nullopt : parse_constant(tokens, sink);
-        if (!e) {
-          std::string why =
-              sink.diagnostics().empty() ? "not a constant" : sink.diagnostics().front().message;
-          return Status::invalid_argument(facts.path + ":" + std::to_string(line_no) + ": field `" + f +
-                                          "`: " + why);
-        }
-        row.push_back(*e);
-      }
-      data.rows.push_back(std::move(row));
-    }
-    if (data.arity == 0) return Status::invalid_argument(facts.path + ": no facts");
-    for (int i = 0; i < data.arity; ++i) {
-      std::vector<const Expr*> column;
-      for (const auto& row : data.rows) column.push_back(&row[static_cast<std::size_t>(i)]);
-      data.types.push_back(fact_column_type(column));
-    }
-    impl->csv.push_back(std::move(data));
+    Result<CsvData> data = read_facts(facts);
+    if (!data) return data.status();
+    impl->csv.push_back(std::move(*data));
   }
   std::unique_ptr<QueryEngine> engine(new QueryEngine(std::move(impl)));
   // Library rules must compile on their own.
@@ -767,7 +443,7 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
   auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status);
   if (!status) return status;
   std::vector<std::string> cleanup;
-  impl_->deadline.active = false;
+  impl_->deadline.stop();
   Status s = impl_->setup(catalog, comp->lowered, cleanup);
   std::string out;
   // The iteration driver's statements first (they ran in setup, so their temp tables exist to plan
@@ -820,10 +496,7 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
   auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status);
   if (!status) return status;
   Impl& im = *impl_;
-  im.deadline.fired = false;
-  im.deadline.active = im.options.timeout_seconds > 0;
-  im.deadline.end = std::chrono::steady_clock::now() +
-                    std::chrono::microseconds(static_cast<long long>(im.options.timeout_seconds * 1e6));
+  im.deadline.start(im.options.timeout_seconds);
   std::vector<std::string> cleanup;
   QueryResult result;
   for (const Diagnostic& d : comp->diagnostics)
@@ -834,7 +507,7 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
     sqlite3_stmt* st = nullptr;
     int rc = sqlite3_prepare_v2(im.db, lw.query.c_str(), -1, &st, nullptr);
     if (rc != SQLITE_OK) {
-      s = im.sql_error(rc, sqlite3_errmsg(im.db));
+      s = im.sql_error();
     } else {
       bind_params(st, lw.params);
       result.columns.push_back("episode");
@@ -842,30 +515,20 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
       while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
         std::vector<Value> row;
         row.reserve(1 + lw.column_types.size());
-        row.push_back(im.render(st, 0, Type::kEpisode, catalog));
+        row.push_back(im.renderer->render(st, 0, Type::kEpisode, catalog));
         for (std::size_t c = 0; c < lw.column_types.size(); ++c)
-          row.push_back(im.render(st, static_cast<int>(c + 1), lw.column_types[c], catalog));
+          row.push_back(im.renderer->render(st, static_cast<int>(c + 1), lw.column_types[c], catalog));
         result.rows.push_back(std::move(row));
       }
-      if (rc != SQLITE_DONE) s = im.sql_error(rc, sqlite3_errmsg(im.db));
+      if (rc != SQLITE_DONE) s = im.sql_error();
       result.vm_steps += sqlite3_stmt_status(st, SQLITE_STMTSTATUS_VM_STEP, 0);
       sqlite3_finalize(st);
     }
   }
-  im.deadline.active = false;
+  im.deadline.stop();
   for (const std::string& c : cleanup) (void)im.exec(c);
   if (!s) return s;
-  std::sort(
-      result.rows.begin(), result.rows.end(), [](const std::vector<Value>& a, const std::vector<Value>& b) {
-        for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
-          // Numbers and times sort by value, everything else by text.
-          bool numeric =
-              (a[i].kind == ValueKind::kTime || a[i].kind == ValueKind::kNumber) && a[i].kind == b[i].kind;
-          if (numeric && a[i].number != b[i].number) return a[i].number < b[i].number;
-          if (!numeric && a[i].text != b[i].text) return a[i].text < b[i].text;
-        }
-        return false;
-      });
+  std::sort(result.rows.begin(), result.rows.end(), row_less);
   if (options.limit > 0 && result.rows.size() > options.limit) {
     result.rows.resize(options.limit);
     result.truncated = true;

@@ -6,6 +6,7 @@
 #include "cramq/core/term.h"
 #include "lower_internal.h"
 #include "parser.h"
+#include "table_names.h"
 
 namespace cramq::datalog {
 
@@ -40,21 +41,6 @@ std::vector<std::string> unique(const std::vector<std::string>& parts) {
 std::string from_sql(const Scope& s, const std::string& terms, const std::string& term_args);
 bool is_pattern_table(const std::string& from_item, const std::string& terms, const std::string& term_args);
 void vars_in(const Expr& e, std::set<std::string>& out);
-
-std::string sanitize(const std::string& key) {
-  std::string s;
-  for (char c : key) {
-    if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))
-      s += c;
-    else if (c == '+')
-      s += "_plus";
-    else if (c == '/')
-      s += "_";
-    else if (c == '$')
-      s += "q_";
-  }
-  return s;
-}
 
 }  // namespace
 
@@ -309,7 +295,7 @@ std::string Lowerer::relation(const std::string& key, std::size_t literal_index)
     if (it != delta_rel_.end()) return it->second;
   }
   auto it = rel_.find(key);
-  return it == rel_.end() ? "missing_" + sanitize(key) : it->second;
+  return it == rel_.end() ? "missing_" + key_identifier(key) : it->second;
 }
 
 void Lowerer::lower_atom(Scope& s, const Atom& a, int variant, std::size_t literal_index) {
@@ -876,13 +862,13 @@ LoweredProgram Lowerer::run() {
   for (const auto& comp : sccs) {
     std::set<std::string> keys(comp.begin(), comp.end());
     for (const std::string& k : comp)
-      rel_[k] = materialize ? d_.temp_table("cramq_r_" + sanitize(k)) : "r_" + sanitize(k);
+      rel_[k] = materialize ? d_.temp_table("cramq_r_" + key_identifier(k)) : "r_" + key_identifier(k);
     if (!materialize || !recursive(comp) || cte_expressible(comp)) {
       // One predicate: a CTE (or one INSERT of it into its temp table). Its own recursive
       // references read the CTE, also when it is then materialized.
       const PredicateDef& def = p_.preds.at(comp[0]);
       std::string materialized = rel_[comp[0]];
-      rel_[comp[0]] = "r_" + sanitize(comp[0]);
+      rel_[comp[0]] = "r_" + key_identifier(comp[0]);
       std::vector<std::string> base, rec;
       std::vector<std::string> facts;
       for (const Clause* c : def.clauses) {
@@ -900,13 +886,12 @@ LoweredProgram Lowerer::run() {
         // VALUES keeps thousands of facts in one statement (no compound-SELECT limit).
         base.insert(base.begin(), every_episode(def, "(VALUES " + join(facts, ", ") + ")", true));
       }
-      if (def.csv_path)
-        base.push_back(every_episode(def, d_.temp_table("cramq_csv_" + sanitize(def.key())), false));
+      if (def.csv_path) base.push_back(every_episode(def, d_.temp_table(csv_table_name(def.key())), false));
       if (base.empty()) base.push_back(empty_select(def));
       std::vector<std::string> all = base;
       all.insert(all.end(), rec.begin(), rec.end());
       std::string body = join(all, "\n    UNION ");
-      std::string name = "r_" + sanitize(comp[0]);
+      std::string name = "r_" + key_identifier(comp[0]);
       rel_[comp[0]] = materialized;
       std::string cte = name + "(" + columns_list(def) + ") AS (\n    " + body + ")";
       if (!materialize) {
@@ -932,8 +917,8 @@ LoweredProgram Lowerer::run() {
     for (const std::string& k : comp) {
       const PredicateDef& def = p_.preds.at(k);
       std::string full = rel_[k];
-      std::string delta = d_.temp_table("cramq_d_" + sanitize(k));
-      std::string next = d_.temp_table("cramq_n_" + sanitize(k));
+      std::string delta = d_.temp_table("cramq_d_" + key_identifier(k));
+      std::string next = d_.temp_table("cramq_n_" + key_identifier(k));
       delta_rel_[k] = delta;
       for (const std::string& t : {full, delta, next}) {
         init.statements.push_back(d_.create_temp_table(t, def.arity));
@@ -951,17 +936,16 @@ LoweredProgram Lowerer::run() {
         if (references(*c, keys, nullptr)) continue;
         for (std::string& s : rule_selects(def, *c, false)) base.push_back(s);
       }
-      if (def.csv_path)
-        base.push_back(every_episode(def, d_.temp_table("cramq_csv_" + sanitize(def.key())), false));
+      if (def.csv_path) base.push_back(every_episode(def, d_.temp_table(csv_table_name(def.key())), false));
       if (!base.empty())
         init.statements.push_back("INSERT INTO " + rel_[k] + " " + join(base, "\n    UNION "));
       init.statements.push_back("INSERT INTO " + delta_rel_[k] + " SELECT * FROM " + rel_[k]);
     }
     for (const std::string& k : comp)
-      loop.statements.push_back("DELETE FROM " + d_.temp_table("cramq_n_" + sanitize(k)));
+      loop.statements.push_back("DELETE FROM " + d_.temp_table("cramq_n_" + key_identifier(k)));
     for (const std::string& k : comp) {
       const PredicateDef& def = p_.preds.at(k);
-      std::string next = d_.temp_table("cramq_n_" + sanitize(k));
+      std::string next = d_.temp_table("cramq_n_" + key_identifier(k));
       for (const Clause* c : def.clauses) {
         if (c->kind != ClauseKind::kRule || !references(*c, keys, nullptr)) continue;
         for (std::size_t i = 0; i < c->body.size(); ++i) {
@@ -977,7 +961,7 @@ LoweredProgram Lowerer::run() {
       }
     }
     for (const std::string& k : comp) {
-      std::string next = d_.temp_table("cramq_n_" + sanitize(k));
+      std::string next = d_.temp_table("cramq_n_" + key_identifier(k));
       loop.statements.push_back("DELETE FROM " + delta_rel_[k]);
       loop.counted.push_back(loop.statements.size());
       loop.statements.push_back("INSERT INTO " + delta_rel_[k] + " SELECT DISTINCT * FROM " + next);

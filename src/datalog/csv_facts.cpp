@@ -1,0 +1,173 @@
+#include "csv_facts.h"
+
+#include <algorithm>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "connection.h"
+#include "lexer.h"
+#include "parser.h"
+#include "table_names.h"
+
+namespace cramq::datalog {
+
+namespace {
+
+// One CSV line -> fields, splitting at commas outside quotes and parentheses (terms contain commas).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  int depth = 0;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    char c = line[i];
+    if (quoted) {
+      cur += c;
+      if (c == '\\' && i + 1 < line.size())
+        cur += line[++i];
+      else if (c == '"')
+        quoted = false;
+      continue;
+    }
+    if (c == '"') quoted = true;
+    if (c == '(') ++depth;
+    if (c == ')') --depth;
+    if (c == ',' && depth == 0) {
+      out.push_back(cur);
+      cur.clear();
+      continue;
+    }
+    cur += c;
+  }
+  out.push_back(cur);
+  for (std::string& f : out) {
+    while (!f.empty() && (f.back() == ' ' || f.back() == '\r' || f.back() == '\t')) f.pop_back();
+    while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.erase(f.begin());
+  }
+  return out;
+}
+
+// True when `name` lexes as exactly one Capitalized identifier (what a program can name).
+bool is_relation_name(const std::string& name) {
+  SourceSet sources;
+  int src = sources.add("--facts", name);
+  DiagnosticSink sink(sources);
+  std::vector<Token> tokens = lex(src, sources.get(src).text, sink);
+  return !sink.has_errors() && tokens.size() == 2 && tokens[0].kind == TokenKind::kUpper &&
+         tokens[0].text == name && tokens[1].kind == TokenKind::kEnd;
+}
+
+// A CSV field as the SQL value of its column's type.
+SqlParam csv_value(const Expr& e, Type type, SqliteTermCatalog& catalog) {
+  SqlParam p;
+  if (type == Type::kString) {
+    p.kind = SqlParam::Kind::kText;
+    p.s = e.name;
+  } else if ((type == Type::kNumber || type == Type::kTime) && e.kind == ExprKind::kFloat) {
+    p.kind = SqlParam::Kind::kReal;
+    p.d = e.fval;
+  } else if (type == Type::kNumber || type == Type::kTime) {
+    p.i = e.ival;
+  } else {
+    p.i = catalog.id(e);
+  }
+  return p;
+}
+
+}  // namespace
+
+bool CsvData::per_run() const {
+  return std::find(types.begin(), types.end(), Type::kTerm) != types.end();
+}
+
+std::string CsvData::table() const {
+  return csv_table_name(PredicateDef::key_of(name, false, static_cast<std::size_t>(arity)));
+}
+
+Result<CsvData> read_facts(const FactsFile& facts) {
+  CsvData data;
+  data.name = facts.predicate;
+  data.path = facts.path;
+  if (!is_relation_name(facts.predicate)) {
+    return Status::invalid_argument("--facts " + facts.predicate + "=" + facts.path +
+                                    ": the relation name must be one Capitalized identifier (letters, "
+                                    "digits and `_`, starting with an uppercase letter)");
+  }
+  std::ifstream in(facts.path, std::ios::binary);
+  if (!in) return Status::not_found(facts.path + ": cannot read facts file");
+  std::string line;
+  int line_no = 0;
+  SourceSet sources;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line == "\r" || line[0] == '#') continue;
+    std::vector<std::string> fields = split_csv(line);
+    if (data.arity == 0) {
+      data.arity = static_cast<int>(fields.size());
+      // A header row: every field a lowercase name (a constant is never lowercase).
+      bool header = std::all_of(fields.begin(), fields.end(), [](const std::string& f) {
+        return !f.empty() && f[0] >= 'a' && f[0] <= 'z';
+      });
+      if (header) continue;
+    }
+    if (static_cast<int>(fields.size()) != data.arity)
+      return Status::invalid_argument(facts.path + ":" + std::to_string(line_no) + ": " +
+                                      std::to_string(fields.size()) + " fields, expected " +
+                                      std::to_string(data.arity));
+    std::vector<Expr> row;
+    for (const std::string& f : fields) {
+      int src = sources.add(facts.path, f);
+      DiagnosticSink sink(sources);
+      std::vector<Token> tokens = lex(src, sources.get(src).text, sink);
+      std::optional<Expr> e = sink.has_errors() ? std::nullopt : parse_constant(tokens, sink);
+      if (!e) {
+        std::string why = sink.diagnostics().empty() ? "not a constant" : sink.diagnostics().front().message;
+        return Status::invalid_argument(facts.path + ":" + std::to_string(line_no) + ": field `" + f +
+                                        "`: " + why);
+      }
+      row.push_back(*e);
+    }
+    data.rows.push_back(std::move(row));
+  }
+  if (data.arity == 0) return Status::invalid_argument(facts.path + ": no facts");
+  for (int i = 0; i < data.arity; ++i) {
+    std::vector<const Expr*> column;
+    for (const auto& row : data.rows) column.push_back(&row[static_cast<std::size_t>(i)]);
+    data.types.push_back(fact_column_type(column));
+  }
+  return data;
+}
+
+Status load_facts(sqlite3* db, const CsvData& data, const std::string& create_table_sql,
+                  SqliteTermCatalog& catalog) {
+  CRAMQ_RETURN_IF_ERROR(run_statement(db, create_table_sql));
+  std::string insert = "INSERT INTO temp." + data.table() + " VALUES (0";
+  for (int i = 0; i < data.arity; ++i) insert += ", ?" + std::to_string(i + 1);
+  insert += ")";
+  sqlite3_stmt* st = nullptr;
+  int rc = sqlite3_prepare_v2(db, insert.c_str(), -1, &st, nullptr);
+  if (rc != SQLITE_OK) {
+    sqlite3_finalize(st);
+    return sqlite_error(db);
+  }
+  // A savepoint, not BEGIN: a run holds its read transaction open (QueryEngine::run).
+  CRAMQ_RETURN_IF_ERROR(run_statement(db, "SAVEPOINT cramq_csv"));
+  for (const auto& row : data.rows) {
+    for (std::size_t i = 0; i < row.size(); ++i)
+      bind_param(st, static_cast<int>(i + 1), csv_value(row[i], data.types[i], catalog));
+    rc = sqlite3_step(st);
+    sqlite3_reset(st);
+    if (rc != SQLITE_DONE) {
+      Status status = sqlite_error(db);
+      sqlite3_finalize(st);
+      (void)run_statement(db, "ROLLBACK TO cramq_csv");
+      (void)run_statement(db, "RELEASE cramq_csv");
+      return status;
+    }
+  }
+  sqlite3_finalize(st);
+  return run_statement(db, "RELEASE cramq_csv");
+}
+
+}  // namespace cramq::datalog
