@@ -1,6 +1,6 @@
-add_library(cramq_datalog_testing STATIC test_db.cpp kitchen_db.cpp)
+add_library(cramq_datalog_testing STATIC kitchen_db.cpp)
 target_include_directories(cramq_datalog_testing PUBLIC ${PROJECT_SOURCE_DIR}/src/datalog)
-target_link_libraries(cramq_datalog_testing PUBLIC cramq_datalog SQLite::SQLite3 GTest::gtest PRIVATE cramq_warnings)
+target_link_libraries(cramq_datalog_testing PUBLIC cramq_datalog cramq_fixture_db SQLite::SQLite3 GTest::gtest PRIVATE cramq_warnings)
 target_compile_definitions(cramq_datalog_testing PRIVATE
   CRAMQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CRAMQ_BINARY_DIR="${PROJECT_BINARY_DIR}")
 

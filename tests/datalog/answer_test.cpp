@@ -12,20 +12,21 @@ using ::testing::ElementsAre;
 class AnswerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    db_ = std::make_unique<TestDb>(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    db_ = std::make_unique<FixtureDb>(
+        fixture_db_path(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     kitchen_ = build_kitchen(*db_);
     db_.reset();  // commit and close
     engine_ = open_engine(path());
     ASSERT_NE(engine_, nullptr);
   }
   std::string path() const {
-    return std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" +
+    return std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" +
            ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".db";
   }
   std::vector<std::string> q(const std::string& program) { return answers(*engine_, program); }
   std::string task(std::int64_t id) { return "Task#" + std::to_string(id); }
 
-  std::unique_ptr<TestDb> db_;
+  std::unique_ptr<FixtureDb> db_;
   Kitchen kitchen_;
   std::unique_ptr<QueryEngine> engine_;
 };

@@ -283,8 +283,8 @@ class Generator {
 };
 
 TEST(DifferentialTest, CompiledSqlAgreesWithANaiveEvaluatorOnRandomPrograms) {
-  { TestDb db("differential"); }
-  auto engine = open_engine(std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/differential.db");
+  { FixtureDb db(fixture_db_path("differential")); }
+  auto engine = open_engine(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/differential.db");
   ASSERT_NE(engine, nullptr);
   int compared = 0, rows = 0, programs = 0;
   for (unsigned seed = 1; seed <= 1000; ++seed) {

@@ -34,10 +34,10 @@ std::vector<std::pair<int, std::string>> datalog_blocks() {
 
 TEST(DocsTest, EveryDatalogExampleOfTheLanguageDocAnswers) {
   {
-    TestDb db("docs");
+    FixtureDb db(fixture_db_path("docs"));
     build_kitchen(db);
   }
-  auto engine = open_engine(std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/docs.db");
+  auto engine = open_engine(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/docs.db");
   ASSERT_NE(engine, nullptr);
   auto blocks = datalog_blocks();
   ASSERT_GE(blocks.size(), 15u);

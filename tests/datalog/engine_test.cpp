@@ -21,17 +21,17 @@ class EngineTest : public ::testing::Test {
   void SetUp() override {
     name_ = ::testing::UnitTest::GetInstance()->current_test_info()->name();
     {
-      TestDb db(name_);
+      FixtureDb db(fixture_db_path(name_));
       kitchen_ = build_kitchen(db);
     }
   }
-  std::string path() const { return std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + ".db"; }
+  std::string path() const { return std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + ".db"; }
   std::string rules_dir() const { return std::string(CRAMQ_SOURCE_DIR) + "/tests/datalog/rules"; }
   // An engine on the kitchen database with `csv_text`, written to `file` in the build tree, as the
   // user relation `predicate` (what `cramq query --facts predicate=file` loads).
   std::unique_ptr<QueryEngine> engine_with_facts(const std::string& predicate, const std::string& file,
                                                  const std::string& csv_text) {
-    const std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + file;
+    const std::string csv = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + file;
     std::ofstream(csv) << csv_text;
     EngineOptions options;
     options.facts = {FactsFile{predicate, csv}};
@@ -43,11 +43,11 @@ class EngineTest : public ::testing::Test {
 
 TEST_F(EngineTest, AnOlderSchemaVersionIsRefusedWithWhatToDo) {
   {
-    TestDb db(name_ + "_v1");
+    FixtureDb db(fixture_db_path(name_ + "_v1"));
     db.exec("PRAGMA user_version = 1");
   }
-  auto engine = QueryEngine::open(std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + "_v1.db",
-                                  EngineOptions{});
+  auto engine =
+      QueryEngine::open(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + "_v1.db", EngineOptions{});
   ASSERT_FALSE(engine);
   EXPECT_EQ(engine.status().code(), StatusCode::kNotSupported);
   EXPECT_THAT(engine.status().message(),
@@ -134,7 +134,7 @@ TEST_F(EngineTest, ARunCountsTheVirtualMachineStepsOfItsStatements) {
 // them it reaches rules of the library it does not name, and its errors are those of the whole
 // program: "did you mean" names library predicates it does not reach.
 TEST_F(EngineTest, AQueryCompilesTheLibraryRulesItReachesAndReportsErrorsWithAllOfThem) {
-  const std::string dir = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/pruned-library";
+  const std::string dir = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/pruned-library";
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/lib.dl") << "% Grasps.\nGraspTask(t) :- TaskName(t, Grasp).\n"
                                     "FailedGraspTask(t) :- GraspTask(t), TaskOutcome(t, Failed).\n"
@@ -255,7 +255,7 @@ TEST_F(EngineTest, ExplainShowsEveryStatementOfTheIterationDriver) {
 }
 
 TEST_F(EngineTest, BadCsvFieldIsReportedWithLine) {
-  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/bad.csv";
+  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/bad.csv";
   std::ofstream(csv) << "Cup1,1\nCup2,x y\n";
   EngineOptions options;
   options.facts = {FactsFile{"W", csv}};
@@ -323,7 +323,7 @@ TEST_F(EngineTest, OpenReportsMissingAndForeignFiles) {
   auto missing = QueryEngine::open(path() + ".nope", EngineOptions{});
   ASSERT_FALSE(missing.is_ok());
   EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
-  std::string other = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/not-cramq.txt";
+  std::string other = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/not-cramq.txt";
   std::ofstream(other) << "hello";
   auto foreign = QueryEngine::open(other, EngineOptions{});
   ASSERT_FALSE(foreign.is_ok());

@@ -34,13 +34,13 @@ int main(int argc, char** argv) {
   fs::path dir = argv[1];
   std::string name = dir.parent_path().filename().string() + "_" + dir.filename().string();
   {
-    TestDb db("golden_" + name);
+    FixtureDb db(fixture_db_path("golden_" + name));
     build_kitchen(db);
   }
   EngineOptions options;
   options.load_library = false;
   auto engine =
-      QueryEngine::open(std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/golden_" + name + ".db", options);
+      QueryEngine::open(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/golden_" + name + ".db", options);
   if (!engine.is_ok()) {
     std::cerr << engine.status().to_string() << "\n";
     return 1;

@@ -4,7 +4,7 @@
 
 namespace cramq::datalog::testing {
 
-Kitchen build_kitchen(TestDb& db) {
+Kitchen build_kitchen(FixtureDb& db) {
   Kitchen k;
   k.ep1 = db.episode("ep-1");
   k.ep2 = db.episode("ep-2");
@@ -27,7 +27,7 @@ Kitchen build_kitchen(TestDb& db) {
           std::to_string(db.atom("Object")) + ", " + std::to_string(bowl) + ")");
   db.occasion(k.ep1, at_counter, 10 * kSec, 30 * kSec);
   db.occasion(k.ep1, in_hand_cup, 20 * kSec, 45 * kSec);
-  db.occasion(k.ep1, placed, 45 * kSec, kOpen);
+  db.occasion(k.ep1, placed, 45 * kSec, kOpenEnd);
   db.occasion(k.ep1, db.compound("ObjectVisible", {cup}), 4 * kSec, 25 * kSec);
   db.event(k.ep1, db.compound("PickUp", {cup}), 20 * kSec);
   db.event(k.ep1, db.compound("PutDown", {cup}), 45 * kSec);
@@ -44,27 +44,27 @@ Kitchen build_kitchen(TestDb& db) {
   std::int64_t cup_type = db.compound("Type", {db.atom("Cup")});
   auto s = [](std::int64_t v) { return std::to_string(v); };
   db.exec("INSERT INTO designator_properties VALUES (" + s(d1) + ", " + s(cup_type) + ", " + s(2 * kSec) +
-          ", " + s(kOpen) + ")");
+          ", " + s(kOpenEnd) + ")");
   db.exec("INSERT INTO designator_properties VALUES (" + s(d2) + ", " + s(cup_type) + ", " + s(12 * kSec) +
-          ", " + s(kOpen) + ")");
+          ", " + s(kOpenEnd) + ")");
   db.exec("INSERT INTO designator_properties VALUES (" + s(d2) + ", " + s(green) + ", " + s(12 * kSec) +
-          ", " + s(kOpen) + ")");
+          ", " + s(kOpenEnd) + ")");
   db.exec("INSERT INTO designator_equates VALUES (" + s(d2) + ", " + s(d1) + ", " + s(12 * kSec) + ")");
   db.exec("INSERT INTO designator_newest VALUES (" + s(d1) + ", " + s(d1) + ", " + s(2 * kSec) + ", " +
           s(12 * kSec) + ")");
   db.exec("INSERT INTO designator_newest VALUES (" + s(d1) + ", " + s(d2) + ", " + s(12 * kSec) + ", " +
-          s(kOpen) + ")");
+          s(kOpenEnd) + ")");
   db.exec("INSERT INTO designator_newest VALUES (" + s(d2) + ", " + s(d2) + ", " + s(12 * kSec) + ", " +
-          s(kOpen) + ")");
+          s(kOpenEnd) + ")");
   for (auto [a, b] :
        std::vector<std::pair<std::int64_t, std::int64_t>>{{d1, d1}, {d1, d2}, {d2, d1}, {d2, d2}})
     db.exec("INSERT INTO designator_chain VALUES (" + s(a) + ", " + s(b) + ", " + s(12 * kSec) + ")");
   db.exec("INSERT INTO designator_values VALUES (" + s(d1) + ", " + s(k.ep1) + ", " + s(cup) + ", " +
-          s(15 * kSec) + ", " + s(kOpen) + ")");
+          s(15 * kSec) + ", " + s(kOpenEnd) + ")");
   db.exec("INSERT INTO fluents VALUES (" + s(k.ep1) + ", " + s(db.atom("GripperState")) + ", " +
           s(db.atom("Open")) + ", 0, " + s(20 * kSec) + ")");
   db.exec("INSERT INTO fluents VALUES (" + s(k.ep1) + ", " + s(db.atom("GripperState")) + ", " +
-          s(db.atom("Closed")) + ", " + s(20 * kSec) + ", " + s(kOpen) + ")");
+          s(db.atom("Closed")) + ", " + s(20 * kSec) + ", " + s(kOpenEnd) + ")");
 
   std::int64_t top2 = db.task(k.ep2, 0, "SetTable", achieve(db.atom("TableSet")), 0, 40 * kSec, "Failed");
   k.grasp_cup2 = db.task(k.ep2, top2, "Grasp", achieve(in_hand_cup), 2 * kSec, 30 * kSec, "Failed");

@@ -7,10 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "common/fixture_db.h"
 #include "cramq/datalog/engine.h"
-#include "test_db.h"
 
 namespace cramq::datalog::testing {
+
+using cramq::testing::fixture_db_path;
+using cramq::testing::FixtureDb;
+using cramq::testing::kSec;
 
 struct Kitchen {
   std::int64_t ep1 = 0, ep2 = 0;
@@ -18,7 +22,7 @@ struct Kitchen {
   std::int64_t failure_bowl = 0;
 };
 
-Kitchen build_kitchen(TestDb& db);
+Kitchen build_kitchen(FixtureDb& db);
 
 // Opens an engine on `path` without the shipped library (tests pin their own rules).
 std::unique_ptr<QueryEngine> open_engine(const std::string& path, EngineOptions options = {});

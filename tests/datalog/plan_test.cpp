@@ -45,10 +45,10 @@ class PlanTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     {
-      TestDb db("plans");
+      FixtureDb db(fixture_db_path("plans"));
       build_kitchen(db);
     }
-    engine_ = open_engine(std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/plans.db").release();
+    engine_ = open_engine(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/plans.db").release();
   }
   static void TearDownTestSuite() { delete engine_; }
   std::string plan(const std::string& program) {

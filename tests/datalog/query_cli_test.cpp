@@ -3,37 +3,19 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "cli.h"
+#include "common/cli_runner.h"
 #include "kitchen_db.h"
 
 namespace cramq::datalog::testing {
 namespace {
 
+using cramq::testing::ProcessResult;
+using cramq::testing::run_cramq_shell;
 using ::testing::HasSubstr;
-
-struct CliRun {
-  int code = 0;
-  std::string out;
-};
-
-// Runs the binary with a shell command line; stdout and stderr together.
-CliRun run_binary(const std::string& args) {
-  std::string cmd = std::string(CRAMQ_CLI_PATH) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 // One database per test: ctest runs the tests of this suite as parallel processes, and a shared file
 // rebuilt by each process's setup would be rewritten under another's query.
@@ -41,20 +23,20 @@ class QueryCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     name_ = std::string("cli-") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    TestDb db(name_);
+    FixtureDb db(fixture_db_path(name_));
     kitchen_ = build_kitchen(db);
   }
-  std::string db() const { return std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + ".db"; }
+  std::string db() const { return std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + ".db"; }
   std::string name_;
   Kitchen kitchen_;
 };
 
 TEST_F(QueryCliTest, PrintsATableWithTheEpisodeColumn) {
-  CliRun r = run_binary(
+  ProcessResult r = run_cramq_shell(
       "query " + db() +
       " --no-lib -e 'UnachievedGoalError(o) :- TopLevel(tt), Task(task), "
       "Subtask(tt, task), TaskGoal(task, o), TaskEnd(tt, t), not Holds(o, t). UnachievedGoalError.'");
-  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
   EXPECT_EQ(r.out,
             "episode  o\n"
             "-------  ----------------------------\n"
@@ -64,52 +46,52 @@ TEST_F(QueryCliTest, PrintsATableWithTheEpisodeColumn) {
 }
 
 TEST_F(QueryCliTest, BadQueryGetsDiagnosticsAndExitCode2) {
-  CliRun r = run_binary("query " + db() + " --no-lib -e '?- TaskGoals(t, g), Holds(g, x).'");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.out, HasSubstr("<query>:1:4: error[E030]: unknown predicate `TaskGoals`"));
-  EXPECT_THAT(r.out, HasSubstr("did you mean `TaskGoal`?"));
-  EXPECT_THAT(r.out, HasSubstr("   ^~~~~~~~~"));
+  ProcessResult r = run_cramq_shell("query " + db() + " --no-lib -e '?- TaskGoals(t, g), Holds(g, x).'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("<query>:1:4: error[E030]: unknown predicate `TaskGoals`"));
+  EXPECT_THAT(r.err, HasSubstr("did you mean `TaskGoal`?"));
+  EXPECT_THAT(r.err, HasSubstr("   ^~~~~~~~~"));
 }
 
 TEST_F(QueryCliTest, CsvJsonAndJsonlFormats) {
   std::string q = " --no-lib -e '?- TaskName(t, Navigate), TaskEnd(t, e).'";
   std::string task = "Task#" + std::to_string(kitchen_.navigate);
-  EXPECT_EQ(run_binary("query " + db() + " --format csv" + q).out,
+  EXPECT_EQ(run_cramq_shell("query " + db() + " --format csv" + q).out,
             "episode,t,e\nep-1," + task + ",10.000s\n");
-  EXPECT_EQ(run_binary("query " + db() + " --format jsonl" + q).out,
+  EXPECT_EQ(run_cramq_shell("query " + db() + " --format jsonl" + q).out,
             "{\"e\":\"10.000s\",\"episode\":\"ep-1\",\"t\":\"" + task + "\"}\n");
-  EXPECT_THAT(run_binary("query " + db() + " --format json" + q).out, HasSubstr("\"columns\": ["));
-  CliRun bad = run_binary("query " + db() + " --format xml" + q);
-  EXPECT_EQ(bad.code, 2);
-  EXPECT_THAT(bad.out, HasSubstr("unknown --format `xml`"));
+  EXPECT_THAT(run_cramq_shell("query " + db() + " --format json" + q).out, HasSubstr("\"columns\": ["));
+  ProcessResult bad = run_cramq_shell("query " + db() + " --format xml" + q);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("unknown --format `xml`"));
 }
 
 TEST_F(QueryCliTest, SqlExplainAndDumpAfter) {
   std::string q = " --no-lib -e '?- TaskOutcome(t, Failed).'";
-  CliRun sql = run_binary("query " + db() + " --sql" + q);
-  EXPECT_EQ(sql.code, 0);
+  ProcessResult sql = run_cramq_shell("query " + db() + " --sql" + q);
+  EXPECT_EQ(sql.exit_code, 0);
   EXPECT_THAT(sql.out, HasSubstr("WITH RECURSIVE"));
   EXPECT_THAT(sql.out, HasSubstr("-- parameters: ?1="));
-  CliRun plan = run_binary("query " + db() + " --explain" + q);
-  EXPECT_EQ(plan.code, 0);
+  ProcessResult plan = run_cramq_shell("query " + db() + " --explain" + q);
+  EXPECT_EQ(plan.exit_code, 0);
   EXPECT_THAT(plan.out, HasSubstr("SCAN"));
-  CliRun dump = run_binary("query " + db() + " --dump-after=resolve" + q);
-  EXPECT_EQ(dump.code, 0);
+  ProcessResult dump = run_cramq_shell("query " + db() + " --dump-after=resolve" + q);
+  EXPECT_EQ(dump.exit_code, 0);
   EXPECT_THAT(dump.out, HasSubstr("$Query/1"));
 }
 
 TEST_F(QueryCliTest, QueryFileAndLimit) {
-  std::string file = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + ".dl";
+  std::string file = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + ".dl";
   std::ofstream(file) << "% all tasks\n?- Task(t).\n";
-  CliRun r = run_binary("query " + db() + " --no-lib -f " + file + " --limit 3");
-  EXPECT_EQ(r.code, 0);
+  ProcessResult r = run_cramq_shell("query " + db() + " --no-lib -f " + file + " --limit 3");
+  EXPECT_EQ(r.exit_code, 0);
   EXPECT_THAT(r.out, HasSubstr("(3 rows, more not shown (--limit))"));
 }
 
 TEST_F(QueryCliTest, MissingDatabaseAndBothOrNeitherQuery) {
-  EXPECT_EQ(run_binary("query /nonexistent/x.db --no-lib -e '?- Task(t).'").code, 2);
-  EXPECT_EQ(run_binary("query " + db()).code, 2);
-  EXPECT_EQ(run_binary("query " + db() + " -e '?- Task(t).' -f x.dl").code, 2);
+  EXPECT_EQ(run_cramq_shell("query /nonexistent/x.db --no-lib -e '?- Task(t).'").exit_code, 2);
+  EXPECT_EQ(run_cramq_shell("query " + db()).exit_code, 2);
+  EXPECT_EQ(run_cramq_shell("query " + db() + " -e '?- Task(t).' -f x.dl").exit_code, 2);
 }
 
 // #13 item 6: the lowering and the engine named a --facts relation's temp table differently when

@@ -5,17 +5,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "common/cli_runner.h"
+
 namespace {
 
+using cramq::testing::ProcessResult;
+using cramq::testing::run_cramq;
 using ::testing::ElementsAreArray;
 using ::testing::IsEmpty;
 
@@ -58,25 +58,12 @@ std::vector<std::string> split_csv(const std::string& line) {
   return fields;
 }
 
-// Runs a shell command; returns its standard output and whether it exited with 0.
-std::string run_command(const std::string& cmd, bool* ok) {
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer{};
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  *ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  return out;
-}
-
 // Runs `cramq query LOG --no-lib --format csv -e QUERY`; returns the data rows (header dropped).
 std::vector<std::vector<std::string>> query_rows(const std::string& log, const std::string& query) {
-  const std::string cmd = std::string(CRAMQ_CLI_PATH) + " query " + std::string(CRAMQ_SOURCE_DIR) +
-                          "/sample_logs/" + log + " --no-lib --format csv -e '" + query + "' 2>/dev/null";
-  bool ok = false;
-  const std::string out = run_command(cmd, &ok);
-  EXPECT_TRUE(ok) << cmd << "\n" << out;
+  const ProcessResult run = run_cramq({"query", std::string(CRAMQ_SOURCE_DIR) + "/sample_logs/" + log,
+                                       "--no-lib", "--format", "csv", "-e", query});
+  EXPECT_EQ(run.exit_code, 0) << query << "\n" << run.describe();
+  const std::string& out = run.out;
   std::vector<std::vector<std::string>> rows;
   std::istringstream lines(out);
   std::string line;
@@ -171,12 +158,11 @@ TEST(SampleLogQueries, CrashedEpisodeAnswersFromWhatWasSalvaged) {
 // The import records each outcome's share of the tasks (column_values), and the compiler passes a
 // constant's share to SQLite's planner, which otherwise assumes every outcome is a third of the tasks.
 TEST(SampleLogQueries, AnOutcomeConstantCarriesItsShareOfTheTasksIntoTheSql) {
-  const std::string cmd = std::string(CRAMQ_CLI_PATH) + " query " + std::string(CRAMQ_SOURCE_DIR) +
-                          "/sample_logs/set-table-recovered.cramlog --no-lib --sql -e " +
-                          "'Failed(t) :- TaskOutcome(t, Failed). Failed.' 2>&1";
-  bool ok = false;
-  const std::string out = run_command(cmd, &ok);
-  ASSERT_TRUE(ok) << out;
+  const ProcessResult run =
+      run_cramq({"query", std::string(CRAMQ_SOURCE_DIR) + "/sample_logs/set-table-recovered.cramlog",
+                 "--no-lib", "--sql", "-e", "Failed(t) :- TaskOutcome(t, Failed). Failed."});
+  ASSERT_EQ(run.exit_code, 0) << run.describe();
+  const std::string& out = run.out;
   // A share strictly between 0 and 1: this episode has failed tasks and others.
   const std::size_t at = out.find("likelihood(tk1.outcome = ?1, 0.");
   ASSERT_NE(at, std::string::npos) << out;

@@ -1,13 +1,13 @@
 // `cramq record`, in-process through run_cli and black-box through the built binary.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 
 #include "cli.h"
+#include "common/cli_runner.h"
 #include "decoded_log.h"
 #include "exit_codes.h"
 
@@ -109,9 +109,9 @@ TEST(RecordCommand, UnwritableOutputIsAFailureWithThePath) {
 
 TEST(SampleLogs, CommittedFilesEqualFreshlyRegeneratedOnes) {
   const fs::path dir = temp_dir("samples");
-  const std::string command = std::string("bash tools/make-sample-logs.sh '") + CRAMQ_CLI_PATH + "' '" +
-                              dir.string() + "' >/dev/null";
-  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const cramq::testing::ProcessResult made = cramq::testing::run_process(
+      {"/bin/bash", "tools/make-sample-logs.sh", cramq::testing::cramq_path(), dir.string()});
+  ASSERT_EQ(made.exit_code, 0) << made.describe();
   int compared = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const fs::path committed = fs::path("sample_logs") / entry.path().filename();

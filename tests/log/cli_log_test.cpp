@@ -1,12 +1,12 @@
 // Black-box tests of `cramq info`, `dump`, `verify` and `convert`: the built binary on real files,
 // checking output and exit codes (tools/cramq/exit_codes.h).
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "common/cli_runner.h"
 #include "cramq/log/format.h"
 #include "event_script.h"
 #include "log_test_util.h"
@@ -14,29 +14,8 @@
 namespace cramq::log::testing {
 namespace {
 
-struct CliRun {
-  int exit = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CliRun cramq(const TempDir& dir, const std::string& args) {
-  std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  std::string cmd = std::string(CRAMQ_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
-  int status = std::system(cmd.c_str());
-  CliRun r;
-  r.exit = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+using cramq::testing::ProcessResult;
+using cramq::testing::run_cramq_shell;
 
 std::string make_log(const TempDir& dir, const std::string& name) {
   std::string path = dir.file(name);
@@ -53,14 +32,14 @@ std::string make_log(const TempDir& dir, const std::string& name) {
 TEST(LogCli, InfoShowsEpisodeCountsAndIntegrity) {
   TempDir dir;
   std::string log = make_log(dir, "a.cramlog");
-  CliRun r = cramq(dir, "info " + log);
-  EXPECT_EQ(r.exit, 0) << r.err;
+  ProcessResult r = run_cramq_shell("info " + log);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("kitchen-demo"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("set-table"), std::string::npos);
   EXPECT_NE(r.out.find("integrity   complete"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("pose"), std::string::npos);
-  CliRun j = cramq(dir, "info --json " + log);
-  ASSERT_EQ(j.exit, 0);
+  ProcessResult j = run_cramq_shell("info --json " + log);
+  ASSERT_EQ(j.exit_code, 0);
   auto json = nlohmann::json::parse(j.out);
   EXPECT_EQ(json["events"], 14 + 200);
   EXPECT_EQ(json["events_by_type"]["pose"], 1 + 200);
@@ -71,8 +50,8 @@ TEST(LogCli, InfoShowsEpisodeCountsAndIntegrity) {
 TEST(LogCli, VerifyExitsZeroWhenIntactOneWhenDamagedTwoWhenNotALog) {
   TempDir dir;
   std::string log = make_log(dir, "a.cramlog");
-  CliRun ok = cramq(dir, "verify " + log);
-  EXPECT_EQ(ok.exit, 0);
+  ProcessResult ok = run_cramq_shell("verify " + log);
+  EXPECT_EQ(ok.exit_code, 0);
   EXPECT_NE(ok.out.find("intact"), std::string::npos);
 
   auto bytes = read_bytes(log);
@@ -80,37 +59,37 @@ TEST(LogCli, VerifyExitsZeroWhenIntactOneWhenDamagedTwoWhenNotALog) {
   auto d = bytes;
   d[d.size() / 2] ^= 0x20;
   write_bytes(damaged, d);
-  CliRun bad = cramq(dir, "verify " + damaged);
-  EXPECT_EQ(bad.exit, 1);
+  ProcessResult bad = run_cramq_shell("verify " + damaged);
+  EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.out.find("damaged"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("byte "), std::string::npos);
 
   std::string torn = dir.file("torn.cramlog");
   write_bytes(torn, std::vector<std::uint8_t>(bytes.begin(), bytes.end() - 30));
-  CliRun t = cramq(dir, "verify " + torn);
-  EXPECT_EQ(t.exit, 1);
+  ProcessResult t = run_cramq_shell("verify " + torn);
+  EXPECT_EQ(t.exit_code, 1);
   EXPECT_NE(t.out.find("truncated"), std::string::npos) << t.out;
 
   std::string text = dir.file("text.cramlog");
   std::ofstream(text) << "hello\n";
-  CliRun n = cramq(dir, "verify " + text);
-  EXPECT_EQ(n.exit, 2);
+  ProcessResult n = run_cramq_shell("verify " + text);
+  EXPECT_EQ(n.exit_code, 2);
   EXPECT_NE(n.err.find("not a cramq log"), std::string::npos) << n.err;
-  CliRun missing = cramq(dir, "verify " + dir.file("missing.cramlog"));
-  EXPECT_EQ(missing.exit, 2);
+  ProcessResult missing = run_cramq_shell("verify " + dir.file("missing.cramlog"));
+  EXPECT_EQ(missing.exit_code, 2);
 }
 
 TEST(LogCli, DumpConvertDumpIsTheIdentityThroughTheBinary) {
   TempDir dir;
   std::string log = make_log(dir, "a.cramlog");
-  CliRun d1 = cramq(dir, "dump " + log);
-  ASSERT_EQ(d1.exit, 0) << d1.err;
+  ProcessResult d1 = run_cramq_shell("dump " + log);
+  ASSERT_EQ(d1.exit_code, 0) << d1.err;
   std::string jsonl = dir.file("a.jsonl");
   std::ofstream(jsonl) << d1.out;
-  CliRun c = cramq(dir, "convert " + jsonl + " " + dir.file("b.cramlog"));
-  ASSERT_EQ(c.exit, 0) << c.err;
-  CliRun d2 = cramq(dir, "dump " + dir.file("b.cramlog"));
-  ASSERT_EQ(d2.exit, 0);
+  ProcessResult c = run_cramq_shell("convert " + jsonl + " " + dir.file("b.cramlog"));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  ProcessResult d2 = run_cramq_shell("dump " + dir.file("b.cramlog"));
+  ASSERT_EQ(d2.exit_code, 0);
   EXPECT_EQ(d1.out, d2.out);
   EXPECT_EQ(std::count(d1.out.begin(), d1.out.end(), '\n'), 1 + 14 + 200);
 }
@@ -120,8 +99,8 @@ TEST(LogCli, ConvertRejectsABadLineWithFileAndLineAndWritesNothing) {
   std::string jsonl = dir.file("bad.jsonl");
   std::ofstream(jsonl) << "{\"type\":\"event\",\"t\":1,\"event\":\"X\"}\n{\"type\":\"event\",\"t\":1}\n";
   std::string out = dir.file("out.cramlog");
-  CliRun c = cramq(dir, "convert " + jsonl + " " + out);
-  EXPECT_EQ(c.exit, 2);
+  ProcessResult c = run_cramq_shell("convert " + jsonl + " " + out);
+  EXPECT_EQ(c.exit_code, 2);
   EXPECT_EQ(c.err, "cramq convert: " + jsonl + ":2: missing field \"event\"\n");
   EXPECT_FALSE(std::filesystem::exists(out));
 }
@@ -132,8 +111,8 @@ TEST(LogCli, DumpOfATruncatedLogWarnsAndPrintsWhatIsIntact) {
   auto bytes = read_bytes(log);
   std::string torn = dir.file("torn.cramlog");
   write_bytes(torn, std::vector<std::uint8_t>(bytes.begin(), bytes.end() - 10));
-  CliRun d = cramq(dir, "dump " + torn);
-  EXPECT_EQ(d.exit, 0);
+  ProcessResult d = run_cramq_shell("dump " + torn);
+  EXPECT_EQ(d.exit_code, 0);
   EXPECT_NE(d.err.find("truncated at byte"), std::string::npos) << d.err;
   EXPECT_EQ(std::count(d.out.begin(), d.out.end(), '\n'), 1 + 14 + 200);
 }
@@ -141,8 +120,8 @@ TEST(LogCli, DumpOfATruncatedLogWarnsAndPrintsWhatIsIntact) {
 TEST(LogCli, HelpWorksForEveryLogCommand) {
   TempDir dir;
   for (const char* sub : {"info", "dump", "verify", "convert"}) {
-    CliRun h = cramq(dir, std::string(sub) + " --help");
-    EXPECT_EQ(h.exit, 0) << sub;
+    ProcessResult h = run_cramq_shell(std::string(sub) + " --help");
+    EXPECT_EQ(h.exit_code, 0) << sub;
     EXPECT_NE(h.out.find("Usage"), std::string::npos) << sub << ": " << h.out;
   }
 }

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/cli_runner.h"
 #include "exit_codes.h"
 #include "export_command.h"
 
@@ -28,20 +29,8 @@ std::string read_text(const fs::path& path) {
   return s.str();
 }
 
-// Runs a shell command; returns its exit status and standard output.
-std::pair<int, std::string> run_command(const std::string& command) {
-  std::string output;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return {-1, ""};
-  char buffer[4096];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
 bool have_swipl() {
-  return run_command("swipl --version >/dev/null 2>&1").first == 0;
+  return cramq::testing::run_shell("swipl --version >/dev/null 2>&1").exit_code == 0;
 }
 
 // A small episode written with plain SQL against src/store/schema.sql: one of each kind of fact, and the
@@ -123,9 +112,9 @@ class PrologExport : public ::testing::Test {
     const std::string script = (dir_ / "goal.pl").string();
     std::ofstream(script) << ":- initialization(main, main).\nmain :- consult('" << facts << "'), " << goal
                           << ".\n";
-    auto [status, output] = run_command("swipl " + script + " 2>&1");
-    EXPECT_EQ(status, 0) << output;
-    return output;
+    const cramq::testing::ProcessResult run = cramq::testing::run_shell("swipl " + script + " 2>&1");
+    EXPECT_EQ(run.exit_code, 0) << run.out;
+    return run.out;
   }
 
   fs::path dir_;

@@ -2,7 +2,6 @@
 // The episode is recorded with `cramq record` and imported with `cramq import` first.
 #include <sqlite3.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -10,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/cli_runner.h"
 #include "pty_session.h"
 
 namespace cramq {
@@ -23,12 +23,11 @@ class Repl : public ::testing::Test {
     dir_ = new fs::path(fs::temp_directory_path() / ("cramq_repl_test_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
-    const std::string cli = CRAMQ_CLI_PATH;
     const std::string log = (*dir_ / "set-table-1.cramlog").string();
-    const std::string record = cli + " record --scenario set-table --seed 1 -o " + log + " > /dev/null";
-    const std::string import = cli + " import -d " + db() + " " + log + " > /dev/null";
-    ASSERT_EQ(std::system(record.c_str()), 0);
-    ASSERT_EQ(std::system(import.c_str()), 0);
+    const auto record = testing::run_cramq({"record", "--scenario", "set-table", "--seed", "1", "-o", log});
+    ASSERT_EQ(record.exit_code, 0) << record.describe();
+    const auto import = testing::run_cramq({"import", "-d", db(), log});
+    ASSERT_EQ(import.exit_code, 0) << import.describe();
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);

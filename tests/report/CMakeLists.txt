@@ -1,5 +1,5 @@
-add_library(cramq_report_testing STATIC test_database.cpp fetch_episodes.cpp)
-target_link_libraries(cramq_report_testing PUBLIC cramq_core SQLite::SQLite3 GTest::gtest PRIVATE cramq_warnings)
+add_library(cramq_report_testing STATIC fetch_episodes.cpp)
+target_link_libraries(cramq_report_testing PUBLIC cramq_fixture_db cramq_core SQLite::SQLite3 GTest::gtest PRIVATE cramq_warnings)
 target_compile_definitions(cramq_report_testing PRIVATE CRAMQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 cramq_add_test(NAME report_tests

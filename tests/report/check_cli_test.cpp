@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
+#include "common/cli_runner.h"
 #include "exit_codes.h"
 #include "fetch_episodes.h"
-#include "test_database.h"
 
 namespace cramq::report {
 namespace {
@@ -25,15 +25,6 @@ std::string read(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-std::string shell(const std::string& command) {
-  std::string output;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int rc = ::pclose(pipe);
-  return output + (rc == 0 ? "" : "[exit " + std::to_string(rc) + "]");
-}
-
 class CheckCli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -42,7 +33,7 @@ class CheckCli : public ::testing::Test {
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
     db_ = path("episodes.db");
-    testing::TestDatabase db(db_);
+    testing::FixtureDb db(db_);
     add_fetch_episode(db, "clean", FetchVariant::kClean);
     add_fetch_episode(db, "gives-up", FetchVariant::kGraspGivesUp);
     add_fetch_episode(db, "recovers", FetchVariant::kGraspRecovers);
@@ -69,11 +60,16 @@ class CheckCli : public ::testing::Test {
 TEST_F(CheckCli, JUnitHasOneCasePerEpisodeAndRuleAndValidatesAgainstTheSchema) {
   ASSERT_EQ(run({db_, "--junit", path("junit.xml")}), cli::kExitFindings) << err_.str();
   const std::string xml = path("junit.xml");
-  EXPECT_EQ(shell("xmllint --noout --schema " + std::string(CRAMQ_SOURCE_DIR) + "/tests/report/junit.xsd " +
-                  xml + " 2>&1"),
-            xml + " validates\n");
+  const cramq::testing::ProcessResult valid =
+      cramq::testing::run_shell("xmllint --noout --schema " + std::string(CRAMQ_SOURCE_DIR) +
+                                "/tests/report/junit.xsd " + xml + " 2>&1");
+  EXPECT_EQ(valid.exit_code, 0) << valid.describe();
+  EXPECT_EQ(valid.out, xml + " validates\n");
   auto x = [&](const std::string& e) {
-    std::string r = shell("xmllint --xpath \"" + e + "\" " + xml + " 2>&1");
+    const cramq::testing::ProcessResult run =
+        cramq::testing::run_shell("xmllint --xpath \"" + e + "\" " + xml + " 2>&1");
+    EXPECT_EQ(run.exit_code, 0) << e << ": " << run.describe();
+    std::string r = run.out;
     while (!r.empty() && r.back() == '\n') r.pop_back();
     return r;
   };

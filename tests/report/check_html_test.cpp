@@ -12,15 +12,14 @@
 
 #include "cramq/report/episode.h"
 #include "fetch_episodes.h"
-#include "test_database.h"
 
 namespace cramq::report {
 namespace {
 
 using testing::add_fetch_episode;
 using testing::FetchVariant;
-using testing::TestDatabase;
-using testing::operator""_s;
+using testing::FixtureDb;
+using cramq::testing::operator""_s;
 
 std::string read(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -53,7 +52,7 @@ TEST_F(CheckHtml, PageNameKeepsOnlySafeCharactersAndTheUuidPrefix) {
 }
 
 TEST_F(CheckHtml, IndexLinksEveryEpisodePageWithItsNewAndAcceptedFindings) {
-  TestDatabase db((dir_ / "episodes.db").string());
+  FixtureDb db((dir_ / "episodes.db").string());
   add_fetch_episode(db, "gives<up>&", FetchVariant::kGraspGivesUp);
   add_fetch_episode(db, "clean", FetchVariant::kClean);
   auto episodes = list_episodes(db.handle());
@@ -99,7 +98,7 @@ TEST_F(CheckHtml, IndexLinksEveryEpisodePageWithItsNewAndAcceptedFindings) {
 }
 
 TEST_F(CheckHtml, DirectoryThatCannotBeCreatedIsAnIoErrorNamingIt) {
-  TestDatabase db((dir_ / "episodes.db").string());
+  FixtureDb db((dir_ / "episodes.db").string());
   add_fetch_episode(db, "clean", FetchVariant::kClean);
   std::ofstream(dir_ / "a-file") << "x";
   const std::string out = (dir_ / "a-file" / "html").string();

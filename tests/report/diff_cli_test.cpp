@@ -9,14 +9,13 @@
 #include "cli.h"
 #include "exit_codes.h"
 #include "fetch_episodes.h"
-#include "test_database.h"
 
 namespace cramq::report {
 namespace {
 
 using testing::add_fetch_episode;
 using testing::FetchVariant;
-using testing::TestDatabase;
+using testing::FixtureDb;
 
 std::ptrdiff_t line_count(const std::string& s) {
   return std::count(s.begin(), s.end(), '\n');
@@ -31,7 +30,7 @@ class DiffCli : public ::testing::Test {
     std::filesystem::create_directories(dir_);
     a_ = (dir_ / "a.db").string();
     b_ = (dir_ / "b.db").string();
-    TestDatabase a(a_), b(b_);
+    FixtureDb a(a_), b(b_);
     add_fetch_episode(a, "seed1", FetchVariant::kClean);
     add_fetch_episode(a, "seed2", FetchVariant::kClean);
     add_fetch_episode(b, "seed1", FetchVariant::kGraspRecovers);

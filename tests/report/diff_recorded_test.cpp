@@ -13,22 +13,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/cli_runner.h"
+
 namespace {
 
-struct ShellRun {
-  std::string out;
-  int rc = 0;
-};
-
-ShellRun shell(const std::string& command) {
-  ShellRun r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) r.out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using cramq::testing::ProcessResult;
+using cramq::testing::run_cramq_shell;
 
 using Rows = std::vector<std::vector<std::string>>;
 
@@ -145,8 +135,8 @@ class DiffRecorded : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string record(const std::string& name, const std::string& args) {
     const std::string path = (dir_ / name).string();
-    const ShellRun r = shell(std::string(CRAMQ_CLI_PATH) + " record " + args + " -o " + path + " 2>&1");
-    EXPECT_EQ(r.rc, 0) << r.out;
+    const ProcessResult r = run_cramq_shell("record " + args + " -o " + path + " 2>&1");
+    EXPECT_EQ(r.exit_code, 0) << r.out;
     return path;
   }
   std::filesystem::path dir_;
@@ -155,16 +145,16 @@ class DiffRecorded : public ::testing::Test {
 TEST_F(DiffRecorded, SameScenarioAndSeedRecordedTwiceHasNoDifferences) {
   const auto a = record("a.cramlog", "--scenario set-table --seed 3");
   const auto b = record("b.cramlog", "--scenario set-table --seed 3");
-  const ShellRun r = shell(std::string(CRAMQ_CLI_PATH) + " diff " + a + " " + b + " 2>&1");
-  EXPECT_EQ(r.rc, 0) << r.out;
+  const ProcessResult r = run_cramq_shell("diff " + a + " " + b + " 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("no differences"), std::string::npos) << r.out;
 }
 
 TEST_F(DiffRecorded, SameObjectTwiceBugIsOneAddedPlaceAndNoChangedOutcomes) {
   const auto clean = record("clean.cramlog", "--scenario set-table --seed 3");
   const auto bug = record("bug.cramlog", "--scenario set-table --seed 3 --bug same-object-twice");
-  const ShellRun r = shell(std::string(CRAMQ_CLI_PATH) + " diff " + clean + " " + bug + " --json");
-  EXPECT_EQ(r.rc, 1) << r.out;
+  const ProcessResult r = run_cramq_shell("diff " + clean + " " + bug + " --json");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   const auto& counts = j["counts"];
   EXPECT_EQ(counts["added"], 1) << r.out;
@@ -178,9 +168,7 @@ TEST_F(DiffRecorded, SameObjectTwiceBugIsOneAddedPlaceAndNoChangedOutcomes) {
   // The extra place leaves Cup1 somewhere else at the end.
   EXPECT_GT(counts["occasions"].get<int>(), 0);
   // Only the categories asked for decide the exit status.
-  EXPECT_EQ(
-      shell(std::string(CRAMQ_CLI_PATH) + " diff " + clean + " " + bug + " --fail-on outcome,failures").rc,
-      0);
+  EXPECT_EQ(run_cramq_shell("diff " + clean + " " + bug + " --fail-on outcome,failures").exit_code, 0);
 }
 
 // Issue #7: a seed whose grasp fails once and is retried (the episode still succeeds) against a seed
@@ -194,10 +182,9 @@ TEST_F(DiffRecorded, RecoveredGraspFailureIsOneFailureAndOneRetryOfTheGraspOnly)
   record("clean.cramlog", options + " --seed 4");
   record("retried.cramlog", options + " --seed 19");
   const std::string db = (dir_ / "episodes.db").string();
-  const ShellRun imported =
-      shell(std::string(CRAMQ_CLI_PATH) + " import -d " + db + " " + (dir_ / "clean.cramlog").string() + " " +
-            (dir_ / "retried.cramlog").string() + " 2>&1");
-  ASSERT_EQ(imported.rc, 0) << imported.out;
+  const ProcessResult imported = run_cramq_shell("import -d " + db + " " + (dir_ / "clean.cramlog").string() +
+                                                 " " + (dir_ / "retried.cramlog").string() + " 2>&1");
+  ASSERT_EQ(imported.exit_code, 0) << imported.out;
   const std::string a = "fetch-cup-4", b = "fetch-cup-19";
 
   // What makes the pair: the same scene, no failure in A, recovered failures in B, both succeed.
@@ -284,8 +271,8 @@ TEST_F(DiffRecorded, RecoveredGraspFailureIsOneFailureAndOneRetryOfTheGraspOnly)
   ASSERT_EQ(failures, 1u);
   ASSERT_EQ(retries, 1u);
 
-  const ShellRun r = shell(std::string(CRAMQ_CLI_PATH) + " diff " + a + " " + b + " -d " + db + " --json");
-  EXPECT_EQ(r.rc, 1) << r.out;
+  const ProcessResult r = run_cramq_shell("diff " + a + " " + b + " -d " + db + " --json");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["pairs"].size(), 1u);
   std::multiset<Entry> reported;

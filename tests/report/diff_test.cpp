@@ -6,17 +6,16 @@
 #include <nlohmann/json.hpp>
 
 #include "fetch_episodes.h"
-#include "test_database.h"
 
 namespace cramq::report {
 namespace {
 
 using testing::add_fetch_episode;
 using testing::FetchVariant;
-using testing::TestDatabase;
+using testing::FixtureDb;
 
 EpisodeDiff diff_variants(FetchVariant a, FetchVariant b, const DiffOptions& options = {}) {
-  TestDatabase db;
+  FixtureDb db;
   const auto ea = add_fetch_episode(db, "a", a);
   const auto eb = add_fetch_episode(db, "b", b);
   auto da = load_episode(db.handle(), ea);
@@ -120,11 +119,11 @@ TEST(Diff, DurationThresholdsAreBothRequired) {
 }
 
 TEST(Diff, UnendedTaskHasNoDurationAndUnknownOutcome) {
-  TestDatabase db;
+  FixtureDb db;
   const auto ea = db.episode("a", 10 * kNanosPerSecond);
-  db.task(ea, 0, "Main", "", 0, 10 * kNanosPerSecond, "Done");
+  db.task(ea, 0, "Main", 0, 0, 10 * kNanosPerSecond, "Done");
   const auto eb = db.episode("b", 3 * kNanosPerSecond);
-  db.task(eb, 0, "Main", "", 0, kOpenEnd, "");
+  db.task(eb, 0, "Main", 0, 0, kOpenEnd, "");
   const EpisodeDiff d = diff_episodes(*load_episode(db.handle(), ea), *load_episode(db.handle(), eb));
   EXPECT_EQ(lines(d), (std::vector<std::string>{"outcome /Main Done->unknown"}));
 }
@@ -146,7 +145,7 @@ TEST(DiffCategories, UnknownCategoryNamesItsPosition) {
 }
 
 TEST(DiffBatch, PairsEpisodesByNameAndListsTheUnpaired) {
-  TestDatabase a, b;
+  FixtureDb a, b;
   add_fetch_episode(a, "seed1", FetchVariant::kClean);
   add_fetch_episode(a, "seed2", FetchVariant::kClean);
   add_fetch_episode(b, "seed1", FetchVariant::kGraspGivesUp);
@@ -167,7 +166,7 @@ TEST(DiffBatch, PairsEpisodesByNameAndListsTheUnpaired) {
 }
 
 TEST(DiffBatch, SingleEpisodesArePairedWhateverTheirNames) {
-  TestDatabase a, b;
+  FixtureDb a, b;
   add_fetch_episode(a, "left", FetchVariant::kClean);
   add_fetch_episode(b, "right", FetchVariant::kClean);
   auto diff = diff_databases(a.handle(), b.handle());
@@ -177,7 +176,7 @@ TEST(DiffBatch, SingleEpisodesArePairedWhateverTheirNames) {
 }
 
 TEST(DiffFormat, JsonListsEveryDifferenceWithCounts) {
-  TestDatabase a, b;
+  FixtureDb a, b;
   add_fetch_episode(a, "s", FetchVariant::kClean);
   add_fetch_episode(b, "s", FetchVariant::kGraspRecovers);
   auto diff = diff_databases(a.handle(), b.handle());
@@ -195,7 +194,7 @@ TEST(DiffFormat, JsonListsEveryDifferenceWithCounts) {
 }
 
 TEST(DiffFormat, TextHasOneLinePerDifferenceAndASummary) {
-  TestDatabase a, b;
+  FixtureDb a, b;
   add_fetch_episode(a, "s", FetchVariant::kClean);
   add_fetch_episode(b, "s", FetchVariant::kSameObjectTwice);
   auto diff = diff_databases(a.handle(), b.handle());

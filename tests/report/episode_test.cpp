@@ -3,15 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "fetch_episodes.h"
-#include "test_database.h"
 
 namespace cramq::report {
 namespace {
 
-using testing::TestDatabase;
+using testing::FixtureDb;
 
 TEST(Episode, LoadsTheTaskTreeInStartOrderWithDepthsAndFailures) {
-  TestDatabase db;
+  FixtureDb db;
   const auto e = testing::add_fetch_episode(db, "fetch", testing::FetchVariant::kGraspRecovers);
   auto data = load_episode(db.handle(), e);
   ASSERT_TRUE(data.is_ok()) << data.status().to_string();
@@ -29,7 +28,7 @@ TEST(Episode, LoadsTheTaskTreeInStartOrderWithDepthsAndFailures) {
 }
 
 TEST(Episode, OccasionsAtEndAreThoseStillHolding) {
-  TestDatabase db;
+  FixtureDb db;
   const auto e = testing::add_fetch_episode(db, "fetch", testing::FetchVariant::kClean);
   auto data = load_episode(db.handle(), e);
   ASSERT_TRUE(data.is_ok());
@@ -38,12 +37,10 @@ TEST(Episode, OccasionsAtEndAreThoseStillHolding) {
 }
 
 TEST(Episode, RobotPathIsDownsampledKeepingFirstAndLast) {
-  TestDatabase db;
+  FixtureDb db;
   const auto e = db.episode("poses", 10 * kNanosPerSecond);
-  db.exec("BEGIN");
   for (int i = 0; i < 1000; ++i) db.pose(e, "Robot", i * 10 * kNanosPerMilli, i * 0.01, 0.5);
   db.pose(e, "Cup1", 0, 9, 9);
-  db.exec("COMMIT");
   LoadOptions options;
   options.robot_path = true;
   options.max_path_points = 100;
@@ -56,7 +53,7 @@ TEST(Episode, RobotPathIsDownsampledKeepingFirstAndLast) {
 }
 
 TEST(Episode, FindsEpisodesByUuidPrefixAndName) {
-  TestDatabase db;
+  FixtureDb db;
   db.episode("alpha", 1, "11111111-2222-4333-8444-555555555555");
   db.episode("beta", 1, "aaaaaaaa-2222-4333-8444-555555555555");
   db.episode("beta", 1, "bbbbbbbb-2222-4333-8444-555555555555");

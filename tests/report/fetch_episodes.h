@@ -5,9 +5,13 @@
 #include <cstdint>
 #include <string>
 
-#include "test_database.h"
+#include "common/fixture_db.h"
 
 namespace cramq::report::testing {
+
+using cramq::testing::FixtureDb;
+using cramq::testing::operator""_ms;
+using cramq::testing::operator""_s;
 
 enum class FetchVariant {
   kClean,            // everything succeeds, 20 s
@@ -24,6 +28,6 @@ inline constexpr const char* kToTable = "Achieve(Loc(Robot, Table))";
 inline constexpr const char* kToCounter = "Achieve(Loc(Robot, Counter))";
 
 // Returns the episode id.
-std::int64_t add_fetch_episode(TestDatabase& db, const std::string& name, FetchVariant variant);
+std::int64_t add_fetch_episode(FixtureDb& db, const std::string& name, FetchVariant variant);
 
 }  // namespace cramq::report::testing

@@ -8,22 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include "common/cli_runner.h"
 #include "cramq/report/timeline.h"
 #include "fetch_episodes.h"
-#include "test_database.h"
 
 namespace cramq::report {
 namespace {
-
-std::string run_command(const std::string& command) {
-  std::string output;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return "";
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  ::pclose(pipe);
-  return output;
-}
 
 std::string find_chromium() {
   for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"}) {
@@ -36,7 +26,7 @@ TEST(TimelineBrowser, HtmlPageRendersInHeadlessChromiumWithoutErrors) {
   const std::string chromium = find_chromium();
   if (chromium.empty()) GTEST_SKIP() << "chromium is not installed";
 
-  testing::TestDatabase db;
+  testing::FixtureDb db;
   const auto e = testing::add_fetch_episode(db, "fetch", testing::FetchVariant::kGraspRecovers);
   for (int i = 0; i < 300; ++i) db.pose(e, "Robot", i * 70 * kNanosPerMilli, 0.01 * i, 0.004 * i);
   LoadOptions load;
@@ -51,9 +41,11 @@ TEST(TimelineBrowser, HtmlPageRendersInHeadlessChromiumWithoutErrors) {
   const std::string flags =
       " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking"
       " --disable-component-update --disable-sync --window-size=1400,900";
-  const std::string dom = run_command(
-      chromium + flags + " --user-data-dir=" + (dir / "profile-dom").string() +
-      " --enable-logging=stderr --v=0 --dump-dom file://" + page + " 2>" + (dir / "stderr.txt").string());
+  const std::string dom =
+      cramq::testing::run_shell(chromium + flags + " --user-data-dir=" + (dir / "profile-dom").string() +
+                                " --enable-logging=stderr --v=0 --dump-dom file://" + page + " 2>" +
+                                (dir / "stderr.txt").string())
+          .out;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(dom, m, std::regex(R"(id="render-check">svg (\d+)x(\d+) tasks (\d+)<)")))
       << dom.substr(0, 2000);
@@ -66,8 +58,8 @@ TEST(TimelineBrowser, HtmlPageRendersInHeadlessChromiumWithoutErrors) {
   EXPECT_EQ(console.find("Uncaught"), std::string::npos) << console;
 
   const std::string png = (dir / "shot.png").string();
-  run_command(chromium + flags + " --user-data-dir=" + (dir / "profile-shot").string() +
-              " --screenshot=" + png + " file://" + page + " 2>/dev/null");
+  cramq::testing::run_shell(chromium + flags + " --user-data-dir=" + (dir / "profile-shot").string() +
+                            " --screenshot=" + png + " file://" + page + " 2>/dev/null");
   ASSERT_TRUE(std::filesystem::exists(png));
   EXPECT_GT(std::filesystem::file_size(png), 10000u);
   std::filesystem::remove_all(dir);

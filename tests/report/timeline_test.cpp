@@ -8,24 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include "common/cli_runner.h"
 #include "fetch_episodes.h"
-#include "test_database.h"
 
 namespace cramq::report {
 namespace {
 
-using testing::TestDatabase;
-
-std::string run_command(const std::string& command) {
-  std::string output;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return "popen failed";
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int rc = ::pclose(pipe);
-  if (rc != 0) output += "\n[exit " + std::to_string(rc) + "]";
-  return output;
-}
+using testing::FixtureDb;
 
 class TimelineSvg : public ::testing::Test {
  protected:
@@ -47,19 +36,24 @@ class TimelineSvg : public ::testing::Test {
   void TearDown() override { std::filesystem::remove(path_); }
 
   std::string xpath(const std::string& expression) {
-    std::string result = run_command("xmllint --xpath \"" + expression + "\" " + path_ + " 2>&1");
+    const cramq::testing::ProcessResult run =
+        cramq::testing::run_shell("xmllint --xpath \"" + expression + "\" " + path_ + " 2>&1");
+    EXPECT_EQ(run.exit_code, 0) << expression << ": " << run.describe();
+    std::string result = run.out;
     while (!result.empty() && result.back() == '\n') result.pop_back();
     return result;
   }
 
-  TestDatabase db_;
+  FixtureDb db_;
   std::int64_t episode_ = 0;
   EpisodeData data_;
   std::string path_;
 };
 
 TEST_F(TimelineSvg, IsWellFormedXml) {
-  EXPECT_EQ(run_command("xmllint --noout " + path_ + " 2>&1"), "");
+  const cramq::testing::ProcessResult run = cramq::testing::run_shell("xmllint --noout " + path_ + " 2>&1");
+  EXPECT_EQ(run.exit_code, 0) << run.describe();
+  EXPECT_EQ(run.out, "");
 }
 
 TEST_F(TimelineSvg, HasOneBarPerTaskInItsOutcomeColour) {
@@ -92,9 +86,9 @@ TEST(TimelineColours, OutcomesHaveDistinctColours) {
 }
 
 TEST(TimelineSvgEscaping, TermsWithMarkupCharactersStayWellFormed) {
-  TestDatabase db;
+  FixtureDb db;
   const auto e = db.episode("a<b & \"c\"", 2 * kNanosPerSecond);
-  db.task(e, 0, "Main", "", 0, kOpenEnd, "");
+  db.task(e, 0, "Main", 0, 0, kOpenEnd, "");
   EpisodeData data = *load_episode(db.handle(), e);
   const std::string svg = render_timeline_svg(data);
   EXPECT_NE(svg.find("a&lt;b &amp; &quot;c&quot;"), std::string::npos);

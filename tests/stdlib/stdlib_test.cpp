@@ -3,7 +3,6 @@
 // what the episode is known to contain (the injected bug, or counts computed with plain SQL).
 #include <sqlite3.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -11,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/cli_runner.h"
 #include "cramq/datalog/engine.h"
 
 namespace cramq {
@@ -20,10 +20,10 @@ namespace fs = std::filesystem;
 
 fs::path* g_dir = nullptr;
 
-// Runs a shell command; its standard output goes to /dev/null unless the command redirects it.
+// Runs a shell command that must succeed; its output is kept for the failure message.
 void run(const std::string& command) {
-  const std::string full = command.find(" > ") == std::string::npos ? command + " > /dev/null" : command;
-  ASSERT_EQ(std::system(full.c_str()), 0) << full;
+  const cramq::testing::ProcessResult result = cramq::testing::run_shell(command);
+  ASSERT_EQ(result.exit_code, 0) << command << "\n" << result.describe();
 }
 
 std::string cli() {

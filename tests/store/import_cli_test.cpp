@@ -1,11 +1,9 @@
 // `cramq import` black-box (the built binary on real files) and in-process (run_import).
-#include <sys/wait.h>
-
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <sstream>
 
+#include "common/cli_runner.h"
 #include "cramq/store/database.h"
 #include "import_command.h"
 #include "store_test_util.h"
@@ -13,36 +11,20 @@
 namespace cramq::store {
 namespace {
 
+using cramq::testing::ProcessResult;
+using cramq::testing::run_cramq_shell;
+using cramq::testing::run_shell;
+using cramq::testing::shell_quote;
 using testing::count;
 using testing::TempDir;
-
-struct CliRun {
-  int exit = -1;
-  std::string out;
-  std::string err;
-};
 
 std::string slurp(const std::string& path) {
   std::vector<char> bytes = testing::read_file(path);
   return {bytes.begin(), bytes.end()};
 }
 
-// Runs the cramq binary with `args` (already shell-quoted), stdout and stderr captured to files.
-CliRun run_cramq(const TempDir& dir, const std::string& args) {
-  static int n = 0;
-  const std::string out = dir.file("out" + std::to_string(n)), err = dir.file("err" + std::to_string(n++));
-  const std::string command =
-      std::string("'") + CRAMQ_CLI_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(command.c_str());
-  CliRun run;
-  run.exit = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = slurp(out);
-  run.err = slurp(err);
-  return run;
-}
-
 std::string q(const std::string& path) {
-  return "'" + path + "'";
+  return shell_quote(path);
 }
 
 std::int64_t episodes_in(const std::string& db_path) {
@@ -55,8 +37,8 @@ TEST(ImportCli, ImportsALogIntoANewDatabaseQuietly) {
   TempDir dir;
   const std::string log = dir.file("a.cramlog"), db = dir.file("episodes.db");
   testing::write_pose_log(log, 1, 3, 100);
-  CliRun run = run_cramq(dir, "import " + q(log) + " -d " + q(db));
-  EXPECT_EQ(run.exit, 0) << run.err;
+  ProcessResult run = run_cramq_shell("import " + q(log) + " -d " + q(db));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("imported " + log + ": episode 1 ("), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("1 imported, 0 already present, 0 failed"), std::string::npos) << run.out;
   EXPECT_EQ(run.err, "");  // stderr is not a terminal: no progress bar
@@ -70,7 +52,7 @@ TEST(ImportCli, DefaultDatabaseIsEpisodesDbInTheWorkingDirectory) {
   // Run from inside the directory, so that the default lands there.
   const std::string command =
       "cd " + q(dir.path().string()) + " && '" + CRAMQ_CLI_PATH + "' import a.cramlog >/dev/null";
-  ASSERT_EQ(std::system(command.c_str()), 0);
+  ASSERT_EQ(run_shell(command).exit_code, 0);
   EXPECT_EQ(episodes_in(dir.file(kDefaultDatabaseName)), 1);
 }
 
@@ -78,13 +60,13 @@ TEST(ImportCli, ReimportIsANoOpAndReplaceImportsAgain) {
   TempDir dir;
   const std::string log = dir.file("a.cramlog"), db = dir.file("x.db");
   testing::write_pose_log(log, 1, 3, 100);
-  ASSERT_EQ(run_cramq(dir, "import " + q(log) + " -d " + q(db)).exit, 0);
-  CliRun again = run_cramq(dir, "import " + q(log) + " -d " + q(db));
-  EXPECT_EQ(again.exit, 0);
+  ASSERT_EQ(run_cramq_shell("import " + q(log) + " -d " + q(db)).exit_code, 0);
+  ProcessResult again = run_cramq_shell("import " + q(log) + " -d " + q(db));
+  EXPECT_EQ(again.exit_code, 0);
   EXPECT_NE(again.out.find("already present " + log), std::string::npos) << again.out;
   EXPECT_NE(again.out.find("use --replace"), std::string::npos);
-  CliRun replaced = run_cramq(dir, "import --replace " + q(log) + " -d " + q(db));
-  EXPECT_EQ(replaced.exit, 0) << replaced.err;
+  ProcessResult replaced = run_cramq_shell("import --replace " + q(log) + " -d " + q(db));
+  EXPECT_EQ(replaced.exit_code, 0) << replaced.err;
   EXPECT_NE(replaced.out.find("replaced " + log + ": episode 1"), std::string::npos) << replaced.out;
   EXPECT_EQ(episodes_in(db), 1);
 }
@@ -96,7 +78,7 @@ TEST(ImportCli, CompactLeavesTheSameRowsInAFileWithoutFreePages) {
   const std::string a = dir.file("a.cramlog"), b = dir.file("b.cramlog"), db = dir.file("x.db");
   testing::write_pose_log(a, 1, 3, 100);
   testing::write_pose_log(b, 2, 3, 100);
-  ASSERT_EQ(run_cramq(dir, "import " + q(a) + " " + q(b) + " -d " + q(db)).exit, 0);
+  ASSERT_EQ(run_cramq_shell("import " + q(a) + " " + q(b) + " -d " + q(db)).exit_code, 0);
   std::vector<std::int64_t> before;
   {
     auto opened = Database::open(db, OpenMode::kReadWrite);
@@ -106,8 +88,8 @@ TEST(ImportCli, CompactLeavesTheSameRowsInAFileWithoutFreePages) {
     before = testing::table_counts((*opened)->handle());
     ASSERT_GT(count((*opened)->handle(), "PRAGMA freelist_count"), 0);
   }
-  CliRun run = run_cramq(dir, "import --compact " + q(a) + " -d " + q(db));
-  EXPECT_EQ(run.exit, 0) << run.err;
+  ProcessResult run = run_cramq_shell("import --compact " + q(a) + " -d " + q(db));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("compacted " + db), std::string::npos) << run.out;
   auto opened = Database::open(db, OpenMode::kReadOnly);
   ASSERT_TRUE(opened);
@@ -122,9 +104,9 @@ TEST(ImportCli, ColumnValuesHoldEachOutcomesShareOfTheTasksAndNoRowIds) {
   TempDir dir;
   const std::string db = dir.file("x.db");
   const std::string logs = std::string(CRAMQ_SOURCE_DIR) + "/sample_logs/";
-  ASSERT_EQ(run_cramq(dir, "import " + q(logs + "set-table-bug.cramlog") + " " +
-                               q(logs + "set-table-recovered.cramlog") + " -d " + q(db))
-                .exit,
+  ASSERT_EQ(run_cramq_shell("import " + q(logs + "set-table-bug.cramlog") + " " +
+                            q(logs + "set-table-recovered.cramlog") + " -d " + q(db))
+                .exit_code,
             0);
   auto opened = Database::open(db, OpenMode::kReadOnly);
   ASSERT_TRUE(opened);
@@ -155,8 +137,8 @@ TEST(ImportCli, DirectoryImportsEveryLogInIt) {
                             static_cast<std::uint8_t>(10 + i), 2, 50);
   }
   const std::string db = dir.file("x.db");
-  CliRun run = run_cramq(dir, "import " + q(dir.file("logs")) + " -d " + q(db));
-  EXPECT_EQ(run.exit, 0) << run.err;
+  ProcessResult run = run_cramq_shell("import " + q(dir.file("logs")) + " -d " + q(db));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("3 imported"), std::string::npos) << run.out;
   EXPECT_EQ(episodes_in(db), 3);
 }
@@ -166,9 +148,9 @@ TEST(ImportCli, BadLogGetsOneErrorLineAndTheOthersStillImport) {
   const std::string good = dir.file("good.cramlog"), junk = dir.file("junk.cramlog"), db = dir.file("x.db");
   testing::write_pose_log(good, 1, 2, 50);
   testing::write_file(junk, std::vector<char>(500, 'j'));
-  CliRun run = run_cramq(
-      dir, "import " + q(junk) + " " + q(good) + " " + q(dir.file("missing.cramlog")) + " -d " + q(db));
-  EXPECT_EQ(run.exit, 2);
+  ProcessResult run = run_cramq_shell("import " + q(junk) + " " + q(good) + " " +
+                                      q(dir.file("missing.cramlog")) + " -d " + q(db));
+  EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("cramq import: error: " + junk + ": not a cramq log"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("missing.cramlog: no such file or directory"), std::string::npos) << run.err;
   // One line per bad input.
@@ -184,8 +166,8 @@ TEST(ImportCli, TruncatedLogIsImportedWithAWarningAndExitZero) {
   std::vector<char> bytes = testing::read_file(full);
   bytes.resize(bytes.size() / 2);
   testing::write_file(torn, bytes);
-  CliRun run = run_cramq(dir, "import " + q(torn) + " -d " + q(db));
-  EXPECT_EQ(run.exit, 0) << run.err;
+  ProcessResult run = run_cramq_shell("import " + q(torn) + " -d " + q(db));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find(", truncated"), std::string::npos) << run.out;
   EXPECT_NE(run.err.find("cramq import: warning: " + torn + ": truncated: imported the "), std::string::npos)
       << run.err;
@@ -199,8 +181,8 @@ TEST(ImportCli, DamagedLogIsImportedButReportedAsAnErrorWithExitTwo) {
   for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 32; ++i)
     bytes[i] = static_cast<char>(bytes[i] ^ 0x5a);
   testing::write_file(bad, bytes);
-  CliRun run = run_cramq(dir, "import " + q(bad) + " -d " + q(db));
-  EXPECT_EQ(run.exit, 2);
+  ProcessResult run = run_cramq_shell("import " + q(bad) + " -d " + q(db));
+  EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("cramq import: error: " + bad + ": damaged: "), std::string::npos) << run.err;
   EXPECT_NE(run.out.find(", damaged"), std::string::npos) << run.out;
   EXPECT_EQ(episodes_in(db), 1);
@@ -215,8 +197,8 @@ TEST(ImportCli, DatabaseOfNewerSchemaIsRefused) {
     ASSERT_TRUE(opened);
     ASSERT_TRUE((*opened)->exec("PRAGMA user_version = 9"));
   }
-  CliRun run = run_cramq(dir, "import " + q(log) + " -d " + q(db));
-  EXPECT_EQ(run.exit, 2);
+  ProcessResult run = run_cramq_shell("import " + q(log) + " -d " + q(db));
+  EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("database schema version 9 is newer than this cramq (2)"), std::string::npos)
       << run.err;
 }
@@ -235,7 +217,7 @@ TEST(ImportCli, TwoConcurrentImportersIntoOneDatabaseBothSucceed) {
                              q(dir.file("o1")) + " 2>&1; echo $? >" + q(dir.file("rc1")) + ") & (" + cli +
                              " import " + q(logs[2]) + " " + q(logs[3]) + " " + q(logs[0]) + " -d " + q(db) +
                              " >" + q(dir.file("o2")) + " 2>&1; echo $? >" + q(dir.file("rc2")) + ") & wait";
-  ASSERT_EQ(std::system(script.c_str()), 0);
+  ASSERT_EQ(run_shell(script).exit_code, 0);
   EXPECT_EQ(slurp(dir.file("rc1")), "0\n") << slurp(dir.file("o1"));
   EXPECT_EQ(slurp(dir.file("rc2")), "0\n") << slurp(dir.file("o2"));
   EXPECT_EQ(episodes_in(db), 4);
