@@ -1,7 +1,7 @@
 // The SQL side of the race (bench/race/run.sh): hand-written SQL (bench/race/sql/qN.sql) and the
 // compiled Datalog (bench/race/dl/qN.dl through cramq's QueryEngine, in-process), on one database.
 //
-//   race_sql DB SQL_DIR DL_DIR QUERY_TIMES_CSV QUERY_TIMES_NAMED_CSV RUNS
+//   race_sql DB SQL_DIR DL_DIR QUERY_TIMES_CSV QUERY_TIMES_NAMED_CSV RUNS [TIMEOUT_S [PERMUTED]]
 //
 // QUERY_TIMES_CSV has rows `episode,t` (episode id, ns), which hand-written SQL reads from the temp table
 // query_times; QUERY_TIMES_NAMED_CSV has the same times as Datalog constants (`"set-table-7",123ns`),
@@ -9,6 +9,15 @@
 // measurement:
 //   <side> <query> <median ms> <answer rows> <runs> <SQLite virtual-machine steps of the last run>
 // Every run steps through all rows and reads every column (numbers as numbers, text as text).
+// TIMEOUT_S (default 60) bounds each compiled run. PERMUTED (default q1,q2,q3) names the queries whose
+// first rule is also run in every order of its body (issue 13), one line each:
+//   perm <query> <orders> <distinct SQL> <timeouts> <errors> <answer disagreements>
+//        <best ms> <best rows> <best steps> <best order> <worst ms|timeout> <worst rows> <worst steps>
+//        <worst order> <largest timeout ms>
+// Each order runs once, bounded by 10x the fastest order so far (at least 0.25 s, at most TIMEOUT_S);
+// orders that compile to the same SQL share one run; the best and the worst order then run RUNS times
+// for their medians. Last, every standard-library predicate is compiled (plan included) RUNS times:
+//   compile <predicate> <median ms>
 #include <sqlite3.h>
 
 #include <algorithm>
@@ -16,12 +25,16 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <memory>
+#include <numeric>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cramq/core/process_memory.h"
 #include "cramq/datalog/engine.h"
+#include "permutations.h"
 
 namespace {
 
@@ -108,16 +121,175 @@ long long run_sql(sqlite3* db, const std::string& sql, long long& vm_steps) {
   return rows;
 }
 
+struct Trial {
+  double ms = 0.0;
+  long long rows = -1, vm_steps = 0;
+  bool timeout = false, error = false;
+};
+
+// One run of `program`; a timeout or an error is marked, not printed.
+Trial run_once(cramq::datalog::QueryEngine& engine, const std::string& program, const std::string& name) {
+  Trial trial;
+  const double t0 = now_ms();
+  auto result = engine.run(program, name, {});
+  trial.ms = now_ms() - t0;
+  if (!result) {
+    trial.timeout = result.status().code() == cramq::StatusCode::kTimeout;
+    trial.error = !trial.timeout;
+    return trial;
+  }
+  trial.rows = static_cast<long long>(result->rows.size());
+  trial.vm_steps = result->vm_steps;
+  return trial;
+}
+
+// The median of `runs` runs (the steps and rows of the last).
+Trial run_median(cramq::datalog::QueryEngine& engine, const std::string& program, const std::string& name,
+                 int runs) {
+  std::vector<double> times;
+  Trial trial;
+  for (int i = 0; i < runs; ++i) {
+    trial = run_once(engine, program, name);
+    times.push_back(trial.ms);
+    if (trial.timeout || trial.error) return trial;
+  }
+  trial.ms = median(times);
+  return trial;
+}
+
+std::string order_text(const std::vector<std::size_t>& order) {
+  std::string text;
+  for (std::size_t i : order) text += (text.empty() ? "" : ",") + std::to_string(i + 1);
+  return text;
+}
+
+// Engines that differ only in their timeout, opened on first use (the timeout is an engine option).
+class EnginesByTimeout {
+ public:
+  EnginesByTimeout(std::string db, cramq::datalog::EngineOptions options)
+      : db_(std::move(db)), options_(std::move(options)) {}
+  cramq::datalog::QueryEngine* get(double seconds) {
+    auto& engine = engines_[seconds];
+    if (!engine) {
+      cramq::datalog::EngineOptions options = options_;
+      options.timeout_seconds = seconds;
+      auto opened = cramq::datalog::QueryEngine::open(db_, options);
+      if (!opened) return nullptr;
+      engine = std::move(*opened);
+    }
+    return engine.get();
+  }
+
+ private:
+  std::string db_;
+  cramq::datalog::EngineOptions options_;
+  std::map<double, std::unique_ptr<cramq::datalog::QueryEngine>> engines_;
+};
+
+// Every order of the first rule's body of `program` (see the file comment).
+void permute(EnginesByTimeout& engines, cramq::datalog::QueryEngine& main_engine, const std::string& q,
+             const std::string& program, double as_written_ms, double max_timeout_s, int runs) {
+  const cramq::bench::BodyOrders orders = cramq::bench::split_first_rule(program);
+  if (orders.literals.empty()) return;
+  std::vector<std::size_t> order(orders.literals.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::map<std::string, Trial> by_sql;
+  long long count = 0, timeouts = 0, errors = 0, disagree = 0, reference_rows = -1;
+  double best_ms = as_written_ms > 0 ? as_written_ms : 1e18, largest_timeout = 0;
+  Trial best, worst;
+  std::vector<std::size_t> best_order, worst_order;
+  do {
+    ++count;
+    const std::string text = orders.program_with(order);
+    auto sql = main_engine.compile_sql(text, q + ".dl", {});
+    if (!sql) {
+      ++errors;
+      continue;
+    }
+    auto found = by_sql.find(*sql);
+    Trial trial;
+    if (found != by_sql.end()) {
+      trial = found->second;
+    } else {
+      double limit = 0.25;
+      while (limit < max_timeout_s && limit * 1000.0 < 10.0 * best_ms) limit *= 2;
+      limit = std::min(limit, max_timeout_s);
+      cramq::datalog::QueryEngine* engine = engines.get(limit);
+      if (engine == nullptr) return;
+      trial = run_once(*engine, text, q + ".dl");
+      if (trial.timeout) {
+        trial.ms = limit * 1000.0;
+        largest_timeout = std::max(largest_timeout, trial.ms);
+      }
+      by_sql.emplace(*sql, trial);
+    }
+    if (trial.error) {
+      ++errors;
+      continue;
+    }
+    if (trial.timeout) ++timeouts;
+    if (!trial.timeout) {
+      if (reference_rows < 0) reference_rows = trial.rows;
+      if (trial.rows != reference_rows) ++disagree;
+      best_ms = std::min(best_ms, trial.ms);
+    }
+    if (!trial.timeout && (best_order.empty() || trial.ms < best.ms)) {
+      best = trial;
+      best_order = order;
+    }
+    if (worst_order.empty() || (trial.timeout && !worst.timeout) ||
+        (trial.timeout == worst.timeout && trial.ms > worst.ms)) {
+      worst = trial;
+      worst_order = order;
+    }
+  } while (std::next_permutation(order.begin(), order.end()));
+  if (!best_order.empty()) best = run_median(main_engine, orders.program_with(best_order), q + ".dl", runs);
+  if (!worst_order.empty() && !worst.timeout) {
+    worst = run_median(main_engine, orders.program_with(worst_order), q + ".dl", runs);
+  }
+  std::printf("perm %s %lld %zu %lld %lld %lld %.3f %lld %lld %s %s %lld %lld %s %.0f\n", q.c_str(), count,
+              by_sql.size(), timeouts, errors, disagree, best.ms, best.rows, best.vm_steps,
+              order_text(best_order).c_str(), worst.timeout ? "timeout" : std::to_string(worst.ms).c_str(),
+              worst.rows, worst.vm_steps, order_text(worst_order).c_str(), largest_timeout);
+  std::fflush(stdout);
+}
+
+// Compile time (plan included) of every standard-library predicate, printed as `compile NAME MS`.
+void compile_library(cramq::datalog::QueryEngine& engine, int runs) {
+  auto predicates = engine.predicates();
+  if (!predicates) return;
+  for (const auto& p : *predicates) {
+    if (p.builtin || p.file.find("/lib/") == std::string::npos) continue;
+    cramq::datalog::RunOptions options;
+    options.predicate = p.name;
+    std::vector<double> times;
+    for (int i = 0; i < std::max(runs, 5); ++i) {
+      const double t0 = now_ms();
+      auto sql = engine.compile_sql("", "<compile>", options);
+      times.push_back(now_ms() - t0);
+      if (!sql) {
+        std::cerr << "race_sql: compiling " << p.name << ": " << sql.status().to_string() << "\n";
+        break;
+      }
+    }
+    std::printf("compile %s %.3f\n", p.name.c_str(), median(times));
+  }
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 7) {
-    std::cerr << "usage: race_sql DB SQL_DIR DL_DIR QUERY_TIMES_CSV QUERY_TIMES_NAMED_CSV RUNS\n";
+  if (argc < 7 || argc > 9) {
+    std::cerr << "usage: race_sql DB SQL_DIR DL_DIR QUERY_TIMES_CSV QUERY_TIMES_NAMED_CSV RUNS [TIMEOUT_S "
+                 "[PERMUTED]]\n";
     return 2;
   }
   const std::string db_path = argv[1], sql_dir = argv[2], dl_dir = argv[3], query_times = argv[4];
   const std::string query_times_named = argv[5];
   const int runs = std::max(1, std::atoi(argv[6]));
+  const double timeout_s = argc > 7 ? std::max(0.25, std::atof(argv[7])) : 60.0;
+  const std::string permuted = argc > 8 ? argv[8] : "q1,q2,q3";
   const std::vector<std::string> queries = {"q1", "q2", "q3", "q4", "q5"};
   cramq::prepare_process_heap();  // as cramq's main does
 
@@ -148,29 +320,29 @@ int main(int argc, char** argv) {
 
   cramq::datalog::EngineOptions options;
   options.facts.push_back({"QueryTime", query_times_named});
-  auto engine = cramq::datalog::QueryEngine::open(db_path, options);
-  if (!engine) {
-    std::cerr << "race_sql: " << engine.status().to_string() << "\n";
+  EnginesByTimeout engines(db_path, options);
+  cramq::datalog::QueryEngine* engine = engines.get(timeout_s);
+  if (engine == nullptr) {
+    std::cerr << "race_sql: cannot open " << db_path << " with the engine\n";
     return 3;
   }
+  std::map<std::string, double> as_written;
   for (const std::string& q : queries) {
-    const std::string program = read_file(dl_dir + "/" + q + ".dl");
-    std::vector<double> times;
-    long long rows = -1, vm_steps = 0;
-    for (int i = 0; i < runs; ++i) {
-      const double t0 = now_ms();
-      auto result = (*engine)->run(program, q + ".dl", {});
-      times.push_back(now_ms() - t0);
-      if (!result) {
-        std::cerr << "race_sql: " << q << ": " << result.status().to_string() << "\n";
-        rows = -1;
-        break;
-      }
-      rows = static_cast<long long>(result->rows.size());
-      vm_steps = result->vm_steps;
+    const Trial trial = run_median(*engine, read_file(dl_dir + "/" + q + ".dl"), q + ".dl", runs);
+    if (trial.error) std::cerr << "race_sql: " << q << " failed\n";
+    if (trial.timeout) {
+      std::printf("compiled %s timeout -1 %d 0\n", q.c_str(), runs);
+    } else {
+      std::printf("compiled %s %.3f %lld %d %lld\n", q.c_str(), trial.ms, trial.rows, runs, trial.vm_steps);
+      as_written[q] = trial.ms;
     }
-    std::printf("compiled %s %.3f %lld %d %lld\n", q.c_str(), median(times), rows, runs, vm_steps);
     std::fflush(stdout);
   }
+  for (const std::string& q : queries) {
+    if (("," + permuted + ",").find("," + q + ",") == std::string::npos) continue;
+    permute(engines, *engine, q, read_file(dl_dir + "/" + q + ".dl"),
+            as_written.count(q) ? as_written[q] : 0.0, timeout_s, runs);
+  }
+  compile_library(*engine, runs);
   return 0;
 }

@@ -1,4 +1,4 @@
-add_library(cramq_datalog_testing STATIC kitchen_db.cpp)
+add_library(cramq_datalog_testing STATIC kitchen_db.cpp docs_examples.cpp)
 target_include_directories(cramq_datalog_testing PUBLIC ${PROJECT_SOURCE_DIR}/src/datalog)
 target_link_libraries(cramq_datalog_testing PUBLIC cramq_datalog cramq_fixture_db SQLite::SQLite3 GTest::gtest PRIVATE cramq_warnings)
 target_compile_definitions(cramq_datalog_testing PRIVATE
@@ -57,3 +57,11 @@ add_dependencies(datalog_cli_tests cramq)
 # The paper's four queries on sample_logs/ through the real CLI, against the README's reference answers.
 cramq_add_test(NAME datalog_sample_log_tests SOURCES sample_logs_test.cpp LIBS GTest::gmock LABELS datalog)
 add_dependencies(datalog_sample_log_tests cramq)
+
+# #13 item 5: the work of every library rule and docs example grows with the corpus, not faster, on
+# two corpora of bench/corpus's generator.
+if(TARGET cramq_exec AND TARGET cramq_store)
+  include(${PROJECT_SOURCE_DIR}/bench/corpus/library.cmake)
+  cramq_add_test(NAME datalog_growth_tests SOURCES growth_test.cpp
+    LIBS cramq_datalog_testing cramq_corpus cramq_store LABELS datalog)
+endif()

@@ -2,35 +2,11 @@
 // documentation's examples are tests.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
+#include "docs_examples.h"
 #include "kitchen_db.h"
 
 namespace cramq::datalog::testing {
 namespace {
-
-std::vector<std::pair<int, std::string>> datalog_blocks() {
-  std::ifstream in(std::string(CRAMQ_SOURCE_DIR) + "/docs/query-language.md");
-  std::vector<std::pair<int, std::string>> blocks;
-  std::string line, current;
-  int line_no = 0, start = 0;
-  bool inside = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!inside && line == "```datalog") {
-      inside = true;
-      start = line_no;
-      current.clear();
-    } else if (inside && line == "```") {
-      inside = false;
-      blocks.emplace_back(start, current);
-    } else if (inside) {
-      current += line + "\n";
-    }
-  }
-  return blocks;
-}
 
 TEST(DocsTest, EveryDatalogExampleOfTheLanguageDocAnswers) {
   {
@@ -39,7 +15,7 @@ TEST(DocsTest, EveryDatalogExampleOfTheLanguageDocAnswers) {
   }
   auto engine = open_engine(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/docs.db");
   ASSERT_NE(engine, nullptr);
-  auto blocks = datalog_blocks();
+  auto blocks = docs_datalog_examples();
   ASSERT_GE(blocks.size(), 15u);
   for (const auto& [line, program] : blocks) {
     auto result = engine->run(program, "docs/query-language.md", RunOptions{});

@@ -1,0 +1,156 @@
+// #13 item 5 ("cost linear in the corpus"): every standard-library predicate and every example of
+// docs/query-language.md, run on two corpora of bench/corpus episodes (objects of their own in every
+// episode, deep task trees), N and 4N episodes of the same size. The work a query does (SQLite VM
+// steps) may grow with the corpus, not faster: more than 4.5x for 4x the episodes fails.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "common/temp_dir.h"
+#include "corpus.h"
+#include "cramq/datalog/engine.h"
+#include "cramq/store/database.h"
+#include "cramq/store/importer.h"
+#include "docs_examples.h"
+
+namespace cramq::datalog::testing {
+namespace {
+
+constexpr int kEpisodes = 2;  // N
+constexpr int kTasksPerEpisode = 800;
+constexpr double kMaxGrowth = 4.5;  // for 4x the episodes
+
+// Rules and examples whose work grows faster than the corpus today (#13 items 1-3: a goal pattern in
+// a later literal listed from every goal term of the corpus per row, a task literal used as a
+// generator), each with the growth measured when it was listed (VM steps, N to 4N episodes). The test
+// checks that they still grow faster, so that the list must shrink when the planner fixes them.
+const std::set<std::string> kKnownSuperlinear = {
+    "NavigatedToGrasp",                                                                   // 10.7x
+    "ObjectManipulatedTwiceError",                                                        // 9.8x
+    "Fragile(Cup1). Fragile(Glass2).",                                                    // 15.2x
+    "?- Holds(ObjectInHand(o), 30s), Holds(TaskStatus(t, Active), 30s).",                 // 19.2x
+    "% Pose functions: was the robot within half a metre of where it was 10 s earlier?",  // 6.4x
+};
+// Examples whose answers themselves grow faster than the corpus (a cross product with every
+// episode): their work may grow as their answers do, up to 1.1x that.
+const std::set<std::string> kOutputBound = {
+    "% In how many episodes does a goal fail?",
+};
+
+class GrowthTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new cramq::testing::TempDir("cramq-growth");
+    small_ = build(kEpisodes, "small");
+    large_ = build(4 * kEpisodes, "large");
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+
+  // Writes `episodes` episodes (numbers 0..episodes-1) and imports them as `cramq import` does.
+  static std::string build(int episodes, const std::string& name) {
+    cramq::bench::CorpusOptions options;
+    options.seed = 13;
+    options.episodes = episodes;
+    options.min_tasks = kTasksPerEpisode;
+    auto shapes = cramq::bench::write_corpus(options, dir_->file(name));
+    EXPECT_TRUE(shapes.is_ok()) << shapes.status().to_string();
+    const std::string db_path = dir_->file(name + ".db");
+    auto db = store::Database::open(db_path, store::OpenMode::kCreate);
+    EXPECT_TRUE(db.is_ok()) << db.status().to_string();
+    if (!shapes.is_ok() || !db.is_ok()) return db_path;
+    for (const auto& shape : *shapes) {
+      EXPECT_GE(shape.max_depth, 10) << shape.name;
+      auto imported = store::import_log(**db, shape.path);
+      EXPECT_TRUE(imported.is_ok()) << imported.status().to_string();
+    }
+    const Status stats = (*db)->update_planner_statistics();
+    EXPECT_TRUE(stats.ok()) << stats.to_string();
+    return db_path;
+  }
+
+  static std::unique_ptr<QueryEngine> engine(const std::string& path) {
+    EngineOptions options;
+    options.timeout_seconds = 60;  // a runaway query fails the test instead of hanging it
+    auto opened = QueryEngine::open(path, options);
+    EXPECT_TRUE(opened.is_ok()) << opened.status().to_string();
+    return opened.is_ok() ? std::move(*opened) : nullptr;
+  }
+
+  static cramq::testing::TempDir* dir_;
+  static std::string small_, large_;
+};
+
+cramq::testing::TempDir* GrowthTest::dir_ = nullptr;
+std::string GrowthTest::small_, GrowthTest::large_;
+
+struct Query {
+  std::string name;   // a predicate, or the first line of a docs example
+  std::string where;  // for messages: the predicate, or docs/query-language.md:<line>
+  std::string program;
+  RunOptions options;
+};
+
+std::vector<Query> queries(QueryEngine& engine) {
+  std::vector<Query> all;
+  auto predicates = engine.predicates();
+  EXPECT_TRUE(predicates.is_ok());
+  if (predicates.is_ok()) {
+    for (const auto& p : *predicates) {
+      if (p.builtin || p.file.find("/lib/") == std::string::npos) continue;
+      Query q{p.name, p.name, "", {}};
+      q.options.predicate = p.name;
+      all.push_back(q);
+    }
+  }
+  for (const auto& [line, program] : docs_datalog_examples()) {
+    all.push_back({program.substr(0, program.find('\n')),
+                   "docs/query-language.md:" + std::to_string(line),
+                   program,
+                   {}});
+  }
+  return all;
+}
+
+TEST_F(GrowthTest, NoStdlibRuleOrDocsExampleGrowsFasterThanTheCorpus) {
+  auto small = engine(small_), large = engine(large_);
+  ASSERT_NE(small, nullptr);
+  ASSERT_NE(large, nullptr);
+  const std::vector<Query> all = queries(*small);
+  ASSERT_GE(all.size(), 30u);  // the library's rules and the docs' examples were found
+  std::vector<std::string> report;
+  for (const Query& q : all) {
+    auto a = small->run(q.program, q.name, q.options);
+    auto b = large->run(q.program, q.name, q.options);
+    ASSERT_TRUE(a.is_ok()) << q.where << ": " << a.status().to_string();
+    ASSERT_TRUE(b.is_ok()) << q.where << ": " << b.status().to_string();
+    // +1: a query that does no work (or has no answers) on either corpus has growth 1.
+    const double growth = static_cast<double>(b->vm_steps + 1) / static_cast<double>(a->vm_steps + 1);
+    const double answers = static_cast<double>(b->rows.size() + 1) / static_cast<double>(a->rows.size() + 1);
+    report.push_back(q.where + ": steps " + std::to_string(a->vm_steps) + " -> " +
+                     std::to_string(b->vm_steps) + " (" + std::to_string(growth) + "x), answers " +
+                     std::to_string(a->rows.size()) + " -> " + std::to_string(b->rows.size()));
+    if (kKnownSuperlinear.count(q.name) != 0) {
+      EXPECT_GT(growth, kMaxGrowth) << q.where << " no longer grows faster than the corpus (" << growth
+                                    << "x): remove it from kKnownSuperlinear";
+    } else if (kOutputBound.count(q.name) != 0) {
+      EXPECT_GT(answers, kMaxGrowth) << q.where << ": its answers no longer grow faster than the corpus";
+      EXPECT_LE(growth, 1.1 * answers)
+          << q.where << ": VM steps grow " << growth << "x, answers " << answers << "x";
+    } else {
+      EXPECT_LE(growth, kMaxGrowth) << q.where << ": VM steps " << a->vm_steps << " on " << kEpisodes
+                                    << " episodes, " << b->vm_steps << " on " << 4 * kEpisodes;
+    }
+  }
+  for (const std::string& line : report) std::printf("%s\n", line.c_str());
+}
+
+}  // namespace
+}  // namespace cramq::datalog::testing
