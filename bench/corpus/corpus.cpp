@@ -23,9 +23,9 @@ constexpr TimeNs kMs = 1'000'000;
 // 2026-01-01T00:00:00Z, plus one second per episode number: the header is as deterministic as the rest.
 constexpr std::int64_t kEpochNs = 1'767'225'600'000'000'000;
 
-constexpr std::array<std::string_view, 12> kTypes = {"Cup",  "Plate", "Bowl",  "Fork",  "Knife",  "Spoon",
-                                                     "Mug",  "Glass", "Bottle", "Box", "Can", "Sponge"};
-constexpr std::array<std::string_view, 8> kColors = {"Green", "Red",   "Blue",  "White",
+constexpr std::array<std::string_view, 12> kTypes = {"Cup", "Plate", "Bowl",   "Fork", "Knife", "Spoon",
+                                                     "Mug", "Glass", "Bottle", "Box",  "Can",   "Sponge"};
+constexpr std::array<std::string_view, 8> kColors = {"Green", "Red",    "Blue", "White",
                                                      "Black", "Yellow", "Grey", "Orange"};
 constexpr std::array<std::string_view, 4> kSizes = {"Small", "Medium", "Large", "Huge"};
 constexpr int kPlaces = 52;
@@ -53,8 +53,13 @@ class Rng {
 // Places: tables and counters (surfaces), shelves, and containers with doors.
 std::string place_name(int i) {
   if (i == kChargingPlace) return "ChargingStation";
-  static constexpr std::array<std::pair<std::string_view, int>, 7> kKinds = {
-      {{"Table", 10}, {"Counter", 8}, {"Shelf", 12}, {"Drawer", 10}, {"Cupboard", 6}, {"Fridge", 3}, {"Dishwasher", 3}}};
+  static constexpr std::array<std::pair<std::string_view, int>, 7> kKinds = {{{"Table", 10},
+                                                                              {"Counter", 8},
+                                                                              {"Shelf", 12},
+                                                                              {"Drawer", 10},
+                                                                              {"Cupboard", 6},
+                                                                              {"Fridge", 3},
+                                                                              {"Dishwasher", 3}}};
   for (const auto& [kind, n] : kKinds) {
     if (i < n) return std::string(kind) + std::to_string(i + 1);
     i -= n;
@@ -82,8 +87,10 @@ struct Object {
 class Episode {
  public:
   Episode(log::Writer& w, std::uint64_t seed, int number, int min_tasks)
-      : w_(w), rng_(seed * 0x2545f4914f6cdd1dULL + static_cast<std::uint64_t>(number) * 0x9e3779b97f4a7c15ULL + 7),
-        number_(number), target_tasks_(min_tasks + rng_.below(std::max(1, min_tasks * 2 / 5))) {}
+      : w_(w),
+        rng_(seed * 0x2545f4914f6cdd1dULL + static_cast<std::uint64_t>(number) * 0x9e3779b97f4a7c15ULL + 7),
+        number_(number),
+        target_tasks_(min_tasks + rng_.below(std::max(1, min_tasks * 2 / 5))) {}
 
   EpisodeShape run() {
     robot_ = w_.atom("Robot");
@@ -249,15 +256,16 @@ class Episode {
     Outcome out;
     for (int attempt = 0; attempt < 3; ++attempt) {
       out = navigate(place);
-      if (out.ok || (out.failure_class != "NavigationFailed" && out.failure_class != "LocalizationLost")) break;
+      if (out.ok || (out.failure_class != "NavigationFailed" && out.failure_class != "LocalizationLost"))
+        break;
     }
     return out.ok ? done(t) : propagate(t, out);
   }
 
   Outcome navigate(int place) {
     const TaskId t = begin("navigate");
-    const log::DesignatorId where =
-        designator(log::DesignatorType::kLocation, {unary("Type", atom("Location")), unary("Near", place_atom(place))});
+    const log::DesignatorId where = designator(
+        log::DesignatorType::kLocation, {unary("Type", atom("Location")), unary("Near", place_atom(place))});
     Pose target;
     target.position = Eigen::Vector3d(place_xy(place).x(), place_xy(place).y() - 0.6, 0.0);
     w_.designator_resolve(where, w_.pose_term(target), now_);
@@ -295,7 +303,8 @@ class Episode {
     heading_ = (to - from).norm() > 1e-9 ? (to - from).normalized() : heading_;
     for (int leg = 0; leg < legs; ++leg) {
       const TaskId wp = begin("follow-waypoint");
-      const Eigen::Vector2d leg_from = xy_, leg_to = from + (to - from) * (static_cast<double>(leg + 1) / legs);
+      const Eigen::Vector2d leg_from = xy_,
+                            leg_to = from + (to - from) * (static_cast<double>(leg + 1) / legs);
       const int steps = rng_.between(2, 3);
       for (int s = 0; s < steps; ++s) {
         const TaskId servo = begin("servo");
@@ -346,20 +355,22 @@ class Episode {
       done(scan);
     }
     if (o.place != robot_place_ || rng_.chance(0.05)) {
-      Outcome out = fail(detect, "ObjectNotFound", {{"Object", atom(o.name)}, {"Location", place_atom(robot_place_)}});
+      Outcome out =
+          fail(detect, "ObjectNotFound", {{"Object", atom(o.name)}, {"Location", place_atom(robot_place_)}});
       return propagate(t, out);
     }
     if (rng_.chance(0.015)) {
-      Outcome out = fail(detect, rng_.chance(0.5) ? "PerceptionAmbiguous" : "SensorTimeout", {{"Object", atom(o.name)}});
+      Outcome out = fail(detect, rng_.chance(0.5) ? "PerceptionAmbiguous" : "SensorTimeout",
+                         {{"Object", atom(o.name)}});
       return propagate(t, out);
     }
     begin_occasion(visible(o.name));
     seen_.push_back(o.name);
     w_.event(unary("ObjectPerceived", atom(o.name)), now_);
     // The perceived description is richer than the plan's; equate it to the plan's and resolve it.
-    const log::DesignatorId perceived =
-        designator(log::DesignatorType::kObject, {unary("Type", atom(o.type)), unary("Color", atom(o.color)),
-                                                  unary("Size", atom(o.size)), unary("At", place_atom(o.place))});
+    const log::DesignatorId perceived = designator(
+        log::DesignatorType::kObject, {unary("Type", atom(o.type)), unary("Color", atom(o.color)),
+                                       unary("Size", atom(o.size)), unary("At", place_atom(o.place))});
     w_.designator_equate(perceived, o.designator, now_);
     w_.designator_resolve(perceived, atom(o.name), now_);
     o.designator = perceived;
@@ -394,7 +405,10 @@ class Episode {
       gripper(true);
       static constexpr std::array<std::string_view, 4> kClasses = {"ManipulationFailed", "GripperSlipped",
                                                                    "ArmJointLimit", "ObjectUnreachable"};
-      const std::string_view c = kClasses[static_cast<std::size_t>(r < 0.06 ? 0 : r < 0.08 ? 1 : r < 0.09 ? 2 : 3)];
+      const std::string_view c = kClasses[static_cast<std::size_t>(r < 0.06   ? 0
+                                                                   : r < 0.08 ? 1
+                                                                   : r < 0.09 ? 2
+                                                                              : 3)];
       return fail(t, c, {{"Object", atom(o.name)}});
     }
     end_occasion(loc(o.name, o.place));
@@ -419,7 +433,8 @@ class Episode {
     if (!out.ok) return propagate(t, out);
     for (int attempt = 0; attempt < 3; ++attempt) {
       out = grasp(o);
-      if (out.ok || (out.failure_class != "ManipulationFailed" && out.failure_class != "GripperSlipped")) break;
+      if (out.ok || (out.failure_class != "ManipulationFailed" && out.failure_class != "GripperSlipped"))
+        break;
     }
     return out.ok ? done(t) : propagate(t, out);
   }
@@ -428,7 +443,8 @@ class Episode {
     const TaskId t = begin("achieve", achieve(in_hand(o.name)));
     if (check(held_ == &o)) return done(t);
     if (o.designator == 0) {
-      o.designator = designator(log::DesignatorType::kObject, {unary("Type", atom(o.type)), unary("Color", atom(o.color))});
+      o.designator = designator(log::DesignatorType::kObject,
+                                {unary("Type", atom(o.type)), unary("Color", atom(o.color))});
     }
     // The plan believes the object is where it was put, or (a stale belief) one place further.
     const std::array<int, 2> candidates = {rng_.chance(0.1) ? (o.place + 1) % kPlaces : o.place, o.place};
@@ -443,9 +459,9 @@ class Episode {
 
   Outcome put_down(Object& o, int place) {
     const TaskId t = begin("put-down");
-    designator(log::DesignatorType::kAction, {unary("Type", atom("PuttingDown")),
-                                              unary("Object", w_.designator_ref(o.designator)),
-                                              unary("Location", place_atom(place))});
+    designator(log::DesignatorType::kAction,
+               {unary("Type", atom("PuttingDown")), unary("Object", w_.designator_ref(o.designator)),
+                unary("Location", place_atom(place))});
     if (is_container(place)) {
       const TaskId door = begin("open-door");
       step("move-arm", 900);
@@ -546,7 +562,8 @@ Result<EpisodeShape> write_episode(std::uint64_t seed, int number, int min_tasks
   Rng uuid_rng(seed ^ (static_cast<std::uint64_t>(number) << 32) ^ 0x6a09e667f3bcc908ULL);
   for (int half = 0; half < 2; ++half) {
     const std::uint64_t h = uuid_rng.next();
-    for (int i = 0; i < 8; ++i) info.uuid[static_cast<std::size_t>(half * 8 + i)] = static_cast<std::uint8_t>(h >> (8 * i));
+    for (int i = 0; i < 8; ++i)
+      info.uuid[static_cast<std::size_t>(half * 8 + i)] = static_cast<std::uint8_t>(h >> (8 * i));
   }
   info.uuid[6] = static_cast<std::uint8_t>((info.uuid[6] & 0x0f) | 0x80);
   info.uuid[8] = static_cast<std::uint8_t>((info.uuid[8] & 0x3f) | 0x80);

@@ -36,8 +36,8 @@ struct EpisodeShape {
   int objects = 0;    // object instances of this episode
   std::int64_t jobs = 0;
   std::int64_t failures = 0;
-  std::int64_t occasions = 0;              // occasion intervals begun
-  std::int64_t zero_length_intervals = 0;  // occasions and tasks that end when they begin
+  std::int64_t occasions = 0;                // occasion intervals begun
+  std::int64_t zero_length_intervals = 0;    // occasions and tasks that end when they begin
   std::int64_t whole_episode_intervals = 0;  // occasions begun at 0 and never ended
   std::int64_t pose_samples = 0;
   std::int64_t designators = 0;

@@ -19,8 +19,10 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", dir, "directory for the .cramlog files")->required();
   app.add_option("--seed", options.seed, "corpus seed");
   app.add_option("--episodes", options.episodes, "number of episodes")->check(CLI::Range(1, 1'000'000));
-  app.add_option("--first", options.first_episode, "number of the first episode")->check(CLI::Range(0, 1'000'000'000));
-  app.add_option("--tasks", options.min_tasks, "at least this many tasks per episode")->check(CLI::Range(1, 10'000'000));
+  app.add_option("--first", options.first_episode, "number of the first episode")
+      ->check(CLI::Range(0, 1'000'000'000));
+  app.add_option("--tasks", options.min_tasks, "at least this many tasks per episode")
+      ->check(CLI::Range(1, 10'000'000));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -34,13 +36,14 @@ int main(int argc, char** argv) {
   long long tasks = 0, objects = 0, poses = 0;
   int depth = 0;
   for (const auto& s : *shapes) {
-    std::printf("%s tasks %lld depth %d objects %d jobs %lld failures %lld occasions %lld zero-length %lld "
-                "whole-episode %lld poses %lld designators %lld duration_s %.0f\n",
-                s.name.c_str(), static_cast<long long>(s.tasks), s.max_depth, s.objects,
-                static_cast<long long>(s.jobs), static_cast<long long>(s.failures),
-                static_cast<long long>(s.occasions), static_cast<long long>(s.zero_length_intervals),
-                static_cast<long long>(s.whole_episode_intervals), static_cast<long long>(s.pose_samples),
-                static_cast<long long>(s.designators), static_cast<double>(s.duration_ns) / 1e9);
+    std::printf(
+        "%s tasks %lld depth %d objects %d jobs %lld failures %lld occasions %lld zero-length %lld "
+        "whole-episode %lld poses %lld designators %lld duration_s %.0f\n",
+        s.name.c_str(), static_cast<long long>(s.tasks), s.max_depth, s.objects,
+        static_cast<long long>(s.jobs), static_cast<long long>(s.failures),
+        static_cast<long long>(s.occasions), static_cast<long long>(s.zero_length_intervals),
+        static_cast<long long>(s.whole_episode_intervals), static_cast<long long>(s.pose_samples),
+        static_cast<long long>(s.designators), static_cast<double>(s.duration_ns) / 1e9);
     tasks += s.tasks;
     objects += s.objects;
     poses += s.pose_samples;
