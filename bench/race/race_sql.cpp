@@ -3,6 +3,8 @@
 //
 //   race_sql DB SQL_DIR DL_DIR QUERY_TIMES_CSV QUERY_TIMES_NAMED_CSV RUNS [TIMEOUT_S [PERMUTED]]
 //
+// SQL_DIR may be a colon-separated list: each query's .sql is read from the first that has it (a
+// corpus's own tuning, then the common one).
 // QUERY_TIMES_CSV has rows `episode,t` (episode id, ns), which hand-written SQL reads from the temp table
 // query_times; QUERY_TIMES_NAMED_CSV has the same times as Datalog constants (`"set-table-7",123ns`),
 // which the engine loads as the user relation QueryTime (as `cramq query --facts` does). Prints one line per
@@ -48,6 +50,17 @@ std::string read_file(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// The file `name` in the first directory of the colon-separated list `dirs` that has it.
+std::string read_first(const std::string& dirs, const std::string& name) {
+  std::stringstream list(dirs);
+  std::string dir;
+  while (std::getline(list, dir, ':')) {
+    std::ifstream in(dir + "/" + name);
+    if (in) return read_file(dir + "/" + name);
+  }
+  return {};
 }
 
 double median(std::vector<double> v) {
@@ -303,7 +316,7 @@ int main(int argc, char** argv) {
   // the file the same way.
   sqlite3_exec(db, cramq::datalog::kReadConnectionSettings, nullptr, nullptr, nullptr);
   for (const std::string& q : queries) {
-    const std::string sql = read_file(sql_dir + "/" + q + ".sql");
+    const std::string sql = read_first(sql_dir, q + ".sql");
     std::vector<double> times;
     long long rows = 0, vm_steps = 0;
     for (int i = 0; i < runs; ++i) {

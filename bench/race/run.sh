@@ -117,7 +117,7 @@ prepare_corpus() {  # $1 = label (record-* or deep-*), $2 = episodes
 measure_corpus() {  # $1 = label
   local label="$1" dir="$work/$1"
   local sql="$here/sql"
-  [ -d "$here/sql/${label%-*}" ] && sql="$here/sql/${label%-*}"
+  [ -d "$here/sql/${label%-*}" ] && sql="$here/sql/${label%-*}:$here/sql"
   echo "[$label] hand-written SQL ($sql), compiled Datalog, every order of Q1-Q3, compile times" >&2
   /usr/bin/time -v "$race_sql" "$dir/episodes.db" "$sql" "$here/dl" "$dir/query_times.csv" \
       "$dir/query_times_named.csv" "$runs" "$timeout" > "$dir/sql.out" 2> "$dir/sql.time" || { cat "$dir/sql.time" >&2; }
