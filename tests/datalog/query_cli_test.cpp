@@ -97,11 +97,12 @@ TEST_F(QueryCliTest, MissingDatabaseAndBothOrNeitherQuery) {
 // #13 item 6: the lowering and the engine named a --facts relation's temp table differently when
 // the name held `_` (one dropped it), so `--facts My_Colors=f.csv` failed with "no such table".
 TEST_F(QueryCliTest, AFactsRelationNameWithAnUnderscoreIsQueried) {
-  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + ".csv";
+  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + ".csv";
   std::ofstream(csv) << "Cup1,Green\nBowl1,Red\n";
-  CliRun r = run_binary("query " + db() + " --no-lib --facts My_Colors=" + csv + " --facts MyColors=" + csv +
-                        " -e '?- My_Colors(o, Green), MyColors(o, c).'");
-  EXPECT_EQ(r.code, 0) << r.out;
+  ProcessResult r =
+      run_cramq_shell("query " + db() + " --no-lib --facts My_Colors=" + csv + " --facts MyColors=" + csv +
+                      " -e '?- My_Colors(o, Green), MyColors(o, c).'");
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
   EXPECT_THAT(r.out, HasSubstr("Cup1  Green"));
   EXPECT_THAT(r.out, ::testing::Not(HasSubstr("Bowl1")));
 }
@@ -110,7 +111,7 @@ TEST_F(QueryCliTest, AFactsRelationNameWithAnUnderscoreIsQueried) {
 // at once, so a name could add statements (`WITH RECURSIVE ...` ran). It must be refused as bad input
 // before any SQL is built from it, and the database must be unchanged.
 TEST_F(QueryCliTest, AnSqlInjectionThroughAFactsRelationNameIsRefused) {
-  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/datalog-test-dbs/" + name_ + ".csv";
+  std::string csv = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + ".csv";
   std::ofstream(csv) << "Cup1,1\n";
   auto file_bytes = [&] {
     std::ifstream in(db(), std::ios::binary);
@@ -122,9 +123,10 @@ TEST_F(QueryCliTest, AnSqlInjectionThroughAFactsRelationNameIsRefused) {
                     "SELECT count(*) FROM n; CREATE TEMP TABLE cramq_csv_X"),
         std::string("R; DROP TABLE tasks; --"), std::string("R\"x\""), std::string("Ré"), std::string("_R"),
         std::string("r")}) {
-    CliRun r = run_binary("query " + db() + " --no-lib --facts '" + name + "=" + csv + "' -e '?- Task(t).'");
-    EXPECT_EQ(r.code, 2) << name << ": " << r.out;
-    EXPECT_THAT(r.out, HasSubstr("the relation name must be one Capitalized identifier")) << name;
+    ProcessResult r =
+        run_cramq_shell("query " + db() + " --no-lib --facts '" + name + "=" + csv + "' -e '?- Task(t).'");
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.describe();
+    EXPECT_THAT(r.err, HasSubstr("the relation name must be one Capitalized identifier")) << name;
   }
   EXPECT_EQ(file_bytes(), before);
 }
