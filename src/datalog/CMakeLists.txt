@@ -12,9 +12,11 @@ add_library(cramq_datalog
   lower_builtins.cpp
   median_aggregate.cpp
   parser.cpp
+  plan.cpp
   pose_functions.cpp
   resolve.cpp
   sqlite_dialect.cpp
+  statistics_catalog.cpp
   table_names.cpp
   term_catalog.cpp
   value_renderer.cpp)

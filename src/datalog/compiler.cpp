@@ -1,6 +1,7 @@
 #include "compiler.h"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -9,11 +10,12 @@
 
 #include "lexer.h"
 #include "parser.h"
+#include "plan.h"
 
 namespace cramq::datalog {
 
 const std::vector<std::string>& pass_names_in_order() {
-  static const std::vector<std::string> kPasses = {"lex", "parse", "resolve", "check", "lower"};
+  static const std::vector<std::string> kPasses = {"lex", "parse", "resolve", "check", "plan", "lower"};
   return kPasses;
 }
 
@@ -141,67 +143,88 @@ std::shared_ptr<const ParsedRules> parse_rules(const std::vector<NamedText>& rul
 
 namespace {
 
+// One pass of the pipeline: `run` does its work and says whether the passes after it can run (false
+// on errors, or when there is nothing more to do); `dump` prints what it produced, called only for the
+// pass the caller stops after (the dumps print the whole program).
+struct Pass {
+  const char* name;
+  std::function<bool()> run;
+  std::function<std::string()> dump;
+};
+
 std::unique_ptr<Compilation> compile_units(const CompileInput& input, TermCatalog* catalog,
                                            const SqlDialect* dialect, bool prune_library) {
   auto c = std::make_unique<Compilation>();
   DiagnosticSink sink(c->sources);
   const std::string& stop = input.stop_after;
-  // `dump` is called only for the pass the caller stops after: the dumps print the whole program.
-  auto finish = [&](const std::string& pass, const std::function<std::string()>& dump) {
-    if (stop == pass) c->dump = dump();
-    return stop == pass;
-  };
-
-  // 1-2. lex, parse (rule files first; includes are parsed where they appear).
-  std::set<std::string> seen;
   std::string tokens, parsed;
-  if (input.parsed_rules && input.parsed_rules->clean) {
-    // Source ids in the parsed units index this copy of their sources; the main program comes after.
-    c->sources = input.parsed_rules->sources;
-    c->units = input.parsed_rules->units;
-    seen = input.parsed_rules->included;
-  } else {
-    for (const NamedText& rules : input.rules)
-      load_unit(c->sources, c->units, sink, rules, false, input.include_dirs, seen, nullptr, nullptr);
+  auto lex_and_parse = [&] {
+    // Rule files first; includes are parsed where they appear.
+    std::set<std::string> seen;
+    if (input.parsed_rules && input.parsed_rules->clean) {
+      // Source ids in the parsed units index this copy of their sources; the main program comes after.
+      c->sources = input.parsed_rules->sources;
+      c->units = input.parsed_rules->units;
+      seen = input.parsed_rules->included;
+    } else {
+      for (const NamedText& rules : input.rules)
+        load_unit(c->sources, c->units, sink, rules, false, input.include_dirs, seen, nullptr, nullptr);
+    }
+    load_unit(c->sources, c->units, sink, input.main, true, input.include_dirs, seen,
+              stop == "lex" ? &tokens : nullptr, stop == "parse" ? &parsed : nullptr);
+    return true;
+  };
+  auto resolve_pass = [&] {
+    if (prune_library) c->units = without_unreachable_library_rules(c->units, input.print_predicate);
+    std::vector<const Unit*> units;
+    for (const auto& u : c->units) units.push_back(u.get());
+    resolve(units, input.csv, input.print_predicate, c->resolved, sink);
+    if (!sink.has_errors() && c->resolved.query_pred.empty() && stop.empty() && catalog) {
+      sink.error("E023", Span{}, "nothing to answer: the program has no query",
+                 {"add a query (`?- Body.` or `Body.`), or name a predicate to print"});
+    }
+    return true;
+  };
+  auto check_pass = [&] {
+    check(c->resolved, sink);
+    // Without a database (a listing of predicates, a check of rule files) nothing is planned or lowered.
+    return (catalog && dialect && !c->resolved.query_pred.empty()) || stop == "plan";
+  };
+  bool timed_out = false;
+  auto plan_pass = [&] {
+    timed_out = !plan(c->resolved, input.statistics, input.deadline);
+    return catalog && dialect;
+  };
+  auto lower_pass = [&] {
+    c->lowered = lower(c->resolved, *dialect, *catalog, sink);
+    c->lowered_ready = !sink.has_errors();
+    return true;
+  };
+  const std::vector<Pass> passes = {
+      {"lex", lex_and_parse, [&] { return tokens; }},
+      {"parse", [] { return true; }, [&] { return parsed; }},
+      {"resolve", resolve_pass, [&] { return dump_resolved(c->resolved); }},
+      {"check", check_pass, [&] { return dump_resolved(c->resolved); }},
+      {"plan", plan_pass, [&] { return dump_resolved(c->resolved); }},
+      {"lower", lower_pass, [&] { return dump_lowered(c->lowered); }},
+  };
+  for (const Pass& pass : passes) {
+    if (input.deadline && std::chrono::steady_clock::now() > *input.deadline) timed_out = true;
+    if (!timed_out) {
+      const bool more = pass.run();
+      if (stop == pass.name) {
+        c->dump = pass.dump();
+        break;
+      }
+      if (!more || sink.has_errors()) break;
+    }
+    if (timed_out) {
+      c->timed_out = true;
+      sink.error("E024", Span{}, std::string("timed out while compiling (in the ") + pass.name + " pass)",
+                 {"raise the limit with --timeout"});
+      break;
+    }
   }
-  load_unit(c->sources, c->units, sink, input.main, true, input.include_dirs, seen,
-            stop == "lex" ? &tokens : nullptr, stop == "parse" ? &parsed : nullptr);
-  if (finish("lex", [&] { return tokens; }) || finish("parse", [&] { return parsed; }) || sink.has_errors()) {
-    c->diagnostics = sink.take();
-    c->ok = !std::any_of(c->diagnostics.begin(), c->diagnostics.end(),
-                         [](const Diagnostic& d) { return d.severity == Diagnostic::Severity::kError; });
-    return c;
-  }
-  if (prune_library) c->units = without_unreachable_library_rules(c->units, input.print_predicate);
-  std::vector<const Unit*> units;
-  for (const auto& u : c->units) units.push_back(u.get());
-
-  // 3. resolve.
-  resolve(units, input.csv, input.print_predicate, c->resolved, sink);
-  if (!sink.has_errors() && c->resolved.query_pred.empty() && stop.empty() && catalog) {
-    sink.error("E023", Span{}, "nothing to answer: the program has no query",
-               {"add a query (`?- Body.` or `Body.`), or name a predicate to print"});
-  }
-  if (finish("resolve", [&] { return dump_resolved(c->resolved); }) || sink.has_errors()) {
-    c->diagnostics = sink.take();
-    c->ok = !sink.has_errors() && stop == "resolve";
-    return c;
-  }
-
-  // 4. check.
-  check(c->resolved, sink);
-  if (finish("check", [&] { return dump_resolved(c->resolved); }) || sink.has_errors() || !catalog ||
-      !dialect || c->resolved.query_pred.empty()) {
-    bool errors = sink.has_errors();
-    c->diagnostics = sink.take();
-    c->ok = !errors;
-    return c;
-  }
-
-  // 5. lower.
-  c->lowered = lower(c->resolved, *dialect, *catalog, sink);
-  c->lowered_ready = !sink.has_errors();
-  finish("lower", [&] { return dump_lowered(c->lowered); });
   c->ok = !sink.has_errors();
   c->diagnostics = sink.take();
   return c;

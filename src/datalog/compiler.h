@@ -1,7 +1,9 @@
-// The compiler pipeline: lex -> parse -> resolve -> check -> lower, listed in order in compile().
+// The compiler pipeline: lex -> parse -> resolve -> check -> plan -> lower, listed in order in compile().
 #pragma once
 
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -9,6 +11,7 @@
 #include "diagnostics.h"
 #include "lower.h"
 #include "passes.h"
+#include "statistics_catalog.h"
 
 namespace cramq::datalog {
 
@@ -42,6 +45,11 @@ struct CompileInput {
   std::vector<std::string> include_dirs;
   // Stop after this pass and put its dump in Compilation::dump ("" = run every pass).
   std::string stop_after;
+  // The database's statistics for the plan pass (null: the cost model's defaults).
+  const StatisticsCatalog* statistics = nullptr;
+  // Checked between passes and between the rules the plan pass orders: past it, compilation stops
+  // with error E024 and Compilation::timed_out.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
 };
 
 struct Compilation {
@@ -53,6 +61,7 @@ struct Compilation {
   std::string dump;
   bool ok = false;
   bool lowered_ready = false;
+  bool timed_out = false;  // CompileInput::deadline passed
 };
 
 const std::vector<std::string>& pass_names_in_order();

@@ -73,6 +73,7 @@ struct QueryEngine::Impl {
   Deadline deadline;
   ColumnShares shares;
   std::unique_ptr<ValueRenderer> renderer;  // for the engine's lifetime: it caches texts by id
+  StatisticsCatalog statistics;  // read once per engine, consulted by every compilation's plan pass
 
   ~Impl() {
     renderer.reset();  // finalizes its statements before the connection closes
@@ -109,6 +110,10 @@ struct QueryEngine::Impl {
     in.print_predicate = options_in.predicate.value_or("");
     in.include_dirs = library_dirs;
     in.stop_after = stop_after;
+    in.statistics = &statistics;
+    if (options.timeout_seconds > 0)
+      in.deadline = std::chrono::steady_clock::now() +
+                    std::chrono::microseconds(static_cast<long long>(options.timeout_seconds * 1e6));
     return in;
   }
 
@@ -124,6 +129,11 @@ struct QueryEngine::Impl {
           if (c.types[i] == Type::kTerm) catalog.mark_stored(row[i]);
     auto comp = compile(input(program, source_name, run_options, stop_after), &catalog, dialect.get());
     if (diagnostics) *diagnostics = comp->diagnostics;
+    if (comp->timed_out) {
+      status = Status::timeout("query timed out after " + format_float(options.timeout_seconds) +
+                               " s while compiling (raise it with --timeout)");
+      return comp;
+    }
     if (!comp->ok) {
       std::vector<Diagnostic> errors;
       for (const Diagnostic& d : comp->diagnostics)
@@ -296,6 +306,7 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_pat
                                  " is older than this cramq (" + std::to_string(store::kSchemaVersion) +
                                  ") and cannot be upgraded; re-import the logs into a new file");
   impl->shares.load(impl->db);
+  impl->statistics.load(impl->db);
   CRAMQ_RETURN_IF_ERROR(prepare_connection(impl->db, &impl->deadline));
   impl->renderer = std::make_unique<ValueRenderer>(impl->db);
 

@@ -72,6 +72,11 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       if (not_null && fresh) s.where.push_back(tk + "." + column_for_arg1 + " IS NOT NULL");
       if (t1 == Type::kTerm && is_ground_term(x[1]))
         bind_constant(s, "tasks", column_for_arg1, tk + "." + column_for_arg1, x[1]);
+      else if (t1 == Type::kTerm && task_known)
+        // The task's row is a key lookup, so its goal term is known: take it apart by seeks on its
+        // arguments (TaskGoal(super, Achieve(ObjectInHand(obj))) after Subtask+(super, task)); a list
+        // of every matching term, probed per row, scanned that list once per task.
+        bind(s, x[1], tk + "." + column_for_arg1, Type::kTerm);
       else if (t1 == Type::kTerm)
         bind_pattern_once(s, x[1], tk + "." + column_for_arg1);
       else

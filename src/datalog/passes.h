@@ -32,6 +32,9 @@ void resolve(const std::vector<const Unit*>& units, const std::vector<CsvRelatio
 // Pass 4, check: types, episodes, safety (schedules each body), stratification.
 void check(ResolvedProgram& program, DiagnosticSink& sink);
 
+// The resolved program, with each rule's literal order and (after plan) its estimated rows.
 std::string dump_resolved(const ResolvedProgram& program);
+// An estimated row count as the dumps and --explain print it (integers from 10 on, else 2 digits).
+std::string format_estimate(double rows);
 
 }  // namespace cramq::datalog

@@ -107,8 +107,11 @@ struct ResolvedProgram {
   std::vector<std::string> query_columns;
   std::unique_ptr<Clause> synthesized_query;         // owns the query rule made from `?- body.`
   std::vector<std::unique_ptr<Clause>> synthesized;  // closure rules, owned here
-  // Per clause (rules and the query): the order the check pass scheduled its literals in.
+  // Per clause (rules and the query): the order its literals are evaluated in; the check pass writes
+  // the first order it finds, the plan pass replaces it with the cheapest (plan.cpp).
   std::map<const Clause*, std::vector<std::size_t>> schedule;
+  // Per clause the plan pass ordered: the estimated rows after each literal of `schedule`.
+  std::map<const Clause*, std::vector<double>> estimated_rows;
   // Per clause: each variable's inferred type.
   std::map<const Clause*, std::map<std::string, Type>> var_types;
 

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstdio>
 #include <functional>
 #include <set>
 
@@ -364,6 +365,12 @@ void resolve(const std::vector<const Unit*>& units, const std::vector<CsvRelatio
   Resolver(out, sink).run(units, csv, print_predicate);
 }
 
+std::string format_estimate(double rows) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, rows >= 10 || rows == 0 ? "%.0f" : "%.2g", rows);
+  return buf;
+}
+
 std::string dump_resolved(const ResolvedProgram& program) {
   std::string s;
   for (const auto& [key, def] : program.preds) {
@@ -383,6 +390,11 @@ std::string dump_resolved(const ResolvedProgram& program) {
       if (it != program.schedule.end() && c->kind == ClauseKind::kRule) {
         s += "   % order:";
         for (std::size_t i : it->second) s += " " + std::to_string(i + 1);
+        auto rows = program.estimated_rows.find(c);
+        if (rows != program.estimated_rows.end()) {
+          s += "   % estimated rows:";
+          for (double r : rows->second) s += " " + format_estimate(r);
+        }
       }
       s += "\n";
     }

@@ -1,5 +1,6 @@
 // Database::update_planner_statistics: exact sqlite_stat1 rows for every table but the pose samples,
-// and the share of rows of each value of the few-valued indexed columns (column_values); and
+// the share of rows of each value of the few-valued indexed columns (column_values) and the counts per
+// term shape (term_shapes); and
 // Database::compact, the other step that readies a database for queries.
 #include <sqlite3.h>
 
@@ -104,6 +105,22 @@ Status record_value_shares(Database& database) {
   return Status::ok();
 }
 
+// term_shapes: per compound shape (functor/arity, and the first argument's when it is a compound) the
+// terms, task goals and occasions of that shape, for the query planner's estimates of term patterns.
+Status record_term_shapes(Database& database) {
+  CRAMQ_RETURN_IF_ERROR(database.exec("DELETE FROM term_shapes"));
+  return database.exec(
+      "INSERT INTO term_shapes "
+      "SELECT t.functor, t.arity, COALESCE(i.functor, ''), COALESCE(i.arity, 0), count(*), "
+      "sum((SELECT count(*) FROM tasks AS k WHERE k.goal = t.term)), "
+      "sum((SELECT count(*) FROM occasions AS o WHERE o.term = t.term)), "
+      "COALESCE(max((SELECT max(o.t_end - o.t_begin) FROM occasions AS o WHERE o.term = t.term AND "
+      "o.t_end < 9223372036854775807)), 0) "
+      "FROM terms AS t LEFT JOIN term_args AS a ON a.term = t.term AND a.pos = 0 "
+      "LEFT JOIN terms AS i ON i.term = a.arg AND i.kind = 5 "
+      "WHERE t.kind = 5 GROUP BY 1, 2, 3, 4");
+}
+
 }  // namespace
 
 Status Database::update_planner_statistics() {
@@ -119,7 +136,8 @@ Status Database::update_planner_statistics() {
     if (t != kSampledTable) CRAMQ_RETURN_IF_ERROR(exec("ANALYZE " + quoted(t)));
   CRAMQ_RETURN_IF_ERROR(exec(std::string("PRAGMA analysis_limit = 1000; ANALYZE ") + kSampledTable +
                              "; PRAGMA analysis_limit = 0"));
-  return record_value_shares(*this);
+  CRAMQ_RETURN_IF_ERROR(record_value_shares(*this));
+  return record_term_shapes(*this);
 }
 
 Status Database::compact() {

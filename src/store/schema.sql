@@ -200,6 +200,22 @@ CREATE TABLE column_values (
   PRIMARY KEY (tbl, col, value)
 ) WITHOUT ROWID;
 
+-- Per term shape (a compound's functor/arity and its first argument's, '' and 0 when that is not a
+-- compound): how many terms, task goals and occasions have it, and the longest closed occasion of
+-- it. Rewritten by every import; the query compiler's planning pass estimates a term pattern's rows
+-- from it (Achieve(ObjectInHand(o)) is an Achieve/1 term over ObjectInHand/1; docs/query-language.md).
+CREATE TABLE term_shapes (
+  functor       TEXT    NOT NULL,
+  arity         INTEGER NOT NULL,
+  inner_functor TEXT    NOT NULL,
+  inner_arity   INTEGER NOT NULL,
+  terms         INTEGER NOT NULL,
+  goal_tasks    INTEGER NOT NULL,    -- tasks whose goal has this shape
+  occasions     INTEGER NOT NULL,    -- occasion intervals of terms of this shape
+  max_duration  INTEGER NOT NULL,    -- ns, over the closed occasion intervals (0 without one)
+  PRIMARY KEY (functor, arity, inner_functor, inner_arity)
+) WITHOUT ROWID;
+
 CREATE TABLE events (
   episode INTEGER NOT NULL,
   term    INTEGER NOT NULL,          -- the event: PickUp(Cup1), LocChange(Robot), ...

@@ -51,7 +51,7 @@ TEST_F(EngineTest, AnOlderSchemaVersionIsRefusedWithWhatToDo) {
   ASSERT_FALSE(engine);
   EXPECT_EQ(engine.status().code(), StatusCode::kNotSupported);
   EXPECT_THAT(engine.status().message(),
-              HasSubstr("database schema version 1 is older than this cramq (2) and cannot be upgraded; "
+              HasSubstr("database schema version 1 is older than this cramq (3) and cannot be upgraded; "
                         "re-import the logs into a new file"));
 }
 
@@ -276,9 +276,12 @@ TEST_F(EngineTest, DumpAfterEveryPassAndUnknownPass) {
               HasSubstr("?- TaskOutcome(t, Failed)."));
   EXPECT_THAT(*engine->dump_after("check", "?- TaskOutcome(t, Failed).", "<q>", RunOptions{}),
               HasSubstr("$Query/1 episodic (task)"));
+  // #13 item 1: the plan pass shows each rule's chosen order and its estimated rows.
+  EXPECT_THAT(*engine->dump_after("plan", "?- Task(t), TaskOutcome(t, Failed).", "<q>", RunOptions{}),
+              HasSubstr("% order: 2 1   % estimated rows:"));
   auto bad = engine->dump_after("optimize", "?- Task(t).", "<q>", RunOptions{});
   EXPECT_FALSE(bad.is_ok());
-  EXPECT_THAT(bad.status().message(), HasSubstr("lex, parse, resolve, check, lower"));
+  EXPECT_THAT(bad.status().message(), HasSubstr("lex, parse, resolve, check, plan, lower"));
 }
 
 TEST_F(EngineTest, ConstantsAreBoundParametersNotSqlText) {

@@ -214,7 +214,7 @@ Command setup_query(CLI::App& app) {
   sub->add_flag("--sql", options->sql, "print the generated SQL instead of answers");
   sub->add_flag("--explain", options->explain, "print SQLite's query plan instead of answers");
   sub->add_option("--dump-after", options->dump_after,
-                  "print what a compiler pass produced (lex, parse, resolve, check, lower)");
+                  "print what a compiler pass produced (lex, parse, resolve, check, plan, lower)");
   sub->add_option("--facts", options->facts, "load a relation from CSV: Name=file.csv (repeatable)");
   sub->add_option("-L,--lib,--library-dir", options->library_dirs,
                   "rule library directory (repeatable; default: the shipped lib/)");

@@ -19,7 +19,7 @@ struct sqlite3;
 namespace cramq::store {
 
 // The schema version this cramq writes and reads (PRAGMA user_version).
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 // The database file the CLI uses when -d is not given.
 inline constexpr const char* kDefaultDatabaseName = "episodes.db";
 

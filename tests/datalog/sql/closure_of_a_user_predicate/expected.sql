@@ -3,7 +3,7 @@ WITH RECURSIVE
     SELECT * FROM (VALUES (0, ?1, ?2), (0, ?2, ?3))),
   r_Edge_plus_2(ep, c0, c1) AS (
     SELECT 0, u1.c0, u1.c1 FROM r_Edge_2 AS u1
-    UNION SELECT 0, u2.c0, u3.c1 FROM r_Edge_plus_2 AS u2 CROSS JOIN r_Edge_2 AS u3 WHERE u2.c1 = u3.c0),
+    UNION SELECT 0, u3.c0, u2.c1 FROM r_Edge_2 AS u2 CROSS JOIN r_Edge_plus_2 AS u3 WHERE u2.c0 = u3.c1),
   r_q_Query_1(ep, c0) AS (
     SELECT DISTINCT 0, u4.c1 FROM r_Edge_plus_2 AS u4 WHERE u4.c0 = ?1)
 SELECT * FROM r_q_Query_1;

@@ -14,8 +14,8 @@ INSERT INTO temp.cramq_d_Odd_1 SELECT * FROM temp.cramq_r_Odd_1;
 -- repeat until no new rows:
   DELETE FROM temp.cramq_n_Even_1;
   DELETE FROM temp.cramq_n_Odd_1;
-  INSERT INTO temp.cramq_n_Even_1 SELECT 0, u2.c1 FROM temp.cramq_d_Odd_1 AS u1 CROSS JOIN temp.cramq_r_Succ_2 AS u2 WHERE u1.c0 = u2.c0 EXCEPT SELECT * FROM temp.cramq_r_Even_1;
-  INSERT INTO temp.cramq_n_Odd_1 SELECT 0, u4.c1 FROM temp.cramq_d_Even_1 AS u3 CROSS JOIN temp.cramq_r_Succ_2 AS u4 WHERE u3.c0 = u4.c0 EXCEPT SELECT * FROM temp.cramq_r_Odd_1;
+  INSERT INTO temp.cramq_n_Even_1 SELECT 0, u1.c1 FROM temp.cramq_r_Succ_2 AS u1 CROSS JOIN temp.cramq_d_Odd_1 AS u2 WHERE u1.c0 = u2.c0 EXCEPT SELECT * FROM temp.cramq_r_Even_1;
+  INSERT INTO temp.cramq_n_Odd_1 SELECT 0, u3.c1 FROM temp.cramq_r_Succ_2 AS u3 CROSS JOIN temp.cramq_d_Even_1 AS u4 WHERE u3.c0 = u4.c0 EXCEPT SELECT * FROM temp.cramq_r_Odd_1;
   DELETE FROM temp.cramq_d_Even_1;
   INSERT INTO temp.cramq_d_Even_1 SELECT DISTINCT * FROM temp.cramq_n_Even_1;
   INSERT INTO temp.cramq_r_Even_1 SELECT * FROM temp.cramq_d_Even_1;
