@@ -111,9 +111,6 @@ struct QueryEngine::Impl {
     in.include_dirs = library_dirs;
     in.stop_after = stop_after;
     in.statistics = &statistics;
-    if (options.timeout_seconds > 0)
-      in.deadline = std::chrono::steady_clock::now() +
-                    std::chrono::microseconds(static_cast<long long>(options.timeout_seconds * 1e6));
     return in;
   }
 
@@ -127,7 +124,12 @@ struct QueryEngine::Impl {
       for (const auto& row : c.rows)
         for (std::size_t i = 0; i < row.size(); ++i)
           if (c.types[i] == Type::kTerm) catalog.mark_stored(row[i]);
-    auto comp = compile(input(program, source_name, run_options, stop_after), &catalog, dialect.get());
+    CompileInput in = input(program, source_name, run_options, stop_after);
+    // --timeout covers compiling a run's program (not the library checked when the engine opens).
+    if (options.timeout_seconds > 0)
+      in.deadline = std::chrono::steady_clock::now() +
+                    std::chrono::microseconds(static_cast<long long>(options.timeout_seconds * 1e6));
+    auto comp = compile(in, &catalog, dialect.get());
     if (diagnostics) *diagnostics = comp->diagnostics;
     if (comp->timed_out) {
       status = Status::timeout("query timed out after " + format_float(options.timeout_seconds) +

@@ -52,6 +52,8 @@ cramq_add_test(NAME datalog_differential_tests SOURCES differential_test.cpp LIB
 cramq_add_test(NAME datalog_plan_tests SOURCES plan_test.cpp LIBS cramq_datalog_testing LABELS datalog)
 cramq_add_test(NAME datalog_permutation_tests SOURCES permutation_test.cpp
   LIBS cramq_datalog cramq_store cramq_log LABELS datalog)
+cramq_add_test(NAME datalog_compile_cost_tests SOURCES compile_cost_test.cpp LIBS cramq_datalog_testing GTest::gmock
+  LABELS datalog)
 cramq_add_test(NAME datalog_engine_tests SOURCES engine_test.cpp LIBS cramq_datalog_testing GTest::gmock LABELS datalog)
 cramq_add_test(NAME datalog_cli_tests SOURCES query_cli_test.cpp LIBS cramq_datalog_testing cramq_cli GTest::gmock LABELS datalog cli)
 add_dependencies(datalog_cli_tests cramq)
