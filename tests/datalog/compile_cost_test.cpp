@@ -15,7 +15,7 @@ namespace {
 TEST(CompileCost, TheDeadlineStopsCompilation) {
   std::string path;
   {
-    TestDb db("compile_deadline");
+    FixtureDb db(fixture_db_path("compile_deadline"));
     build_kitchen(db);
     path = db.path();
   }
@@ -35,7 +35,7 @@ TEST(CompileCost, TheDeadlineStopsCompilation) {
 TEST(CompileCost, WithoutADeadlineTheSameProgramAnswers) {
   std::string path;
   {
-    TestDb db("compile_no_deadline");
+    FixtureDb db(fixture_db_path("compile_no_deadline"));
     build_kitchen(db);
     path = db.path();
   }
