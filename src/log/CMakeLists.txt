@@ -2,6 +2,7 @@
 add_library(cramq_log
   byte_source.cpp
   chunk_builder.cpp
+  chunk_reader.cpp
   crc32c.cpp
   file_sink.cpp
   inspect.cpp

@@ -57,16 +57,29 @@ class MemorySource final : public ByteSource {
 }  // namespace
 
 Result<std::unique_ptr<ByteSource>> open_file_source(const std::string& path) {
-  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // #14 item 14: O_NONBLOCK, so that a FIFO (or a device) named like a log cannot block open(); the
+  // file type is checked on the descriptor before anything is read, and regular files ignore the flag.
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     int e = errno;
     if (e == ENOENT) return Status::not_found(path + ": no such file");
     return Status::io_error(path + ": cannot open: " + std::strerror(e));
   }
   struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+  if (::fstat(fd, &st) != 0) {
+    int e = errno;
     ::close(fd);
-    return Status::io_error(path + ": not a regular file");
+    return Status::io_error(path + ": cannot stat: " + std::strerror(e));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    const char* what = S_ISDIR(st.st_mode)    ? "a directory"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    return Status::invalid_argument(path + ": not a log file: " + what + ", not a regular file");
   }
   return std::unique_ptr<ByteSource>(
       std::make_unique<FileSource>(fd, static_cast<std::uint64_t>(st.st_size), path));

@@ -11,7 +11,7 @@ namespace cramq::log::detail {
 
 using format::ChunkType;
 
-ChunkBuilder::ChunkBuilder(FileSink& sink, bool zstd, int zstd_level, std::size_t chunk_bytes)
+ChunkBuilder::ChunkBuilder(Sink& sink, bool zstd, int zstd_level, std::size_t chunk_bytes)
     : sink_(sink), zstd_(zstd), zstd_level_(zstd_level), chunk_bytes_(chunk_bytes) {
   if (zstd_) cctx_ = ZSTD_createCCtx();
   payload_.reserve(chunk_bytes_ + format::kMaxRecordBody);

@@ -1,6 +1,6 @@
 // Builds the chunks of a log (docs/log-format.md, "Chunks"): collects encoded records, closes a chunk
 // when its payload reaches the configured size or on finish(), compresses with zstd when that makes it
-// smaller, checksums, writes through a FileSink, and keeps the chunk index for the summary.
+// smaller, checksums, writes through a Sink, and keeps the chunk index for the summary.
 // Internal to cramq_log; used by the writer's background thread only (not thread-safe).
 #pragma once
 
@@ -33,7 +33,7 @@ struct SummaryCounts {
 
 class ChunkBuilder {
  public:
-  ChunkBuilder(FileSink& sink, bool zstd, int zstd_level, std::size_t chunk_bytes);
+  ChunkBuilder(Sink& sink, bool zstd, int zstd_level, std::size_t chunk_bytes);
   ~ChunkBuilder();
   ChunkBuilder(const ChunkBuilder&) = delete;
   ChunkBuilder& operator=(const ChunkBuilder&) = delete;
@@ -64,7 +64,7 @@ class ChunkBuilder {
   Status emit(format::ChunkType type, const std::vector<std::uint8_t>& payload, std::uint32_t records,
               TimeNs t_min, TimeNs t_max, bool allow_compression);
 
-  FileSink& sink_;
+  Sink& sink_;
   bool zstd_;
   int zstd_level_;
   std::size_t chunk_bytes_;

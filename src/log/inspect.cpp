@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+
 namespace cramq::log {
 namespace {
 
@@ -20,6 +22,14 @@ class CollectingReporter final : public Reporter {
 };
 
 }  // namespace
+
+TimeNs LogInfo::duration() const {
+  if (stats.events == 0 || stats.last_time <= stats.first_time) return 0;
+  // Both are int64 and last > first, so the difference fits uint64.
+  std::uint64_t d =
+      static_cast<std::uint64_t>(stats.last_time) - static_cast<std::uint64_t>(stats.first_time);
+  return d > static_cast<std::uint64_t>(INT64_MAX) ? INT64_MAX : static_cast<TimeNs>(d);
+}
 
 double LogInfo::compression_ratio() const {
   if (stats.file_bytes == 0 || stats.bytes_uncompressed == 0) return 0.0;

@@ -3,14 +3,17 @@
 // so a failed convert leaves nothing behind.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 #include <optional>
 #include <random>
+#include <vector>
 
 #include "cramq/log/format.h"
 #include "cramq/log/jsonl.h"
+#include "json_scan.h"
 
 namespace cramq::log {
 namespace {
@@ -39,6 +42,12 @@ class Fields {
     if (!v->is_number_unsigned())
       return fail(std::string("\"") + name + "\" must be a non-negative integer"), 0;
     return v->get<std::uint64_t>();
+  }
+  // #14 item 21: an entity's own id; 0 means "none" in the format (docs/log-format.md, "Ids").
+  std::uint64_t nonzero_id(const char* name) {
+    std::uint64_t id_value = id(name);
+    if (ok() && id_value == 0) fail(std::string("\"") + name + "\" must not be 0 (0 means none)");
+    return id_value;
   }
   TimeNs time() {
     const Json* v = get("t");
@@ -75,7 +84,10 @@ class Fields {
     auto t = term_from_json(v);
     if (!t.is_ok()) return fail(what + ": " + t.status().message()), kNoTerm;
     TermId id = w_.term(*t);
-    if (id == kNoTerm) fail(what + ": term too deep or too large for the log format");
+    if (id == kNoTerm) {
+      fail(what +
+           ": term too deep or too large for the log format, or a pose with a NaN or infinite component");
+    }
     return id;
   }
   TermId term(const char* name, bool nullable = false) {
@@ -148,21 +160,21 @@ std::string emit_event(const Json& j, Writer& w) {
   if (type == "header") return "a header line is only allowed as the first line";
   TimeNs t = f.time();
   if (type == "task_begin") {
-    TaskId task = f.id("task"), parent = f.id("parent");
+    TaskId task = f.nonzero_id("task"), parent = f.id("parent");
     SymbolId name = f.symbol("name");
     TermId goal = f.term("goal", true);
     if (f.ok()) w.task_begin(task, parent, name, goal, t);
   } else if (type == "task_status") {
-    TaskId task = f.id("task");
+    TaskId task = f.nonzero_id("task");
     TaskStatus s = f.status("status", false);
     if (f.ok()) w.task_status(task, s, t);
   } else if (type == "task_end") {
-    TaskId task = f.id("task");
+    TaskId task = f.nonzero_id("task");
     TaskStatus s = f.status("outcome", true);
     TermId result = f.term("result", true);
     if (f.ok()) w.task_end(task, s, result, t);
   } else if (type == "failure") {
-    FailureId failure = f.id("failure");
+    FailureId failure = f.nonzero_id("failure");
     TaskId task = f.id("task");
     SymbolId cls = f.symbol("class");
     std::vector<FailureAttribute> attrs;
@@ -188,7 +200,7 @@ std::string emit_event(const Json& j, Writer& w) {
     TermId value = f.term("value");
     if (f.ok()) w.fluent(fluent, value, t);
   } else if (type == "designator_create") {
-    DesignatorId d = f.id("designator");
+    DesignatorId d = f.nonzero_id("designator");
     std::string dt = f.text("designator_type");
     DesignatorType dtype = DesignatorType::kObject;
     if (dt == "location") {
@@ -208,15 +220,15 @@ std::string emit_event(const Json& j, Writer& w) {
     }
     if (f.ok()) w.designator_create(d, dtype, props, t);
   } else if (type == "designator_property") {
-    DesignatorId d = f.id("designator");
+    DesignatorId d = f.nonzero_id("designator");
     TermId p = f.term("property");
     bool asserted = f.boolean("asserted");
     if (f.ok()) w.designator_property(d, p, asserted, t);
   } else if (type == "designator_equate") {
-    DesignatorId d = f.id("designator"), prev = f.id("previous");
+    DesignatorId d = f.nonzero_id("designator"), prev = f.nonzero_id("previous");
     if (f.ok()) w.designator_equate(d, prev, t);
   } else if (type == "designator_resolve") {
-    DesignatorId d = f.id("designator");
+    DesignatorId d = f.nonzero_id("designator");
     TermId v = f.term("value");
     if (f.ok()) w.designator_resolve(d, v, t);
   } else if (type == "occasion_begin" || type == "occasion_end") {
@@ -232,8 +244,10 @@ std::string emit_event(const Json& j, Writer& w) {
       auto term = term_from_json(Json{{"pose", *p}});
       if (!term.is_ok()) {
         f.fail("\"pose\": " + term.status().message());
+      } else if (const Pose& pose = term->pose_value();
+                 !pose.position.allFinite() || !pose.orientation.coeffs().allFinite()) {
+        f.fail("\"pose\": a component is NaN or infinite; a pose sample must be finite");  // #14 item 3
       } else if (f.ok()) {
-        const Pose& pose = term->pose_value();
         w.pose(frame, t, pose.position, pose.orientation);
       }
     }
@@ -262,9 +276,43 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
   auto where = [&](const std::string& what) {
     return Status::invalid_argument(in_name + ":" + std::to_string(line_no) + ": " + what);
   };
+  std::uint64_t first_line = 0;  // the first non-empty line, the only one that may be a header
   auto parse = [&](const std::string& text) -> Result<Json> {
-    Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
+    // #14 items 1 and 21: bounded nesting (the term and metadata walks recurse), integers that fit 64
+    // bits (the parser would make a float of them), each key once per object (the parser keeps the last).
+    if (std::size_t col = detail::json_integer_out_of_range(text); col != 0) {
+      return where("column " + std::to_string(col) + ": integer out of the 64-bit range");
+    }
+    bool too_deep = false;
+    std::string duplicate;
+    std::vector<std::vector<std::string>> keys;
+    auto callback = [&](int depth, nlohmann::json::parse_event_t event, Json& parsed) {
+      using Event = nlohmann::json::parse_event_t;
+      if (static_cast<std::size_t>(depth) > detail::kMaxJsonLineDepth) {
+        too_deep = true;
+        return false;
+      }
+      if (event == Event::object_start) {
+        keys.emplace_back();
+      } else if (event == Event::object_end && !keys.empty()) {
+        keys.pop_back();
+      } else if (event == Event::key && !keys.empty()) {
+        const auto& key = parsed.get_ref<const std::string&>();
+        auto& seen = keys.back();
+        if (duplicate.empty() && std::find(seen.begin(), seen.end(), key) != seen.end()) duplicate = key;
+        seen.push_back(key);
+      }
+      return true;
+    };
+    Json j = Json::parse(text, callback, /*allow_exceptions=*/false);
+    if (too_deep) {
+      bool header = line_no == first_line && text.find("\"header\"") != std::string::npos;
+      return where(std::string(header ? "metadata" : "line") + " nested too deeply (more than " +
+                   std::to_string(header ? detail::kMaxMetadataDepth : detail::kMaxJsonLineDepth) +
+                   " levels)");
+    }
     if (j.is_discarded()) return where("not valid JSON");
+    if (!duplicate.empty()) return where("duplicate key \"" + duplicate + "\"");
     if (!j.is_object()) return where("a line must be a JSON object");
     return j;
   };
@@ -275,6 +323,7 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    first_line = line_no;
     auto j = parse(line);
     if (!j.is_ok()) return j.status();
     if (j->value("type", "") == "header") {
@@ -292,6 +341,10 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
       if (j->contains("metadata")) {
         if (!(*j)["metadata"].is_object()) return where("\"metadata\" must be a JSON object");
         info.metadata_json = (*j)["metadata"].dump();
+        if (detail::json_depth(info.metadata_json, detail::kMaxMetadataDepth) > detail::kMaxMetadataDepth) {
+          return where("metadata nested too deeply (more than " + std::to_string(detail::kMaxMetadataDepth) +
+                       " levels)");
+        }
       }
       if (j->contains("format")) {
         const Json& fv = (*j)["format"];

@@ -26,8 +26,11 @@
 #include "chunk_builder.h"
 #include "crc32c.h"
 #include "file_sink.h"
+#include "json_scan.h"
 #include "raw_records.h"
 #include "thread_buffer.h"
+#include "utf8_cut.h"
+#include "writer_testing.h"
 
 namespace cramq::log {
 namespace {
@@ -76,12 +79,13 @@ enum class State : int { kRunning = 0, kFailed = 1, kClosed = 2 };
 
 class WriterImpl final : public Writer {
  public:
-  WriterImpl(const WriterOptions& options, const Uuid& uuid)
+  WriterImpl(const WriterOptions& options, const Uuid& uuid, std::unique_ptr<detail::Sink> sink)
       : options_(options),
         uuid_(uuid),
         serial_(++g_writer_serial),
         buffer_bytes_(round_up_pow2(std::max(options.thread_buffer_bytes, kMinThreadBuffer))),
-        chunks_(sink_, options.compression == Compression::kZstd, options.zstd_level,
+        sink_(std::move(sink)),
+        chunks_(*sink_, options.compression == Compression::kZstd, options.zstd_level,
                 std::clamp<std::size_t>(options.chunk_bytes, format::kMinChunkBytes,
                                         format::kMaxChunkPayload / 2)) {
     term_info_.push_back({});  // id 0: none
@@ -90,7 +94,6 @@ class WriterImpl final : public Writer {
   ~WriterImpl() override { (void)close(); }
 
   Status start(const EpisodeInfo& episode) {
-    CRAMQ_RETURN_IF_ERROR(sink_.open(options_.path, options_.null_sink));
     std::int64_t wall = episode.wall_clock_start_ns;
     if (wall == 0) {
       wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -110,9 +113,9 @@ class WriterImpl final : public Writer {
     std::uint8_t crc[4];
     detail::store_u32(crc, detail::crc32c(h.data(), h.size()));
     h.insert(h.end(), crc, crc + 4);
-    CRAMQ_RETURN_IF_ERROR(sink_.write(h.data(), h.size()));
-    if (options_.sync_to_disk) CRAMQ_RETURN_IF_ERROR(sink_.sync());
-    bytes_written_.store(sink_.offset());
+    CRAMQ_RETURN_IF_ERROR(sink_->write(h.data(), h.size()));
+    if (options_.sync_to_disk) CRAMQ_RETURN_IF_ERROR(sink_->sync());
+    bytes_written_.store(sink_->offset());
     thread_ = std::thread([this] { background(); });
     std::lock_guard lock(mu_);
     started_ = true;
@@ -156,7 +159,8 @@ class WriterImpl final : public Writer {
     key_.clear();
     ByteWriter w(key_);
     w.u8(static_cast<std::uint8_t>(TermKind::kString));
-    w.bytes(value.data(), std::min(value.size(), format::kMaxSymbolBytes));
+    value = detail::utf8_prefix(value, format::kMaxSymbolBytes);
+    w.bytes(value.data(), value.size());
     return term_locked({1, 1});
   }
   TermId compound(std::string_view functor, std::span<const TermId> args) override {
@@ -229,11 +233,17 @@ class WriterImpl final : public Writer {
   }
   void event(TermId event, TimeNs t) override { emit(RecordType::kEvent, detail::RawTermEvent{t, event}); }
   void pose(SymbolId frame, TimeNs t, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) override {
+    // #14 item 3: a NaN or infinite component cannot be stored or compared downstream; the sample is
+    // not logged and is counted (WriterStats::values_rejected), the log goes on.
+    if (!p.allFinite() || !q.coeffs().allFinite()) {
+      values_rejected_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
     emit(RecordType::kPoseSample,
          detail::RawPose{t, {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()}, frame});
   }
   void annotation(SymbolId key, std::string_view text, TimeNs t) override {
-    auto n = static_cast<std::uint32_t>(std::min(text.size(), format::kMaxAnnotationBytes));
+    auto n = static_cast<std::uint32_t>(detail::utf8_prefix(text, format::kMaxAnnotationBytes).size());
     emit(RecordType::kAnnotation, detail::RawAnnotation{t, key, n}, text.data(), n);
   }
 
@@ -284,12 +294,12 @@ class WriterImpl final : public Writer {
         counts.terms = term_info_.size() - 1;
       }
       s = chunks_.write_summary(counts);
-      if (s.is_ok() && options_.sync_to_disk) s = sink_.sync();
-      if (s.is_ok()) s = sink_.close();
-      bytes_written_.store(sink_.offset());
+      if (s.is_ok() && options_.sync_to_disk) s = sink_->sync();
+      if (s.is_ok()) s = sink_->close();
+      bytes_written_.store(sink_->offset());
       chunks_written_.store(chunks_.chunks());
     } else {
-      (void)sink_.close();
+      (void)sink_->close();
     }
     lock.lock();
     if (status_.is_ok() && !s.is_ok()) status_ = s;
@@ -309,6 +319,7 @@ class WriterImpl final : public Writer {
     s.chunks = chunks_written_.load();
     s.bytes_uncompressed = bytes_uncompressed_.load();
     s.bytes_written = bytes_written_.load();
+    s.values_rejected = values_rejected_.load();
     return s;
   }
 
@@ -413,8 +424,8 @@ class WriterImpl final : public Writer {
     Status s = encode_definitions();
     if (s.is_ok()) s = encode_events();
     if (s.is_ok()) s = chunks_.finish();
-    if (s.is_ok() && options_.sync_to_disk) s = sink_.sync();
-    bytes_written_.store(sink_.offset());
+    if (s.is_ok() && options_.sync_to_disk) s = sink_->sync();
+    bytes_written_.store(sink_->offset());
     bytes_uncompressed_.store(chunks_.bytes_uncompressed());
     chunks_written_.store(chunks_.chunks());
     if (!s.is_ok()) status_ok_cached_ = false;
@@ -589,7 +600,7 @@ class WriterImpl final : public Writer {
 
   // ---------- interning (intern_mu_ held) ----------
   SymbolId symbol_locked(std::string_view text) {
-    text = text.substr(0, std::min(text.size(), format::kMaxSymbolBytes));
+    text = detail::utf8_prefix(text, format::kMaxSymbolBytes);
     auto it = symbols_.find(text);
     if (it != symbols_.end()) return it->second;
     auto id = static_cast<SymbolId>(symbols_.size() + 1);
@@ -644,6 +655,10 @@ class WriterImpl final : public Writer {
   }
 
   TermId pose_locked(const Pose& pose) {
+    if (!pose.position.allFinite() || !pose.orientation.coeffs().allFinite()) {  // #14 item 3
+      values_rejected_.fetch_add(1, std::memory_order_relaxed);
+      return kNoTerm;
+    }
     key_.clear();
     ByteWriter w(key_);
     w.u8(static_cast<std::uint8_t>(TermKind::kPose));
@@ -673,10 +688,12 @@ class WriterImpl final : public Writer {
         w.u8(static_cast<std::uint8_t>(TermKind::kFloat));
         w.f64(t.float_value());
         return term_locked({1, 1});
-      case TermKind::kString:
+      case TermKind::kString: {
         w.u8(static_cast<std::uint8_t>(TermKind::kString));
-        w.bytes(t.name().data(), std::min(t.name().size(), format::kMaxSymbolBytes));
+        std::string_view text = detail::utf8_prefix(t.name(), format::kMaxSymbolBytes);
+        w.bytes(text.data(), text.size());
         return term_locked({1, 1});
+      }
       case TermKind::kDesignator:
         w.u8(static_cast<std::uint8_t>(TermKind::kDesignator));
         w.varint(t.designator_id());
@@ -707,7 +724,7 @@ class WriterImpl final : public Writer {
   const std::uint64_t serial_;
   const std::size_t buffer_bytes_;
 
-  detail::FileSink sink_;
+  std::unique_ptr<detail::Sink> sink_;
   detail::ChunkBuilder chunks_;
 
   std::atomic<int> state_{static_cast<int>(State::kRunning)};
@@ -748,18 +765,21 @@ class WriterImpl final : public Writer {
   bool status_ok_cached_ = true;
 
   std::atomic<std::uint64_t> events_{0};
+  std::atomic<std::uint64_t> values_rejected_{0};
   std::atomic<std::uint64_t> chunks_written_{0};
   std::atomic<std::uint64_t> bytes_uncompressed_{0};
   std::atomic<std::uint64_t> bytes_written_{0};
 };
 
-}  // namespace
-
-Result<std::unique_ptr<Writer>> Writer::open(const WriterOptions& options, const EpisodeInfo& episode) {
-  if (!options.null_sink && options.path.empty())
-    return Status::invalid_argument("log writer: no path given");
+// What Writer::open refuses before it creates anything.
+Status check_writer_arguments(const WriterOptions& options, const EpisodeInfo& episode) {
   if (episode.metadata_json.size() > format::kMaxMetadataBytes) {
     return Status::invalid_argument("log writer: episode metadata is larger than 1 MiB");
+  }
+  // #14 item 1: readers refuse deeper metadata (every tool walks it recursively).
+  if (detail::json_depth(episode.metadata_json, detail::kMaxMetadataDepth) > detail::kMaxMetadataDepth) {
+    return Status::invalid_argument("log writer: episode metadata nested too deeply (more than " +
+                                    std::to_string(detail::kMaxMetadataDepth) + " levels)");
   }
   auto meta = nlohmann::json::parse(episode.metadata_json, nullptr, /*allow_exceptions=*/false);
   if (meta.is_discarded() || !meta.is_object()) {
@@ -768,11 +788,33 @@ Result<std::unique_ptr<Writer>> Writer::open(const WriterOptions& options, const
   if (options.flush_interval.count() <= 0) {
     return Status::invalid_argument("log writer: flush interval must be positive");
   }
+  return Status::ok();
+}
+
+}  // namespace
+
+namespace detail {
+
+Result<std::unique_ptr<Writer>> open_writer_with_sink(const WriterOptions& options,
+                                                      const EpisodeInfo& episode,
+                                                      std::unique_ptr<Sink> sink) {
+  CRAMQ_RETURN_IF_ERROR(check_writer_arguments(options, episode));
   Uuid uuid = episode.uuid;
   if (std::all_of(uuid.begin(), uuid.end(), [](std::uint8_t b) { return b == 0; })) uuid = random_uuid();
-  auto writer = std::make_unique<WriterImpl>(options, uuid);
+  auto writer = std::make_unique<WriterImpl>(options, uuid, std::move(sink));
   CRAMQ_RETURN_IF_ERROR(writer->start(episode));
   return std::unique_ptr<Writer>(std::move(writer));
+}
+
+}  // namespace detail
+
+Result<std::unique_ptr<Writer>> Writer::open(const WriterOptions& options, const EpisodeInfo& episode) {
+  if (!options.null_sink && options.path.empty())
+    return Status::invalid_argument("log writer: no path given");
+  CRAMQ_RETURN_IF_ERROR(check_writer_arguments(options, episode));
+  auto sink = detail::open_file_sink(options.path, options.null_sink);
+  if (!sink.is_ok()) return sink.status();
+  return detail::open_writer_with_sink(options, episode, std::move(sink).value());
 }
 
 }  // namespace cramq::log

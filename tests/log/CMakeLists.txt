@@ -1,5 +1,5 @@
 cramq_add_test(NAME log_tests
-  SOURCES round_trip_test.cpp damage_test.cpp crash_test.cpp jsonl_test.cpp
+  SOURCES round_trip_test.cpp damage_test.cpp crash_test.cpp jsonl_test.cpp reliability_test.cpp fault_injection_test.cpp
   LIBS cramq_log
   LABELS log)
 # The damage tests build bytes with the library's own CRC and field helpers.

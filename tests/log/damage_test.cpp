@@ -8,77 +8,10 @@
 #include "cramq/log/format.h"
 #include "crc32c.h"
 #include "log_test_util.h"
+#include "small_log.h"
 
 namespace cramq::log::testing {
 namespace {
-
-// A log of three record chunks (one per flush) and a summary; events carry their index as task id.
-struct SmallLog {
-  std::vector<std::uint8_t> bytes;
-  std::vector<std::uint64_t> chunk_offsets;  // record chunks, then the summary chunk
-  std::vector<int> events_per_chunk;
-  std::vector<std::string> expected;
-};
-
-std::vector<std::uint64_t> find_chunks(const std::vector<std::uint8_t>& b) {
-  std::vector<std::uint64_t> out;
-  for (std::size_t i = 0; i + format::kChunkSync.size() <= b.size(); ++i) {
-    if (std::equal(format::kChunkSync.begin(), format::kChunkSync.end(),
-                   b.begin() + static_cast<std::ptrdiff_t>(i))) {
-      out.push_back(i);
-    }
-  }
-  return out;
-}
-
-SmallLog make_small_log(const TempDir& dir, Compression compression = Compression::kZstd,
-                        std::vector<int> groups = {3, 4, 5}) {
-  std::string path = dir.file("small.cramlog");
-  WriterOptions o = test_options(path);
-  o.flush_interval = std::chrono::milliseconds(60'000);  // chunks only at flush()
-  o.compression = compression;
-  auto w = Writer::open(o, {});
-  EXPECT_TRUE(w.is_ok());
-  SymbolId name = (*w)->symbol("achieve");
-  TermId goal = (*w)->term(Term::compound("Achieve", {Term::atom("Cup1")}));
-  SmallLog log;
-  int index = 0;
-  for (int n : groups) {
-    for (int i = 0; i < n; ++i, ++index) {
-      TaskBegin e{static_cast<TaskId>(index + 1), kNoTask, name, goal, index * 1000};
-      (*w)->task_begin(e.task, e.parent, e.name, e.goal, e.t);
-      log.expected.push_back(describe(e));
-    }
-    EXPECT_TRUE((*w)->flush().is_ok());
-    log.events_per_chunk.push_back(n);
-  }
-  EXPECT_TRUE((*w)->close().is_ok());
-  log.bytes = read_bytes(path);
-  log.chunk_offsets = find_chunks(log.bytes);
-  EXPECT_EQ(log.chunk_offsets.size(), groups.size() + 1);
-  return log;
-}
-
-ReadAll read_bytes_log(std::vector<std::uint8_t> bytes, RecordingReporter* reporter) {
-  auto r = Reader::open_bytes(std::move(bytes), reporter);
-  if (!r.is_ok()) {
-    ReadAll out;
-    out.status = r.status();
-    return out;
-  }
-  return read_all(**r);
-}
-
-std::vector<std::string> without_chunk(const SmallLog& log, std::size_t chunk) {
-  std::vector<std::string> out;
-  std::size_t k = 0;
-  for (std::size_t c = 0; c < log.events_per_chunk.size(); ++c) {
-    for (int i = 0; i < log.events_per_chunk[c]; ++i, ++k) {
-      if (c != chunk) out.push_back(log.expected[k]);
-    }
-  }
-  return out;
-}
 
 void expect_chunk_dropped(const SmallLog& log, std::vector<std::uint8_t> damaged, std::size_t chunk) {
   RecordingReporter reporter;
@@ -319,16 +252,19 @@ TEST(LogDamage, NewerMinorVersionIsRead) {
 TEST(LogDamage, UnknownRecordTypeIsSkipped) {
   TempDir dir;
   SmallLog log = make_small_log(dir, Compression::kNone);
-  // Insert a record of type 99 (a newer minor version's) at the start of chunk 1, then fix lengths
-  // and both CRCs as a writer of that version would have written them.
+  // Insert a record of type 99 (a newer minor version's) at the start of the last record chunk, then
+  // fix lengths, the record count and both CRCs as a writer of that version would have written them
+  // (the last one, so that the summary's chunk index stays right).
   std::vector<std::uint8_t> b = log.bytes;
-  const std::size_t c = log.chunk_offsets[1];
+  const std::size_t c = log.chunk_offsets[2];
   const std::uint8_t unknown[] = {99, 3, 'x', 'y', 'z'};
   b.insert(b.begin() + static_cast<std::ptrdiff_t>(c + format::kChunkHeaderSize), std::begin(unknown),
            std::end(unknown));
   std::uint32_t len = detail::load_u32(&b[c + format::kChunkStoredLengthOffset]) + sizeof unknown;
   detail::store_u32(&b[c + format::kChunkStoredLengthOffset], len);
   detail::store_u32(&b[c + format::kChunkUncompressedLengthOffset], len);
+  detail::store_u32(&b[c + format::kChunkRecordCountOffset],
+                    detail::load_u32(&b[c + format::kChunkRecordCountOffset]) + 1);
   detail::store_u32(&b[c + format::kChunkPayloadCrcOffset],
                     detail::crc32c(&b[c + format::kChunkHeaderSize], len));
   detail::store_u32(&b[c + format::kChunkHeaderCrcOffset],

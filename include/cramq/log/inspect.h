@@ -28,7 +28,9 @@ struct LogInfo {
   std::array<std::uint64_t, std::variant_size_v<Record>> counts{};
   ReadStats stats;
   std::vector<DamageReport> reports;
-  TimeNs duration() const { return stats.events == 0 ? 0 : stats.last_time - stats.first_time; }
+  // last_time - first_time, saturated at INT64_MAX: the times are any int64, so the difference can
+  // exceed int64 (#14 item 21).
+  TimeNs duration() const;
   // Uncompressed record bytes per byte of file (0 for an empty log).
   double compression_ratio() const;
 };

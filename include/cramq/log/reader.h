@@ -43,6 +43,7 @@ struct ReadStats {
   std::uint64_t events = 0;           // event records yielded
   std::uint64_t events_dropped = 0;   // yielded nothing because an id they use was lost
   std::uint64_t unknown_records = 0;  // skipped: type unknown to this reader
+  std::uint64_t values_rejected = 0;  // pose samples and pose terms with a NaN or infinite component
   std::uint64_t bytes_uncompressed = 0;
   std::uint64_t file_bytes = 0;
   bool has_summary = false;

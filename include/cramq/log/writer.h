@@ -57,11 +57,16 @@ struct WriterStats {
   std::uint64_t chunks = 0;
   std::uint64_t bytes_uncompressed = 0;
   std::uint64_t bytes_written = 0;
+  // Pose samples not logged and pose terms not interned (kNoTerm) because a component was NaN or
+  // infinite: such a value cannot be stored or compared downstream, and one of them must not cost the
+  // episode (readers drop any that reach a file, docs/log-format.md).
+  std::uint64_t values_rejected = 0;
 };
 
 class Writer {
  public:
-  // Creates the file (truncating an existing one) and writes the header.
+  // Creates the file (truncating an existing one) and writes the header. Refused (InvalidArgument):
+  // metadata that is not a JSON object, larger than 1 MiB or nested deeper than 64 levels.
   static Result<std::unique_ptr<Writer>> open(const WriterOptions& options, const EpisodeInfo& episode);
   virtual ~Writer() = default;  // closes (errors are then only visible through status() before)
 
@@ -101,7 +106,9 @@ class Writer {
   virtual void event(TermId event, TimeNs t) = 0;
   virtual void pose(SymbolId frame, TimeNs t, const Eigen::Vector3d& position,
                     const Eigen::Quaterniond& orientation) = 0;
-  // Text longer than kMaxAnnotationBytes (format.h) is cut there.
+  // Text longer than kMaxAnnotationBytes (format.h) is cut there, on a UTF-8 character boundary (so
+  // are symbols and strings at kMaxSymbolBytes). A pose with a NaN or infinite component is not
+  // logged; it is counted in WriterStats::values_rejected.
   virtual void annotation(SymbolId key, std::string_view text, TimeNs t) = 0;
 
   // Blocks until every event submitted before the call is written; returns the first error seen.
