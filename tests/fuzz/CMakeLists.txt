@@ -21,3 +21,10 @@ cramq_add_fuzzer(fuzz_log_reader SOURCES log_reader_fuzz.cpp LIBS cramq_log)
 
 add_executable(fuzz_log_reader_seeds log_reader_seeds.cpp)
 target_link_libraries(fuzz_log_reader_seeds PRIVATE cramq_log cramq_warnings)
+
+# Record level: the input's chunk payloads are framed with valid CRCs by the harness.
+cramq_add_fuzzer(fuzz_log_records SOURCES log_records_fuzz.cpp LIBS cramq_log)
+target_include_directories(fuzz_log_records PRIVATE ${PROJECT_SOURCE_DIR}/src/log)
+add_executable(fuzz_log_records_seeds log_records_seeds.cpp)
+target_link_libraries(fuzz_log_records_seeds PRIVATE cramq_log cramq_warnings)
+target_include_directories(fuzz_log_records_seeds PRIVATE ${PROJECT_SOURCE_DIR}/src/log)

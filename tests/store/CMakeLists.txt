@@ -13,3 +13,8 @@ cramq_add_test(NAME store_cli_tests
   LIBS cramq_cli cramq_store cramq_log SQLite::SQLite3
   LABELS store cli)
 add_dependencies(store_cli_tests cramq)
+# SQLite write errors injected by a test VFS during import (issue 14).
+cramq_add_test(NAME store_io_error_tests
+  SOURCES io_error_test.cpp
+  LIBS cramq_store cramq_log SQLite::SQLite3
+  LABELS store)

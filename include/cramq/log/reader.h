@@ -1,12 +1,16 @@
 // cramq::log::Reader — streaming, CRC-checked reading of an episode log, with salvage.
 //
 // Memory stays bounded by one chunk (plus the interning tables) whatever the file size.
-// Damage handling (also in docs/log-format.md): a torn tail — the normal result of a crash — yields
-// every complete chunk and one report "truncated at byte N". A chunk whose CRC fails is dropped whole
-// (its length field is then not trusted); the reader reports the byte offset and the bytes skipped and
-// resumes at the next sync marker whose chunk verifies. Records of unknown type are skipped (a newer
-// minor version). A newer major version is refused by open(). Events whose symbol or term ids were
-// defined only in a dropped chunk are dropped too and counted.
+// Damage handling (each case in docs/log-format.md, "Reading damaged files"): a torn tail — the normal
+// result of a crash — yields every complete chunk and one report "truncated at byte N". A chunk whose
+// CRC fails is dropped whole (its length field is then not trusted); the reader reports the byte
+// offset and the bytes skipped and resumes at the next sync marker whose chunk verifies. The first
+// chunk must be sequence 0 and each one follows the previous (gaps are reported, a repeated chunk is
+// dropped); the summary and trailer are checked against the chunks read. A second file header (two
+// logs concatenated) ends the episode: the rest is reported as skipped, never mixed in. Records of
+// unknown type are skipped (a newer minor version). A newer major version is refused by open(), and so
+// is a path that is not a regular file (without blocking on a FIFO). Events whose symbol or term ids
+// were defined only in a dropped chunk are dropped too and counted; so are poses with a NaN component.
 // The reader never prints: it tells the Reporter it is given. Not thread-safe; one reader per thread.
 #pragma once
 
