@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 
 #include <cstring>
+#include <iostream>
 
 #include "cramq/store/database.h"
 #include "cramq/store/importer.h"
@@ -134,6 +135,7 @@ TEST(StoreIoErrors, ImportFailsCleanlyAtEveryWrite) {  // #14 structural fix: fa
   write_pose_log(b, 2, 4, 300);
   FaultVfs vfs;
   bool succeeded = false;
+  int failures = 0;
   for (int n = 0; n < 2000 && !succeeded; n += (n < 60 ? 1 : 13)) {
     const std::string path = dir.file("db-" + std::to_string(n) + ".sqlite");
     {
@@ -149,11 +151,13 @@ TEST(StoreIoErrors, ImportFailsCleanlyAtEveryWrite) {  // #14 structural fix: fa
       g_writes_left = n;
       auto second = import_log(**db, b);
       g_writes_left = -1;
+      ASSERT_TRUE(n > 0 || !second.is_ok()) << "the fault VFS is not in use";
       if (second.is_ok()) {
         succeeded = true;
         EXPECT_FALSE(second->already_present);
         continue;
       }
+      ++failures;
       EXPECT_EQ(second.status().code(), StatusCode::kIOError) << n << ": " << second.status().to_string();
     }
     EXPECT_EQ(counts_of(path), before) << "writes allowed: " << n;
@@ -165,6 +169,8 @@ TEST(StoreIoErrors, ImportFailsCleanlyAtEveryWrite) {  // #14 structural fix: fa
     EXPECT_FALSE(again->already_present) << n;
   }
   EXPECT_TRUE(succeeded) << "the import never got enough writes";
+  EXPECT_GT(failures, 10);  // the import writes many times: the early ones all failed
+  std::cout << "import failed cleanly at " << failures << " write counts\n";
 }
 
 }  // namespace
