@@ -17,9 +17,10 @@ inline constexpr std::size_t kMaxJsonLineDepth = 2 * 256 + 16;
 
 // The deepest nesting of objects and arrays in `text`; it stops counting (and returns limit + 1) as
 // soon as the limit is passed. Text that is not valid JSON gets a meaningless but bounded answer.
-inline std::size_t json_depth(std::string_view text, std::size_t limit) {
-  std::size_t depth = 0;
-  std::size_t deepest = 0;
+// Calls `f(text, i)` for each index i of `text` outside JSON strings; `f` returns the index to go
+// on from (at least i), or text.size() to stop.
+template <typename F>
+void for_each_outside_strings(std::string_view text, F f) {
   bool in_string = false;
   for (std::size_t i = 0; i < text.size(); ++i) {
     char c = text[i];
@@ -29,18 +30,28 @@ inline std::size_t json_depth(std::string_view text, std::size_t limit) {
       } else if (c == '"') {
         in_string = false;
       }
-      continue;
-    }
-    if (c == '"') {
+    } else if (c == '"') {
       in_string = true;
-    } else if (c == '{' || c == '[') {
+    } else {
+      i = f(text, i);
+    }
+  }
+}
+
+inline std::size_t json_depth(std::string_view text, std::size_t limit) {
+  std::size_t depth = 0;
+  std::size_t deepest = 0;
+  for_each_outside_strings(text, [&](std::string_view t, std::size_t i) {
+    char c = t[i];
+    if (c == '{' || c == '[') {
       if (++depth > deepest) deepest = depth;
-      if (deepest > limit) return limit + 1;
+      if (deepest > limit) return t.size();
     } else if ((c == '}' || c == ']') && depth > 0) {
       --depth;
     }
-  }
-  return deepest;
+    return i;
+  });
+  return deepest > limit ? limit + 1 : deepest;
 }
 
 // The 1-based column of the first integer literal (no fraction, no exponent) outside strings that is
@@ -48,36 +59,28 @@ inline std::size_t json_depth(std::string_view text, std::size_t limit) {
 inline std::size_t json_integer_out_of_range(std::string_view text) {
   static constexpr std::string_view kMaxNegative = "9223372036854775808";   // -INT64_MIN
   static constexpr std::string_view kMaxPositive = "18446744073709551615";  // UINT64_MAX
-  bool in_string = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    char c = text[i];
-    if (in_string) {
-      if (c == '\\') {
-        ++i;
-      } else if (c == '"') {
-        in_string = false;
-      }
-      continue;
-    }
-    if (c == '"') {
-      in_string = true;
-      continue;
-    }
-    const bool minus = c == '-';
-    if (!minus && !(c >= '0' && c <= '9')) continue;
-    std::size_t start = i;
+  std::size_t column = 0;
+  for_each_outside_strings(text, [&](std::string_view t, std::size_t i) {
+    const bool minus = t[i] == '-';
+    if (!minus && !(t[i] >= '0' && t[i] <= '9')) return i;
     std::size_t digits = minus ? i + 1 : i;
     std::size_t end = digits;
-    while (end < text.size() && text[end] >= '0' && text[end] <= '9') ++end;
-    bool is_float = end < text.size() && (text[end] == '.' || text[end] == 'e' || text[end] == 'E');
-    std::string_view number = text.substr(digits, end - digits);
+    while (end < t.size() && t[end] >= '0' && t[end] <= '9') ++end;
+    bool is_float = end < t.size() && (t[end] == '.' || t[end] == 'e' || t[end] == 'E');
+    std::string_view number = t.substr(digits, end - digits);
     std::string_view limit = minus ? kMaxNegative : kMaxPositive;
     if (!is_float && (number.size() > limit.size() || (number.size() == limit.size() && number > limit))) {
-      return start + 1;
+      column = i + 1;
+      return t.size();
     }
-    i = end == start ? start : end - 1;
-  }
-  return 0;
+    // Skip the rest of the number (fraction, exponent), whose digits are no integer of their own.
+    while (end < t.size() && ((t[end] >= '0' && t[end] <= '9') || t[end] == '.' || t[end] == 'e' ||
+                              t[end] == 'E' || t[end] == '+' || t[end] == '-')) {
+      ++end;
+    }
+    return end == i ? i : end - 1;
+  });
+  return column;
 }
 
 }  // namespace cramq::log::detail

@@ -158,14 +158,14 @@ TEST(LogDamage, GarbageBetweenChunksIsSkippedAndReported) {
 TEST(LogDamage, ChunkCutOutCleanlyIsReportedAsMissing) {
   TempDir dir;
   SmallLog log = make_small_log(dir);
-  auto damaged = log.bytes;
-  damaged.erase(damaged.begin() + static_cast<std::ptrdiff_t>(log.chunk_offsets[1]),
-                damaged.begin() + static_cast<std::ptrdiff_t>(log.chunk_offsets[2]));
   RecordingReporter reporter;
-  ReadAll got = read_bytes_log(damaged, &reporter);
+  ReadAll got = read_bytes_log(without_chunk_bytes(log, 1, 2), &reporter);
   EXPECT_EQ(got.events, without_chunk(log, 1));
   ASSERT_EQ(reporter.corruptions(), 1);
-  EXPECT_NE(reporter.reports[0].reason.find("missing"), std::string::npos);
+  // #14 item 6: the warning says what was expected ("jumps from 1 to 2" before).
+  EXPECT_NE(reporter.reports[0].reason.find("chunk sequence: expected 1, found 2: chunks are missing"),
+            std::string::npos)
+      << reporter.reports[0].reason;
   EXPECT_EQ(got.stats.integrity, Integrity::kDamaged);
 }
 

@@ -182,11 +182,8 @@ TEST(LogReliability, ReaderDropsANanPoseSampleAndCountsIt) {  // #14 item 3
 TEST(LogReliability, LogWithoutItsFirstChunkIsDamaged) {  // #14 item 4
   TempDir dir;
   SmallLog log = make_small_log(dir);
-  auto b = log.bytes;
-  b.erase(b.begin() + static_cast<std::ptrdiff_t>(log.chunk_offsets[0]),
-          b.begin() + static_cast<std::ptrdiff_t>(log.chunk_offsets[1]));
   RecordingReporter reporter;
-  ReadAll got = read_bytes_log(b, &reporter);
+  ReadAll got = read_bytes_log(without_chunk_bytes(log, 0, 1), &reporter);
   EXPECT_EQ(got.stats.integrity, Integrity::kDamaged);
   EXPECT_TRUE(has_reason(reporter, "chunk sequence: expected 0, found 1")) << reasons(reporter);
 }
@@ -224,10 +221,8 @@ TEST(LogReliability, SummaryIndexThatDoesNotMatchIsDamaged) {  // #14 item 4
   // Chunk 1 cut out and the later sequence numbers renumbered: only the summary can tell.
   TempDir dir;
   SmallLog log = make_small_log(dir);
-  auto b = log.bytes;
+  auto b = without_chunk_bytes(log, 1, 2);
   const std::uint64_t cut = log.chunk_offsets[2] - log.chunk_offsets[1];
-  b.erase(b.begin() + static_cast<std::ptrdiff_t>(log.chunk_offsets[1]),
-          b.begin() + static_cast<std::ptrdiff_t>(log.chunk_offsets[2]));
   for (std::size_t k : {std::size_t{2}, std::size_t{3}}) {
     const std::size_t c = log.chunk_offsets[k] - cut;
     detail::store_u64(&b[c + format::kChunkSequenceOffset], k - 1);
@@ -281,18 +276,6 @@ TEST(LogReliability, RepeatedChunkIsReadOnce) {  // #14 item 6
                                        " repeats a chunk already read; dropped"))
       << reasons(reporter);
   EXPECT_FALSE(has_reason(reporter, "missing")) << reasons(reporter);
-}
-
-TEST(LogReliability, MissingChunkSaysWhatWasExpected) {  // #14 item 6
-  TempDir dir;
-  SmallLog log = make_small_log(dir);
-  auto b = log.bytes;
-  b.erase(b.begin() + static_cast<std::ptrdiff_t>(log.chunk_offsets[1]),
-          b.begin() + static_cast<std::ptrdiff_t>(log.chunk_offsets[2]));
-  RecordingReporter reporter;
-  read_bytes_log(b, &reporter);
-  EXPECT_TRUE(has_reason(reporter, "chunk sequence: expected 1, found 2: chunks are missing"))
-      << reasons(reporter);
 }
 
 // ---- item 9 ----
@@ -390,6 +373,13 @@ TEST(LogReliability, ConvertRejectsIdZeroOverflowAndDuplicateKeys) {  // #14 ite
             "in.jsonl:1: column 45: integer out of the 64-bit range");
   EXPECT_EQ(convert_error("{\"type\":\"fluent\",\"t\":1,\"fluent\":\"f\",\"value\":-9223372036854775808}\n"),
             "ok");
+  // Long fractions and exponents are floats, not integers out of range.
+  EXPECT_EQ(
+      convert_error("{\"type\":\"fluent\",\"t\":1,\"fluent\":\"f\",\"value\":0.123456789012345678901234}\n"),
+      "ok");
+  EXPECT_EQ(
+      convert_error("{\"type\":\"fluent\",\"t\":1,\"fluent\":\"f\",\"value\":1e-00000000000000000000030}\n"),
+      "ok");
   EXPECT_EQ(convert_error("\n{\"type\":\"fluent\",\"t\":1,\"t\":2,\"fluent\":\"f\",\"value\":1}\n"),
             "in.jsonl:2: duplicate key \"t\"");
   EXPECT_EQ(

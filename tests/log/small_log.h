@@ -81,4 +81,13 @@ inline std::vector<std::string> without_chunk(const SmallLog& log, std::size_t c
   return out;
 }
 
+// The log's bytes with record chunks [first, last) cut out cleanly (nothing else changed).
+inline std::vector<std::uint8_t> without_chunk_bytes(const SmallLog& log, std::size_t first,
+                                                     std::size_t last) {
+  std::vector<std::uint8_t> b = log.bytes;
+  b.erase(b.begin() + static_cast<std::ptrdiff_t>(log.chunk_offsets[first]),
+          b.begin() + static_cast<std::ptrdiff_t>(log.chunk_offsets[last]));
+  return b;
+}
+
 }  // namespace cramq::log::testing
