@@ -186,7 +186,9 @@ class EnginesByTimeout {
     if (!engine) {
       cramq::datalog::EngineOptions options = options_;
       options.timeout_seconds = seconds;
-      auto opened = cramq::datalog::QueryEngine::open(db_, options);
+      auto database = cramq::store::Database::open(db_, cramq::store::OpenMode::kReadOnly);
+      if (!database) return nullptr;
+      auto opened = cramq::datalog::QueryEngine::open(std::move(*database), options);
       if (!opened) return nullptr;
       engine = std::move(*opened);
     }

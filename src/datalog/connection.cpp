@@ -67,6 +67,8 @@ Status prepare_connection(sqlite3* db, Deadline* deadline) {
 
 void release_connection(sqlite3* db) {
   unregister_pose_functions(db);
+  sqlite3_set_authorizer(db, nullptr, nullptr);
+  sqlite3_progress_handler(db, 0, nullptr, nullptr);
 }
 
 Status sqlite_error(sqlite3* db) {

@@ -48,18 +48,6 @@ std::string statement_head(const std::string& sql) {
   return sql.substr(0, end);
 }
 
-// The first column of the first row of `sql`; nothing when it cannot be run (not a database).
-std::optional<int> query_int(sqlite3* db, const char* sql) {
-  sqlite3_stmt* st = nullptr;
-  std::optional<int> value;
-  if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) == SQLITE_OK) {
-    value = 0;
-    if (sqlite3_step(st) == SQLITE_ROW) value = sqlite3_column_int(st, 0);
-  }
-  sqlite3_finalize(st);
-  return value;
-}
-
 }  // namespace
 
 struct QueryEngine::Impl {
@@ -75,12 +63,12 @@ struct QueryEngine::Impl {
   std::unique_ptr<ValueRenderer> renderer;  // for the engine's lifetime: it caches texts by id
   StatisticsCatalog statistics;  // read once per engine, consulted by every compilation's plan pass
 
+  std::unique_ptr<store::Database> owned;  // when the engine owns its database; else borrowed
+  bool prepared = false;                   // prepare_connection ran on db
+
   ~Impl() {
-    renderer.reset();  // finalizes its statements before the connection closes
-    if (db) {
-      release_connection(db);
-      sqlite3_close_v2(db);
-    }
+    renderer.reset();  // finalizes its statements before the connection is released
+    if (prepared) release_connection(db);
   }
 
   // A statement failed: a timeout when the deadline interrupted it, else the error as it is.
@@ -283,33 +271,32 @@ std::vector<std::string> QueryEngine::pass_names() {
   return pass_names_in_order();
 }
 
-Result<std::unique_ptr<QueryEngine>> QueryEngine::open(const std::string& db_path,
+Result<std::unique_ptr<QueryEngine>> QueryEngine::open(std::unique_ptr<store::Database> db,
+                                                       const EngineOptions& options) {
+  if (!db) return Status::invalid_argument("no database");
+  store::Database& borrowed = *db;
+  auto engine = open(borrowed, options);
+  if (engine) (*engine)->impl_->owned = std::move(db);
+  return engine;
+}
+
+Result<std::unique_ptr<QueryEngine>> QueryEngine::open(store::Database& database,
                                                        const EngineOptions& options) {
   auto impl = std::make_unique<Impl>();
   impl->options = options;
+  impl->db = database.handle();
   std::error_code ec;
-  if (!fs::exists(db_path, ec)) return Status::not_found(db_path + ": no such database");
-  int rc = sqlite3_open_v2(db_path.c_str(), &impl->db, SQLITE_OPEN_READONLY, nullptr);
-  if (rc != SQLITE_OK) {
-    std::string m = impl->db ? sqlite3_errmsg(impl->db) : "cannot open";
-    return Status::io_error(db_path + ": " + m);
+  // The page cache store::Database gives every connection (64 MB), read not mapped, and temp tables
+  // and sorts in files, so that a large sort spills to disk instead of counting against the heap.
+  for (const char* pragma :
+       {"PRAGMA mmap_size = 0", "PRAGMA cache_size = -65536", "PRAGMA temp_store = FILE"}) {
+    Status s = run_statement(impl->db, pragma);
+    if (!s) return s.with_context(database.path());
   }
-  (void)run_statement(impl->db, "PRAGMA mmap_size = 0");
-  (void)run_statement(impl->db, "PRAGMA cache_size = -65536");
-  std::optional<int> tables = query_int(impl->db,
-                                        "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN "
-                                        "('tasks', 'terms', 'occasions', 'poses', 'task_closure')");
-  if (!tables) return Status::invalid_argument(db_path + ": not an SQLite database");
-  if (*tables != 5) return Status::invalid_argument(db_path + ": not a cramq database (no episode tables)");
-  // The compiled SQL reads the current schema's columns (designator_values.episode since version 2).
-  const int version = query_int(impl->db, "PRAGMA user_version").value_or(0);
-  if (version < store::kSchemaVersion)
-    return Status::not_supported(db_path + ": database schema version " + std::to_string(version) +
-                                 " is older than this cramq (" + std::to_string(store::kSchemaVersion) +
-                                 ") and cannot be upgraded; re-import the logs into a new file");
   impl->shares.load(impl->db);
   impl->statistics.load(impl->db);
   CRAMQ_RETURN_IF_ERROR(prepare_connection(impl->db, &impl->deadline));
+  impl->prepared = true;
   impl->renderer = std::make_unique<ValueRenderer>(impl->db);
 
   impl->library_dirs = options.library_dirs;

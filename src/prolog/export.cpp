@@ -6,14 +6,14 @@
 #include <string_view>
 #include <vector>
 
-#include <sqlite3.h>
-
 #include "cramq/prolog/syntax.h"
 #include "cramq/store/database.h"
-#include "sqlite_util.h"
+#include "cramq/store/statement.h"
 #include "term_renderer.h"
 
 namespace cramq::prolog {
+
+using store::Statement;
 
 namespace {
 
@@ -171,54 +171,40 @@ class Output {
   std::int64_t bytes_ = 0;
 };
 
-Status check_schema(sqlite3* db) {
-  Statement stmt(db, "PRAGMA user_version");
-  if (!stmt.ok() || !stmt.step())
-    return Status::corruption("not a cramq database: " + std::string(sqlite3_errmsg(db)));
-  const int version = sqlite3_column_int(stmt.get(), 0);
-  if (version == 0) return Status::invalid_argument("not a cramq database (schema version 0)");
-  // The export's SQL reads only columns every version has.
-  if (version > store::kSchemaVersion) {
-    return Status::not_supported("database schema version " + std::to_string(version) +
-                                 " is not supported (this cramq reads versions 1 to " +
-                                 std::to_string(store::kSchemaVersion) + ")");
-  }
-  return Status::ok();
-}
-
-Result<std::int64_t> export_predicate(sqlite3* db, const PredicateSpec& spec, TermRenderer& terms,
+Result<std::int64_t> export_predicate(store::Database& db, const PredicateSpec& spec, TermRenderer& terms,
                                       Output& out) {
-  Statement stmt(db, spec.sql);
-  if (!stmt.ok()) return stmt.error(std::string("reading ") + spec.name);
+  auto prepared = db.prepare(spec.sql);
+  if (!prepared) return prepared.status().with_context(std::string("reading ") + spec.name);
+  Statement& stmt = *prepared;
   std::int64_t facts = 0;
   std::string& buf = out.buffer();
-  while (stmt.step()) {
+  while (stmt.next()) {
     buf += spec.name;
     buf += '(';
     for (std::size_t i = 0; i < spec.cols.size(); ++i) {
       if (i) buf += ", ";
       const int col = static_cast<int>(i);
-      if (sqlite3_column_type(stmt.get(), col) == SQLITE_NULL) {
+      if (stmt.column_is_null(col)) {
         return Status::corruption(std::string(spec.name) + ": argument " + std::to_string(i + 1) +
                                   " is NULL in a NOT NULL column");
       }
       switch (spec.cols[i]) {
         case Col::kInt:
-          buf += std::to_string(sqlite3_column_int64(stmt.get(), col));
+          buf += std::to_string(stmt.column_int(col));
           break;
         case Col::kFloat:
-          buf += format_float(sqlite3_column_double(stmt.get(), col));
+          buf += format_float(stmt.column_double(col));
           break;
         case Col::kAtom:
-          buf += quote_atom(reinterpret_cast<const char*>(sqlite3_column_text(stmt.get(), col)));
+          buf += quote_atom(stmt.column_text(col));  // with its length: NUL bytes are escaped, not an end
           break;
         case Col::kDesig:
           buf += "desig(";
-          buf += std::to_string(sqlite3_column_int64(stmt.get(), col));
+          buf += std::to_string(stmt.column_int(col));
           buf += ')';
           break;
         case Col::kTerm: {
-          Result<std::string> text = terms.render(sqlite3_column_int64(stmt.get(), col));
+          Result<std::string> text = terms.render(stmt.column_int(col));
           if (!text) return text.status().with_context(spec.name);
           buf += *text;
           break;
@@ -229,43 +215,28 @@ Result<std::int64_t> export_predicate(sqlite3* db, const PredicateSpec& spec, Te
     ++facts;
     CRAMQ_RETURN_IF_ERROR(out.maybe_flush());
   }
-  if (!stmt.done()) return stmt.error(std::string("reading ") + spec.name);
+  CRAMQ_RETURN_IF_ERROR(stmt.status().with_context(std::string("reading ") + spec.name));
   return facts;
-}
-
-Result<sqlite3*> open_read_only(const std::string& db_path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(db_path, ec))
-    return Status::not_found(db_path + ": no such database file");
-  sqlite3* db = nullptr;
-  const int rc = sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
-  if (rc != SQLITE_OK) {
-    Status status =
-        Status::io_error(db_path + ": cannot open: " + (db ? sqlite3_errmsg(db) : "out of memory"));
-    sqlite3_close(db);
-    return status;
-  }
-  return db;
 }
 
 }  // namespace
 
-Result<ExportStats> export_facts(sqlite3* db, std::ostream& out_stream, const ExportOptions& options) {
-  CRAMQ_RETURN_IF_ERROR(check_schema(db));
+Result<ExportStats> export_facts(store::Database& db, std::ostream& out_stream,
+                                 const ExportOptions& options) {
   // One read transaction, so that the export is a consistent snapshot even while an import runs.
-  Statement begin(db, "BEGIN");
-  if (!begin.ok()) return begin.error("starting a read transaction");
-  begin.step();
+  CRAMQ_RETURN_IF_ERROR(db.exec("BEGIN"));
   struct EndRead {
-    sqlite3* db;
-    ~EndRead() { sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr); }
+    store::Database& db;
+    ~EndRead() { (void)db.exec("COMMIT"); }
   } end_read{db};
 
   Result<TermRenderer> terms = TermRenderer::load(db);
   if (!terms) return terms.status();
   Output out(out_stream);
   out.buffer() +=
-      "% Facts exported by `cramq export --prolog` (database schema version 1).\n"
+      "% Facts exported by `cramq export --prolog` (database schema version " +
+      std::to_string(db.schema_version()) +
+      ").\n"
       "% Every predicate has the episode as first argument; times are integer ns since the episode start;\n"
       "% intervals are [Begin, End), End = 9223372036854775807 when never ended. See docs/prolog-export.md.\n"
       ":- encoding(utf8).\n";
@@ -298,24 +269,14 @@ Result<ExportStats> export_facts(sqlite3* db, std::ostream& out_stream, const Ex
   return stats;
 }
 
-Result<ExportStats> export_facts_from_path(const std::string& db_path, std::ostream& out,
-                                           const ExportOptions& options) {
-  Result<sqlite3*> db = open_read_only(db_path);
-  if (!db) return db.status();
-  Result<ExportStats> stats = export_facts(*db, out, options);
-  sqlite3_close(*db);
-  if (!stats) return stats.status().with_context(db_path);
-  return stats;
-}
-
-Result<ExportStats> export_facts_to_file(const std::string& db_path, const std::string& out_path,
+Result<ExportStats> export_facts_to_file(store::Database& db, const std::string& out_path,
                                          const ExportOptions& options) {
   const std::string tmp_path = out_path + ".tmp";
   Result<ExportStats> stats = Status::internal("unset");
   {
     std::ofstream file(tmp_path, std::ios::binary | std::ios::trunc);
     if (!file) return Status::io_error(out_path + ": cannot create " + tmp_path);
-    stats = export_facts_from_path(db_path, file, options);
+    stats = export_facts(db, file, options);
     file.close();
     if (stats && !file) stats = Status::io_error(out_path + ": writing failed");
   }

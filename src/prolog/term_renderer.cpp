@@ -1,58 +1,78 @@
 #include "term_renderer.h"
 
-#include <sqlite3.h>
+#include <bit>
 
 #include "cramq/core/term.h"
 #include "cramq/prolog/syntax.h"
-#include "sqlite_util.h"
+#include "cramq/store/statement.h"
 
 namespace cramq::prolog {
+
+using store::Statement;
 
 namespace {
 // Terms nest a handful of levels; a deeper chain means an argument cycle, which the schema forbids.
 constexpr int kMaxDepth = 10'000;
 }  // namespace
 
-Result<TermRenderer> TermRenderer::load(sqlite3* db) {
+namespace {
+
+// A float term's exact value: its hash-cons key holds the double's bits (term_key.h), while `fval`
+// has lost NaN (SQLite stores NULL) and the sign of -0.0 (stored as the integer 0).
+double float_of(const Statement& stmt, int fval_col, int key_col) {
+  const std::string key = stmt.column_text(key_col);
+  if (key.size() == 9 && static_cast<unsigned char>(key[0]) == static_cast<unsigned char>(TermKind::kFloat)) {
+    std::uint64_t bits = 0;
+    for (int i = 0; i < 8; ++i) bits |= std::uint64_t{static_cast<unsigned char>(key[1 + i])} << (8 * i);
+    return std::bit_cast<double>(bits);
+  }
+  return stmt.column_double(fval_col);
+}
+
+}  // namespace
+
+Result<TermRenderer> TermRenderer::load(store::Database& db) {
   TermRenderer renderer;
   {
-    Statement stmt(db, "SELECT term, kind, functor, ival, fval FROM terms");
-    if (!stmt.ok()) return stmt.error("reading terms");
-    while (stmt.step()) {
+    auto prepared = db.prepare("SELECT term, kind, functor, ival, fval, key FROM terms");
+    if (!prepared) return prepared.status();
+    Statement& stmt = *prepared;
+    while (stmt.next()) {
       Row row;
-      row.kind = sqlite3_column_int(stmt.get(), 1);
-      if (const unsigned char* f = sqlite3_column_text(stmt.get(), 2))
-        row.functor = reinterpret_cast<const char*>(f);
-      row.ival = sqlite3_column_int64(stmt.get(), 3);
-      row.fval = sqlite3_column_double(stmt.get(), 4);
-      renderer.rows_.emplace(sqlite3_column_int64(stmt.get(), 0), std::move(row));
+      row.kind = static_cast<int>(stmt.column_int(1));
+      row.functor = stmt.column_text(2);  // with its length: a NUL byte does not end the name
+      row.ival = stmt.column_int(3);
+      row.fval =
+          row.kind == static_cast<int>(TermKind::kFloat) ? float_of(stmt, 4, 5) : stmt.column_double(4);
+      renderer.rows_.emplace(stmt.column_int(0), std::move(row));
     }
-    if (!stmt.done()) return stmt.error("reading terms");
+    CRAMQ_RETURN_IF_ERROR(stmt.status().with_context("reading terms"));
   }
   {
-    Statement stmt(db, "SELECT term, arg FROM term_args ORDER BY term, pos");
-    if (!stmt.ok()) return stmt.error("reading term_args");
-    while (stmt.step()) {
-      auto it = renderer.rows_.find(sqlite3_column_int64(stmt.get(), 0));
+    auto prepared = db.prepare("SELECT term, arg FROM term_args ORDER BY term, pos");
+    if (!prepared) return prepared.status();
+    Statement& stmt = *prepared;
+    while (stmt.next()) {
+      auto it = renderer.rows_.find(stmt.column_int(0));
       if (it == renderer.rows_.end()) {
-        return Status::corruption("term_args names term " +
-                                  std::to_string(sqlite3_column_int64(stmt.get(), 0)) +
+        return Status::corruption("term_args names term " + std::to_string(stmt.column_int(0)) +
                                   ", which is not in terms");
       }
-      it->second.args.push_back(sqlite3_column_int64(stmt.get(), 1));
+      it->second.args.push_back(stmt.column_int(1));
     }
-    if (!stmt.done()) return stmt.error("reading term_args");
+    CRAMQ_RETURN_IF_ERROR(stmt.status().with_context("reading term_args"));
   }
   {
-    Statement stmt(db, "SELECT term, x, y, z, qw, qx, qy, qz FROM term_poses");
-    if (!stmt.ok()) return stmt.error("reading term_poses");
-    while (stmt.step()) {
-      auto it = renderer.rows_.find(sqlite3_column_int64(stmt.get(), 0));
+    auto prepared = db.prepare("SELECT term, x, y, z, qw, qx, qy, qz FROM term_poses");
+    if (!prepared) return prepared.status();
+    Statement& stmt = *prepared;
+    while (stmt.next()) {
+      auto it = renderer.rows_.find(stmt.column_int(0));
       if (it == renderer.rows_.end()) continue;  // a pose row without its term is harmless for export
-      for (int i = 0; i < 7; ++i) it->second.pose[i] = sqlite3_column_double(stmt.get(), i + 1);
+      for (int i = 0; i < 7; ++i) it->second.pose[i] = stmt.column_double(i + 1);
       it->second.has_pose = true;
     }
-    if (!stmt.done()) return stmt.error("reading term_poses");
+    CRAMQ_RETURN_IF_ERROR(stmt.status().with_context("reading term_poses"));
   }
   return renderer;
 }

@@ -9,14 +9,13 @@
 #include <vector>
 
 #include "cramq/core/status.h"
-
-struct sqlite3;
+#include "cramq/store/database.h"
 
 namespace cramq::prolog {
 
 class TermRenderer {
  public:
-  static Result<TermRenderer> load(sqlite3* db);
+  static Result<TermRenderer> load(store::Database& db);
 
   // The Prolog text of term `id`; Corruption when `id` or one of its arguments names no term.
   Result<std::string> render(std::int64_t id);

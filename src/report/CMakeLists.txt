@@ -1,6 +1,5 @@
 # cramq_report: check, diff and timeline over cramq databases (it never reads a log file itself).
 add_library(cramq_report
-  sqlite_statement.cpp
   episode_loader.cpp
   diff_groups.cpp
   diff_compare.cpp

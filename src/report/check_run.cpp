@@ -1,10 +1,8 @@
-// run_check: one QueryEngine per database, one engine run per error rule (the engine answers across all
-// episodes at once), findings distributed to (episode, rule) cases.
+// run_check: one QueryEngine per database (on the connection the caller opened), one engine run per error
+// rule (the engine answers across all episodes at once), findings distributed to (episode, rule) cases.
 #include <algorithm>
 #include <chrono>
 #include <map>
-
-#include <sqlite3.h>
 
 #include "cramq/datalog/engine.h"
 #include "cramq/report/check.h"
@@ -34,18 +32,6 @@ Finding to_finding(const std::string& rule, const std::vector<datalog::Value>& r
   return f;
 }
 
-Result<std::vector<EpisodeSummary>> episodes_of(const std::string& path) {
-  sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(db);
-    return Status::not_found(path + ": cannot open the database");
-  }
-  auto list = list_episodes(db);
-  sqlite3_close(db);
-  if (!list) return list.status().with_context(path);
-  return list;
-}
-
 }  // namespace
 
 std::size_t CheckCase::new_findings() const {
@@ -65,7 +51,7 @@ std::size_t CheckReport::accepted_findings() const {
   return n;
 }
 
-Result<CheckReport> run_check(const std::vector<std::string>& databases,
+Result<CheckReport> run_check(const std::vector<store::Database*>& databases,
                               const std::vector<std::string>& sources, const CheckOptions& options,
                               const Baseline& baseline) {
   const auto start = Clock::now();
@@ -81,8 +67,8 @@ Result<CheckReport> run_check(const std::vector<std::string>& databases,
   };
   std::vector<Opened> opened;
   std::size_t total = 0;
-  for (const std::string& path : databases) {
-    auto engine = datalog::QueryEngine::open(path, engine_options);
+  for (store::Database* db : databases) {
+    auto engine = datalog::QueryEngine::open(*db, engine_options);
     if (!engine) return engine.status();
     for (const std::string& file : options.rule_files) {
       std::vector<datalog::Diagnostic> diagnostics;
@@ -98,8 +84,8 @@ Result<CheckReport> run_check(const std::vector<std::string>& databases,
     for (const datalog::PredicateInfo& p : *predicates) {
       if (is_error_rule(p)) o.rules.push_back(p.name);
     }
-    auto episodes = episodes_of(path);
-    if (!episodes) return episodes.status();
+    auto episodes = list_episodes(db->handle());
+    if (!episodes) return episodes.status().with_context(db->path());
     o.episodes = std::move(*episodes);
     o.engine = std::move(*engine);
     total += o.rules.size();
@@ -109,7 +95,7 @@ Result<CheckReport> run_check(const std::vector<std::string>& databases,
   std::size_t done = 0;
   for (std::size_t d = 0; d < opened.size(); ++d) {
     Opened& o = opened[d];
-    const std::string& source = d < sources.size() ? sources[d] : databases[d];
+    const std::string& source = d < sources.size() ? sources[d] : databases[d]->path();
     std::map<std::int64_t, std::size_t> first_case;  // episode id -> index of its first case
     for (const EpisodeSummary& e : o.episodes) {
       first_case[e.id] = report.cases.size();

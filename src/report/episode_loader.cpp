@@ -3,9 +3,11 @@
 #include <unordered_map>
 
 #include "cramq/report/episode.h"
-#include "sqlite_statement.h"
+#include "cramq/store/statement.h"
 
 namespace cramq::report {
+
+using store::Statement;
 namespace {
 
 constexpr std::string_view kEpisodeColumns =
@@ -14,36 +16,36 @@ constexpr std::string_view kEpisodeColumns =
 
 EpisodeSummary read_summary(const Statement& s) {
   EpisodeSummary e;
-  e.id = s.int64(0);
-  e.uuid = s.text(1);
-  e.name = s.text(2);
-  e.scenario = s.text(3);
-  e.duration = s.int64(4);
-  e.integrity = s.text(5);
-  e.wall_start_ns = s.int64(6);
-  e.source_file = s.text(7);
+  e.id = s.column_int(0);
+  e.uuid = s.column_text(1);
+  e.name = s.column_text(2);
+  e.scenario = s.column_text(3);
+  e.duration = s.column_int(4);
+  e.integrity = s.column_text(5);
+  e.wall_start_ns = s.column_int(6);
+  e.source_file = s.column_text(7);
   return e;
 }
 
 Status load_tasks(sqlite3* db, EpisodeData& data) {
   auto stmt =
-      Statement::prepare(db,
-                         "SELECT k.task, COALESCE(k.parent, 0), n.text, COALESCE(g.text, ''), k.t_start, "
-                         "k.t_end, COALESCE(o.text, '') FROM tasks k JOIN terms n ON n.term = k.name "
-                         "LEFT JOIN terms g ON g.term = k.goal LEFT JOIN terms o ON o.term = k.outcome "
-                         "WHERE k.episode = ? ORDER BY k.t_start, k.log_id");
+      Statement::make(db,
+                      "SELECT k.task, COALESCE(k.parent, 0), n.text, COALESCE(g.text, ''), k.t_start, "
+                      "k.t_end, COALESCE(o.text, '') FROM tasks k JOIN terms n ON n.term = k.name "
+                      "LEFT JOIN terms g ON g.term = k.goal LEFT JOIN terms o ON o.term = k.outcome "
+                      "WHERE k.episode = ? ORDER BY k.t_start, k.log_id");
   if (!stmt) return stmt.status();
   Statement& s = *stmt;
   s.bind(1, data.info.id);
-  while (s.step()) {
+  while (s.next()) {
     TaskRow t;
-    t.id = s.int64(0);
-    t.parent = s.int64(1);
-    t.name = s.text(2);
-    t.goal = s.text(3);
-    t.t_start = s.int64(4);
-    t.t_end = s.is_null(5) ? kOpenEnd : s.int64(5);
-    t.outcome = s.text(6);
+    t.id = s.column_int(0);
+    t.parent = s.column_int(1);
+    t.name = s.column_text(2);
+    t.goal = s.column_text(3);
+    t.t_start = s.column_int(4);
+    t.t_end = s.column_is_null(5) ? kOpenEnd : s.column_int(5);
+    t.outcome = s.column_text(6);
     data.tasks.push_back(std::move(t));
   }
   CRAMQ_RETURN_IF_ERROR(s.status());
@@ -74,14 +76,14 @@ Status load_tasks(sqlite3* db, EpisodeData& data) {
   }
 
   auto failures =
-      Statement::prepare(db,
-                         "SELECT f.failure, f.task, c.text, f.t FROM failures f "
-                         "JOIN terms c ON c.term = f.class WHERE f.episode = ? ORDER BY f.t, f.log_id");
+      Statement::make(db,
+                      "SELECT f.failure, f.task, c.text, f.t FROM failures f "
+                      "JOIN terms c ON c.term = f.class WHERE f.episode = ? ORDER BY f.t, f.log_id");
   if (!failures) return failures.status();
   Statement& f = *failures;
   f.bind(1, data.info.id);
-  while (f.step()) {
-    FailureRow row{f.int64(0), f.int64(1), f.text(2), f.int64(3)};
+  while (f.next()) {
+    FailureRow row{f.column_int(0), f.column_int(1), f.column_text(2), f.column_int(3)};
     auto task = index.find(row.task);
     if (task != index.end()) data.tasks[task->second].failures.push_back(data.failures.size());
     data.failures.push_back(std::move(row));
@@ -91,26 +93,25 @@ Status load_tasks(sqlite3* db, EpisodeData& data) {
 
 Status load_occasions(sqlite3* db, EpisodeData& data) {
   auto stmt =
-      Statement::prepare(db,
-                         "SELECT t.text, o.t_begin, o.t_end FROM occasions o JOIN terms t ON t.term = o.term "
-                         "WHERE o.episode = ? ORDER BY o.t_begin, t.text");
+      Statement::make(db,
+                      "SELECT t.text, o.t_begin, o.t_end FROM occasions o JOIN terms t ON t.term = o.term "
+                      "WHERE o.episode = ? ORDER BY o.t_begin, t.text");
   if (!stmt) return stmt.status();
   Statement& s = *stmt;
   s.bind(1, data.info.id);
-  while (s.step()) data.occasions.push_back({s.text(0), s.int64(1), s.int64(2)});
+  while (s.next()) data.occasions.push_back({s.column_text(0), s.column_int(1), s.column_int(2)});
   return s.status();
 }
 
 Status load_robot_path(sqlite3* db, const LoadOptions& options, EpisodeData& data) {
-  auto stmt =
-      Statement::prepare(db,
-                         "SELECT p.t, p.x, p.y FROM poses p WHERE p.episode = ? AND p.frame IN "
-                         "(SELECT term FROM terms WHERE kind = 1 AND functor = 'Robot') ORDER BY p.t");
+  auto stmt = Statement::make(db,
+                              "SELECT p.t, p.x, p.y FROM poses p WHERE p.episode = ? AND p.frame IN "
+                              "(SELECT term FROM terms WHERE kind = 1 AND functor = 'Robot') ORDER BY p.t");
   if (!stmt) return stmt.status();
   Statement& s = *stmt;
   s.bind(1, data.info.id);
   std::vector<PathPoint> all;
-  while (s.step()) all.push_back({s.int64(0), s.real(1), s.real(2)});
+  while (s.next()) all.push_back({s.column_int(0), s.column_double(1), s.column_double(2)});
   CRAMQ_RETURN_IF_ERROR(s.status());
   const std::size_t limit = std::max<std::size_t>(options.max_path_points, 2);
   if (all.size() <= limit) {
@@ -136,10 +137,10 @@ std::vector<std::string> EpisodeData::occasions_at_end() const {
 }
 
 Result<std::vector<EpisodeSummary>> list_episodes(sqlite3* db) {
-  auto stmt = Statement::prepare(db, std::string(kEpisodeColumns) + " ORDER BY episode");
+  auto stmt = Statement::make(db, std::string(kEpisodeColumns) + " ORDER BY episode");
   if (!stmt) return stmt.status();
   std::vector<EpisodeSummary> out;
-  while (stmt->step()) out.push_back(read_summary(*stmt));
+  while (stmt->next()) out.push_back(read_summary(*stmt));
   CRAMQ_RETURN_IF_ERROR(stmt->status());
   return out;
 }
@@ -168,10 +169,10 @@ Result<EpisodeSummary> find_episode(sqlite3* db, std::string_view selector) {
 }
 
 Result<EpisodeData> load_episode(sqlite3* db, std::int64_t episode, const LoadOptions& options) {
-  auto stmt = Statement::prepare(db, std::string(kEpisodeColumns) + " WHERE episode = ?");
+  auto stmt = Statement::make(db, std::string(kEpisodeColumns) + " WHERE episode = ?");
   if (!stmt) return stmt.status();
   stmt->bind(1, episode);
-  if (!stmt->step()) {
+  if (!stmt->next()) {
     CRAMQ_RETURN_IF_ERROR(stmt->status());
     return Status::not_found("no episode with id " + std::to_string(episode));
   }

@@ -1,12 +1,17 @@
 #include "cramq/store/database.h"
 
+#include "cramq/store/statement.h"
+
 #include <sqlite3.h>
 #include <stdlib.h>  // mkstemps
 #include <unistd.h>  // close
 
 #include <filesystem>
+#include <map>
+#include <set>
 #include <string>
 #include <system_error>
+#include <vector>
 
 namespace cramq::store {
 
@@ -119,6 +124,62 @@ Status check_version(sqlite3* db, std::int64_t version, const std::string& path)
                                ") and cannot be upgraded; re-import the logs into a new file");
 }
 
+// The columns of a table as the file has them (none: no such table).
+std::set<std::string> columns_of(sqlite3* db, const std::string& table) {
+  std::set<std::string> out;
+  Statement st;
+  if (!st.prepare(db, "SELECT name FROM pragma_table_info(?1)")) return out;
+  st.bind(1, std::string_view(table));
+  while (st.next()) out.insert(st.column_text(0));
+  return out;
+}
+
+// Every table of schema_sql() with its columns, read once from the schema itself (in a private
+// in-memory database), so that this check and the schema cannot drift apart.
+const std::map<std::string, std::set<std::string>>& schema_tables() {
+  static const std::map<std::string, std::set<std::string>> kTables = [] {
+    std::map<std::string, std::set<std::string>> tables;
+    sqlite3* mem = nullptr;
+    if (sqlite3_open_v2(":memory:", &mem, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK &&
+        sqlite3_exec(mem, schema_sql(), nullptr, nullptr, nullptr) == SQLITE_OK) {
+      Statement st;
+      if (st.prepare(mem, "SELECT name FROM sqlite_master WHERE type = 'table'")) {
+        while (st.next()) tables[st.column_text(0)];
+      }
+      for (auto& [name, columns] : tables) columns = columns_of(mem, name);
+    }
+    sqlite3_close(mem);
+    return tables;
+  }();
+  return kTables;
+}
+
+// A file at the current version must also have cramq's tables: a foreign SQLite file that happens to
+// carry user_version 2 and an `episodes` table of its own failed later with "no such column"
+// (#14 item 20). The tables every command reads must exist; any table of the schema that exists must
+// have all of the schema's columns (tables added later, like the planner's statistics, may be absent).
+Status check_tables(sqlite3* db, const std::string& path) {
+  static const char* const kRequired[] = {"episodes", "tasks",     "terms",       "term_args",
+                                          "poses",    "occasions", "task_closure"};
+  const auto& expected = schema_tables();
+  for (const char* table : kRequired) {
+    if (expected.count(table) && columns_of(db, table).empty()) {
+      return Status::invalid_argument(path + ": not a cramq database (no `" + table + "` table)");
+    }
+  }
+  for (const auto& [table, columns] : expected) {
+    std::set<std::string> have = columns_of(db, table);
+    if (have.empty()) continue;
+    for (const std::string& column : columns) {
+      if (!have.count(column)) {
+        return Status::invalid_argument(path + ": not a cramq database (table `" + table + "` has no `" +
+                                        column + "` column)");
+      }
+    }
+  }
+  return Status::ok();
+}
+
 }  // namespace
 
 Result<std::unique_ptr<Database>> Database::open(const std::string& path, OpenMode mode) {
@@ -161,6 +222,7 @@ Result<std::unique_ptr<Database>> Database::open(const std::string& path, OpenMo
     if (!version) return version.status();
   }
   CRAMQ_RETURN_IF_ERROR(check_version(raw, *version, path));
+  CRAMQ_RETURN_IF_ERROR(check_tables(raw, path));
   if (!read_only) {
     // WAL: queries keep reading while an import writes; NORMAL sync is durable at checkpoints and
     // never corrupts in WAL mode, which is right for a database rebuildable from its logs.

@@ -13,8 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cramq/store/statement.h"
 #include "derived.h"
-#include "statement.h"
 #include "term_interner.h"
 
 namespace cramq::store {

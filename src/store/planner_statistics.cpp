@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "cramq/store/database.h"
-#include "statement.h"
+#include "cramq/store/statement.h"
 
 namespace cramq::store {
 

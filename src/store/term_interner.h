@@ -16,7 +16,7 @@
 #include "cramq/core/term.h"
 #include "cramq/core/term_key.h"
 #include "cramq/log/records.h"
-#include "statement.h"
+#include "cramq/store/statement.h"
 
 namespace cramq::store {
 

@@ -51,7 +51,7 @@ cramq_add_test(NAME datalog_docs_tests SOURCES docs_test.cpp LIBS cramq_datalog_
 cramq_add_test(NAME datalog_differential_tests SOURCES differential_test.cpp LIBS cramq_datalog_testing LABELS datalog)
 cramq_add_test(NAME datalog_plan_tests SOURCES plan_test.cpp LIBS cramq_datalog_testing LABELS datalog)
 cramq_add_test(NAME datalog_permutation_tests SOURCES permutation_test.cpp
-  LIBS cramq_datalog cramq_store cramq_log LABELS datalog)
+  LIBS cramq_datalog_testing cramq_store cramq_log LABELS datalog)
 cramq_add_test(NAME datalog_compile_cost_tests SOURCES compile_cost_test.cpp LIBS cramq_datalog_testing GTest::gmock
   LABELS datalog)
 cramq_add_test(NAME datalog_engine_tests SOURCES engine_test.cpp LIBS cramq_datalog_testing GTest::gmock LABELS datalog)

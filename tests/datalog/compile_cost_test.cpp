@@ -21,7 +21,7 @@ TEST(CompileCost, TheDeadlineStopsCompilation) {
   }
   EngineOptions options;
   options.timeout_seconds = 1e-6;
-  auto engine = QueryEngine::open(path, options);
+  auto engine = open_engine_at(path, options);
   ASSERT_TRUE(engine) << engine.status().message();
   std::string program;
   for (int i = 0; i < 20000; ++i) program += "P" + std::to_string(i) + "(" + std::to_string(i) + ").\n";
@@ -39,7 +39,7 @@ TEST(CompileCost, WithoutADeadlineTheSameProgramAnswers) {
     build_kitchen(db);
     path = db.path();
   }
-  auto engine = QueryEngine::open(path, EngineOptions{});
+  auto engine = open_engine_at(path, EngineOptions{});
   ASSERT_TRUE(engine) << engine.status().message();
   std::string program;
   for (int i = 0; i < 2000; ++i) program += "P" + std::to_string(i) + "(" + std::to_string(i) + ").\n";

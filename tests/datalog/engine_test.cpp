@@ -47,7 +47,7 @@ TEST_F(EngineTest, AnOlderSchemaVersionIsRefusedWithWhatToDo) {
     db.exec("PRAGMA user_version = 1");
   }
   auto engine =
-      QueryEngine::open(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + "_v1.db", EngineOptions{});
+      open_engine_at(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + "_v1.db", EngineOptions{});
   ASSERT_FALSE(engine);
   EXPECT_EQ(engine.status().code(), StatusCode::kNotSupported);
   EXPECT_THAT(engine.status().message(),
@@ -68,7 +68,7 @@ TEST_F(EngineTest, LibraryDirectoryRulesAreLoadedByDefault) {
   EngineOptions options;
   options.library_dirs = {rules_dir()};
   options.load_library = true;
-  auto engine = QueryEngine::open(path(), options);
+  auto engine = open_engine_at(path(), options);
   ASSERT_TRUE(engine.is_ok()) << engine.status().message();
   EXPECT_THAT(answers(**engine, "FailedGrasp."), ::testing::SizeIs(2));
   auto preds = (*engine)->predicates();
@@ -142,7 +142,7 @@ TEST_F(EngineTest, AQueryCompilesTheLibraryRulesItReachesAndReportsErrorsWithAll
   EngineOptions options;
   options.library_dirs = {dir};
   options.load_library = true;
-  auto engine = QueryEngine::open(path(), options);
+  auto engine = open_engine_at(path(), options);
   ASSERT_TRUE(engine.is_ok()) << engine.status().message();
   EXPECT_THAT(answers(**engine, "?- FailedGraspTask(t)."),
               ElementsAre("ep-1 | Task#" + std::to_string(kitchen_.grasp_bowl),
@@ -260,7 +260,7 @@ TEST_F(EngineTest, BadCsvFieldIsReportedWithLine) {
   EngineOptions options;
   options.facts = {FactsFile{"W", csv}};
   options.load_library = false;
-  auto engine = QueryEngine::open(path(), options);
+  auto engine = open_engine_at(path(), options);
   ASSERT_FALSE(engine.is_ok());
   EXPECT_THAT(engine.status().message(), HasSubstr("bad.csv:2: field `x y`"));
 }
@@ -323,12 +323,12 @@ TEST_F(EngineTest, TheDatabaseIsOpenedReadOnly) {
 }
 
 TEST_F(EngineTest, OpenReportsMissingAndForeignFiles) {
-  auto missing = QueryEngine::open(path() + ".nope", EngineOptions{});
+  auto missing = open_engine_at(path() + ".nope", EngineOptions{});
   ASSERT_FALSE(missing.is_ok());
   EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
   std::string other = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/not-cramq.txt";
   std::ofstream(other) << "hello";
-  auto foreign = QueryEngine::open(other, EngineOptions{});
+  auto foreign = open_engine_at(other, EngineOptions{});
   ASSERT_FALSE(foreign.is_ok());
   EXPECT_EQ(foreign.status().code(), StatusCode::kInvalidArgument);
 }

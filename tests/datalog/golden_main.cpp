@@ -39,8 +39,13 @@ int main(int argc, char** argv) {
   }
   EngineOptions options;
   options.load_library = false;
-  auto engine =
-      QueryEngine::open(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/golden_" + name + ".db", options);
+  auto database = cramq::store::Database::open(
+      std::string(CRAMQ_BINARY_DIR) + "/test-dbs/golden_" + name + ".db", cramq::store::OpenMode::kReadOnly);
+  if (!database) {
+    std::cerr << database.status().to_string() << "\n";
+    return 1;
+  }
+  auto engine = QueryEngine::open(std::move(*database), options);
   if (!engine.is_ok()) {
     std::cerr << engine.status().to_string() << "\n";
     return 1;

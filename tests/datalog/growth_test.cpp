@@ -17,6 +17,7 @@
 #include "cramq/store/database.h"
 #include "cramq/store/importer.h"
 #include "docs_examples.h"
+#include "kitchen_db.h"
 
 namespace cramq::datalog::testing {
 namespace {
@@ -29,18 +30,16 @@ constexpr double kMaxGrowth = 4.5;  // for 4x the episodes
 // a later literal listed from every goal term of the corpus per row, a task literal used as a
 // generator), each with the growth measured when it was listed (VM steps, N to 4N episodes). The test
 // checks that they still grow faster, so that the list must shrink when the planner fixes them.
-const std::set<std::string>
-    kKnownSuperlinear =
-        {
-            // The plan pass orders GoalUndoneError's nine literals so that its work grows with the square of
-            // the episodes (13.2x); before it, the written order grew linearly. Open in #13.
-            "GoalUndoneError",
-            "?- Holds(ObjectInHand(o), During(0s, 21s)), Holds(ObjectPlacedAt(o, place), Throughout(50s, "
-            "90s)).",                                                                             // 5.6x
-            "ObjectManipulatedTwiceError",                                                        // 9.8x
-            "Fragile(Cup1). Fragile(Glass2).",                                                    // 15.2x
-            "?- Holds(ObjectInHand(o), 30s), Holds(TaskStatus(t, Active), 30s).",                 // 19.2x
-            "% Pose functions: was the robot within half a metre of where it was 10 s earlier?",  // 6.4x
+const std::set<std::string> kKnownSuperlinear = {
+    // The plan pass orders GoalUndoneError's nine literals so that its work grows with the square of
+    // the episodes (13.2x); before it, the written order grew linearly. Open in #13.
+    "GoalUndoneError",
+    "?- Holds(ObjectInHand(o), During(0s, 21s)), Holds(ObjectPlacedAt(o, place), Throughout(50s, "
+    "90s)).",                                                                             // 5.6x
+    "ObjectManipulatedTwiceError",                                                        // 9.8x
+    "Fragile(Cup1). Fragile(Glass2).",                                                    // 15.2x
+    "?- Holds(ObjectInHand(o), 30s), Holds(TaskStatus(t, Active), 30s).",                 // 19.2x
+    "% Pose functions: was the robot within half a metre of where it was 10 s earlier?",  // 6.4x
 };
 // Examples whose answers themselves grow faster than the corpus (a cross product with every
 // episode): their work may grow as their answers do, up to 1.1x that.
@@ -85,7 +84,7 @@ class GrowthTest : public ::testing::Test {
   static std::unique_ptr<QueryEngine> engine(const std::string& path) {
     EngineOptions options;
     options.timeout_seconds = 60;  // a runaway query fails the test instead of hanging it
-    auto opened = QueryEngine::open(path, options);
+    auto opened = open_engine_at(path, options);
     EXPECT_TRUE(opened.is_ok()) << opened.status().to_string();
     return opened.is_ok() ? std::move(*opened) : nullptr;
   }

@@ -73,9 +73,15 @@ Kitchen build_kitchen(FixtureDb& db) {
   return k;
 }
 
+Result<std::unique_ptr<QueryEngine>> open_engine_at(const std::string& path, const EngineOptions& options) {
+  auto db = store::Database::open(path, store::OpenMode::kReadOnly);
+  if (!db) return db.status();
+  return QueryEngine::open(std::move(*db), options);
+}
+
 std::unique_ptr<QueryEngine> open_engine(const std::string& path, EngineOptions options) {
   options.load_library = false;
-  auto engine = QueryEngine::open(path, options);
+  auto engine = open_engine_at(path, options);
   if (!engine.is_ok()) {
     ADD_FAILURE() << engine.status().to_string();
     return nullptr;

@@ -25,6 +25,8 @@ struct Kitchen {
 Kitchen build_kitchen(FixtureDb& db);
 
 // Opens an engine on `path` without the shipped library (tests pin their own rules).
+// The database at `path` opened read-only (store::Database) and an engine owning it.
+Result<std::unique_ptr<QueryEngine>> open_engine_at(const std::string& path, const EngineOptions& options);
 std::unique_ptr<QueryEngine> open_engine(const std::string& path, EngineOptions options = {});
 // Runs `program`; each row as "episode | v1 | v2 ...". Fails the test on an error.
 std::vector<std::string> answers(QueryEngine& engine, const std::string& program,

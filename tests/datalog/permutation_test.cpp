@@ -20,6 +20,7 @@
 #include "cramq/log/jsonl.h"
 #include "cramq/store/database.h"
 #include "cramq/store/importer.h"
+#include "kitchen_db.h"
 
 namespace cramq::datalog {
 namespace {
@@ -106,7 +107,7 @@ class PermutationTest : public ::testing::Test {
   // the worst permutation stay within `factor` of the best.
   static void expect_order_free(const std::string& head, std::vector<std::string> body, double factor,
                                 std::size_t expected_rows) {
-    auto engine = QueryEngine::open(db_path_, EngineOptions{});
+    auto engine = cramq::datalog::testing::open_engine_at(db_path_, EngineOptions{});
     ASSERT_TRUE(engine) << engine.status().message();
     std::vector<std::size_t> order(body.size());
     std::iota(order.begin(), order.end(), 0);

@@ -100,6 +100,7 @@ class PrologExport : public ::testing::Test {
     )sql");
   }
   void TearDown() override {
+    database_.reset();
     sqlite3_close(db_);
     fs::remove_all(dir_);
   }
@@ -117,14 +118,26 @@ class PrologExport : public ::testing::Test {
     return run.out;
   }
 
+  // The database as the exporter gets it: opened read-only through store::Database (after the
+  // fixture's writes, so that it sees them).
+  store::Database& database() {
+    if (!database_) {
+      auto opened = store::Database::open(db_path_, store::OpenMode::kReadOnly);
+      EXPECT_TRUE(opened) << opened.status().to_string();
+      if (opened) database_ = std::move(*opened);
+    }
+    return *database_;
+  }
+
   fs::path dir_;
   std::string db_path_;
   sqlite3* db_ = nullptr;
+  std::unique_ptr<store::Database> database_;
 };
 
 TEST_F(PrologExport, CountsEveryFactOfEveryPredicate) {
   std::ostringstream out;
-  Result<ExportStats> stats = export_facts(db_, out);
+  Result<ExportStats> stats = export_facts(database(), out);
   ASSERT_TRUE(stats) << stats.status().to_string();
   EXPECT_EQ(stats->facts_per_predicate.at("task/2"), 4);
   EXPECT_EQ(stats->facts_per_predicate.at("task_goal/3"), 2);
@@ -145,8 +158,8 @@ TEST_F(PrologExport, CountsEveryFactOfEveryPredicate) {
 
 TEST_F(PrologExport, TwoExportsOfOneDatabaseAreIdentical) {
   std::ostringstream a, b;
-  ASSERT_TRUE(export_facts(db_, a));
-  ASSERT_TRUE(export_facts(db_, b));
+  ASSERT_TRUE(export_facts(database(), a));
+  ASSERT_TRUE(export_facts(database(), b));
   EXPECT_EQ(a.str(), b.str());
 }
 
@@ -182,7 +195,7 @@ TEST_F(PrologExport, WithoutPosesThePosePredicateIsEmptyButDeclared) {
   std::ostringstream out;
   ExportOptions options;
   options.include_poses = false;
-  Result<ExportStats> stats = export_facts(db_, out, options);
+  Result<ExportStats> stats = export_facts(database(), out, options);
   ASSERT_TRUE(stats);
   EXPECT_EQ(stats->facts_per_predicate.at("pose/10"), 0);
   EXPECT_EQ(out.str().find("pose(1,"), std::string::npos);
@@ -212,17 +225,44 @@ TEST_F(PrologExport, FormatFlagIsRequired) {
 TEST_F(PrologExport, NewerSchemaIsRefusedAndLeavesNoOutputFile) {
   exec("PRAGMA user_version = 7");
   const std::string facts = (dir_ / "facts.pl").string();
-  Result<ExportStats> stats = export_facts_to_file(db_path_, facts);
-  ASSERT_FALSE(stats);
-  EXPECT_EQ(stats.status().code(), StatusCode::kNotSupported);
+  std::ostringstream out, err;
+  cli::ExportOptions options;
+  options.database = db_path_;
+  options.prolog = true;
+  options.output = facts;
+  EXPECT_EQ(cli::run_export(options, out, err), cli::kExitBadInput);
+  EXPECT_NE(err.str().find("is newer than this cramq"), std::string::npos) << err.str();
   EXPECT_FALSE(fs::exists(facts));
   EXPECT_FALSE(fs::exists(facts + ".tmp"));
+}
+
+// #14 item 10: NaN and -0.0 were exported as 0.0 (SQLite keeps neither in a REAL column), an atom was
+// cut at a NUL byte, and the header always said "schema version 1". SWI-Prolog must read back the
+// values that were stored.
+TEST_F(PrologExport, NanNegativeZeroAndNulBytesReadBackAsStored) {
+  if (!have_swipl()) GTEST_SKIP() << "swipl not installed (tools/install-deps.sh installs swi-prolog-nox)";
+  exec(R"sql(
+    INSERT INTO terms (term, kind, functor, arity, ival, fval, text, key) VALUES
+      (24, 3, NULL, 0, NULL, NULL, 'nan', x'03000000000000f87f'),
+      (25, 3, NULL, 0, NULL, -0.0, '-0.0', x'030000000000000080'),
+      (26, 1, 'Nul' || char(0) || 'Byte', 0, NULL, NULL, 'NulByte', x'1a');
+    INSERT INTO fluents VALUES (1, 26, 24, 100, 200), (1, 26, 25, 200, 300);
+  )sql");
+  const std::string facts = (dir_ / "facts.pl").string();
+  ASSERT_TRUE(export_facts_to_file(database(), facts));
+  const std::string text = read_text(facts);
+  EXPECT_NE(text.find("(database schema version " + std::to_string(store::kSchemaVersion) + ")"),
+            std::string::npos);
+  EXPECT_EQ(swipl(facts,
+                  "forall((fluent_value(1, F, V, B, _), B >= 100), (atom_length(F, L), format('~w ~w ~w~n', "
+                  "[B, L, V])))"),
+            "100 8 1.5NaN\n200 8 -0.0\n");
 }
 
 TEST_F(PrologExport, DanglingTermReferenceIsCorruption) {
   exec("UPDATE tasks SET goal = 999 WHERE task = 2");
   std::ostringstream out;
-  Result<ExportStats> stats = export_facts(db_, out);
+  Result<ExportStats> stats = export_facts(database(), out);
   ASSERT_FALSE(stats);
   EXPECT_EQ(stats.status().code(), StatusCode::kCorruption);
   EXPECT_NE(stats.status().message().find("999"), std::string::npos);

@@ -67,11 +67,13 @@ TEST(Episode, FindsEpisodesByUuidPrefixAndName) {
   EXPECT_EQ(find_episode(db.handle(), "gamma").status().code(), StatusCode::kNotFound);
 }
 
-TEST(Episode, ADatabaseWithoutTheSchemaIsNotSupported) {
+// store::Database::open refuses a file without cramq's tables; a raw connection without them is a
+// caller's mistake, reported as an error (not a crash).
+TEST(Episode, ListingOnAConnectionWithoutTheSchemaIsAnError) {
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(":memory:", &raw), SQLITE_OK);
   auto list = list_episodes(raw);
-  EXPECT_EQ(list.status().code(), StatusCode::kNotSupported);
+  EXPECT_EQ(list.status().code(), StatusCode::kInternal);
   sqlite3_close(raw);
 }
 

@@ -66,7 +66,10 @@ class Stdlib : public ::testing::Test {
   static std::unique_ptr<datalog::QueryEngine> engine(const std::string& db = "episodes.db") {
     datalog::EngineOptions options;
     options.library_dirs = {std::string(CRAMQ_SOURCE_DIR) + "/lib"};
-    auto opened = datalog::QueryEngine::open(path(db), options);
+    auto database = store::Database::open(path(db), store::OpenMode::kReadOnly);
+    EXPECT_TRUE(database) << database.status().to_string();
+    if (!database) return nullptr;
+    auto opened = datalog::QueryEngine::open(std::move(*database), options);
     EXPECT_TRUE(opened) << opened.status().to_string();
     return opened ? std::move(*opened) : nullptr;
   }

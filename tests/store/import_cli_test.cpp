@@ -1,6 +1,11 @@
 // `cramq import` black-box (the built binary on real files) and in-process (run_import).
+#include <sqlite3.h>
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "common/cli_runner.h"
@@ -245,6 +250,93 @@ TEST(ImportCli, ProgressBarShowsRateWhenAskedFor) {
   std::ostringstream out2, err2;
   EXPECT_EQ(cli::run_import(options, out2, err2), 0);
   EXPECT_EQ(err2.str(), "");
+}
+
+}  // namespace
+}  // namespace cramq::store
+
+namespace cramq::store {
+namespace {
+
+// A database with one imported episode, for the commands that read one.
+std::string imported_db(const TempDir& dir) {
+  const std::string log = dir.file("one.cramlog"), db = dir.file("one.db");
+  testing::write_pose_log(log, 1, 2, 10);
+  EXPECT_EQ(run_cramq_shell("import " + q(log) + " -d " + q(db)).exit_code, 0);
+  return db;
+}
+
+// #14 item 17: `cramq query` answered on a database of a newer schema version, which every other
+// command refused. One version check (store::Database::open) for all.
+TEST(InputsCli, EveryCommandRefusesANewerSchemaVersion) {
+  TempDir dir;
+  const std::string db = imported_db(dir);
+  {
+    auto opened = Database::open(db, OpenMode::kReadWrite);
+    ASSERT_TRUE(opened);
+    ASSERT_TRUE((*opened)->exec("PRAGMA user_version = 9"));
+  }
+  for (const std::string& command : {"query " + q(db) + " --no-lib -e '?- Task(t).'", "check " + q(db),
+                                     "export --prolog " + q(db), "diff " + q(db) + " " + q(db)}) {
+    ProcessResult run = run_cramq_shell(command);
+    EXPECT_EQ(run.exit_code, 2) << command << ": " << run.err;
+    EXPECT_NE(run.err.find("database schema version 9 is newer than this cramq"), std::string::npos)
+        << command << ": " << run.err;
+  }
+}
+
+// #14 item 18: a symbolic link loop gave three messages and exit codes (an uncaught std::filesystem
+// exception from timeline and diff); /dev/null, a FIFO or a directory without logs exited 3 where
+// README says 2. One classification, one message each, exit 2, for every command that reads inputs.
+TEST(InputsCli, BadInputPathsGetOneMessageAndExitTwoFromEveryCommand) {
+  TempDir dir;
+  const std::string loop = dir.file("loop.cramlog"), fifo = dir.file("fifo.cramlog"),
+                    empty = dir.file("empty");
+  std::filesystem::create_symlink(loop, loop);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::filesystem::create_directories(empty);
+  const std::pair<std::string, std::string> cases[] = {
+      {loop, "symbolic link loop"},
+      {"/dev/null", "not a regular file or directory"},
+      {fifo, "not a regular file or directory"},
+      {empty, "directory holds no *.cramlog files"},
+  };
+  for (const auto& [path, message] : cases) {
+    for (const std::string& command : {"query " + q(path) + " --no-lib -e '?- Task(t).'", "check " + q(path),
+                                       "timeline " + q(path), "diff " + q(path) + " " + q(path)}) {
+      ProcessResult run = run_cramq_shell(command);
+      EXPECT_EQ(run.exit_code, 2) << command << ": " << run.err;
+      EXPECT_NE(run.err.find(message), std::string::npos) << command << ": " << run.err;
+      EXPECT_EQ(run.err.find("internal error"), std::string::npos) << command << ": " << run.err;
+    }
+  }
+}
+
+// #14 item 20: `query X.db` on an empty or a text file said "not a cramq log" where `import` says "not
+// a cramq database"; a foreign SQLite file with an `episodes` table failed with "no such column".
+TEST(InputsCli, FilesThatAreNotCramqDatabasesAreRefusedAsSuch) {
+  TempDir dir;
+  const std::string empty = dir.file("empty.db"), text = dir.file("text.db"),
+                    foreign = dir.file("foreign.db");
+  { std::ofstream touch(empty); }
+  std::ofstream(text) << "hello, not a database\n";
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(foreign.c_str(), &db), SQLITE_OK);
+    // This cramq's own schema version, so that only the tables tell it apart from a cramq database.
+    const std::string sql = "CREATE TABLE episodes (id INTEGER, label TEXT); PRAGMA user_version = " +
+                            std::to_string(cramq::store::kSchemaVersion);
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  for (const std::string& path : {empty, text, foreign}) {
+    for (const std::string& command : {"query " + q(path) + " --no-lib -e '?- Task(t).'", "check " + q(path),
+                                       "export --prolog " + q(path)}) {
+      ProcessResult run = run_cramq_shell(command);
+      EXPECT_EQ(run.exit_code, 2) << command << ": " << run.err;
+      EXPECT_NE(run.err.find("not a cramq database"), std::string::npos) << command << ": " << run.err;
+    }
+  }
 }
 
 }  // namespace

@@ -26,7 +26,8 @@ Status write_file(const std::string& path, const std::string& text) {
 
 int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err) {
   std::vector<report::Input> inputs;
-  std::vector<std::string> databases, sources;
+  std::vector<store::Database*> databases;
+  std::vector<std::string> sources;
   for (const std::string& path : options.inputs) {
     auto input = report::open_input(path);
     if (!input) {
@@ -34,7 +35,7 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
       return exit_code_for(input.status());
     }
     for (const std::string& w : input->warnings) err << "cramq check: warning: " << w << "\n";
-    databases.push_back(input->db->path());
+    databases.push_back(input->db.get());
     sources.push_back(path);
     inputs.push_back(std::move(*input));
   }

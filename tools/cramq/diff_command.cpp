@@ -21,7 +21,10 @@ struct Side {
 
 Result<Side> resolve_side(const std::string& arg, const std::string& db_path) {
   Side side;
-  if (std::filesystem::exists(arg)) {
+  // symlink_status: a symbolic link loop is an input (store::classify_input says so), not an episode
+  // name, and the non-throwing overload, so that no std::filesystem exception escapes (#14 item 18).
+  std::error_code ec;
+  if (std::filesystem::exists(std::filesystem::symlink_status(arg, ec))) {
     auto input = report::open_input(arg);
     if (!input) return input.status();
     side.input = std::move(*input);

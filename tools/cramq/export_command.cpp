@@ -2,6 +2,7 @@
 
 #include "commands.h"
 #include "cramq/prolog/export.h"
+#include "cramq/store/database.h"
 #include "exit_codes.h"
 
 namespace cramq::cli {
@@ -14,11 +15,16 @@ int run_export(const ExportOptions& options, std::ostream& out, std::ostream& er
   prolog::ExportOptions export_options;
   export_options.include_poses = options.include_poses;
   const bool to_stream = options.output.empty() || options.output == "-";
+  auto db = store::Database::open(options.database, store::OpenMode::kReadOnly);
+  if (!db) {
+    err << "cramq export: " << db.status().message() << "\n";
+    return exit_code_for(db.status());
+  }
   Result<prolog::ExportStats> stats =
-      to_stream ? prolog::export_facts_from_path(options.database, out, export_options)
-                : prolog::export_facts_to_file(options.database, options.output, export_options);
+      to_stream ? prolog::export_facts(**db, out, export_options)
+                : prolog::export_facts_to_file(**db, options.output, export_options);
   if (!stats) {
-    err << "cramq export: " << stats.status().message() << "\n";
+    err << "cramq export: " << stats.status().with_context(options.database).message() << "\n";
     return exit_code_for(stats.status());
   }
   if (!options.quiet && !to_stream) {

@@ -11,19 +11,12 @@
 #include "commands.h"
 #include "cramq/datalog/engine.h"
 #include "cramq/store/database.h"
-#include "cramq/store/importer.h"
+#include "cramq/store/inputs.h"
 #include "exit_codes.h"
 
 namespace cramq::cli {
 
 namespace {
-
-bool is_sqlite_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char header[16] = {};
-  in.read(header, sizeof header);
-  return in.gcount() == 16 && std::string(header, 15) == "SQLite format 3";
-}
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -99,42 +92,15 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
     program = ss.str();
     source = options.file;
   }
-  // The database: one SQLite file, or logs imported into a temporary one.
+  // The database: one database file, or logs imported into a temporary one (store::open_inputs).
   std::vector<std::string> inputs = options.inputs;
-  if (inputs.empty()) inputs.push_back("episodes.db");
-  std::string db_path;
-  std::unique_ptr<store::Database> temporary;
-  if (inputs.size() == 1 && is_sqlite_file(inputs[0])) {
-    db_path = inputs[0];
-  } else {
-    std::vector<std::string> logs;
-    for (const std::string& in : inputs) {
-      if (is_sqlite_file(in)) {
-        err << kPrefix << in << ": a database cannot be mixed with log files or other databases\n";
-        return kExitBadInput;
-      }
-      auto listed = store::list_logs(in);
-      if (!listed.is_ok()) {
-        err << kPrefix << listed.status().message() << "\n";
-        return exit_code_for(listed.status());
-      }
-      logs.insert(logs.end(), listed->begin(), listed->end());
-    }
-    if (logs.empty()) {
-      err << kPrefix << "no logs in " << inputs[0] << "\n";
-      return kExitBadInput;
-    }
-    std::vector<store::ImportOutcome> outcomes;
-    auto db = store::import_to_temporary(logs, &outcomes);
-    if (!db.is_ok()) {
-      err << kPrefix << db.status().message() << "\n";
-      return exit_code_for(db.status());
-    }
-    for (const auto& o : outcomes)
-      for (const std::string& w : o.warnings) err << "warning: " << w << "\n";
-    temporary = std::move(db.value());
-    db_path = temporary->path();
+  if (inputs.empty()) inputs.push_back(store::kDefaultDatabaseName);
+  auto opened = store::open_inputs(inputs);
+  if (!opened) {
+    err << kPrefix << opened.status().message() << "\n";
+    return exit_code_for(opened.status());
   }
+  for (const std::string& w : opened->warnings) err << "warning: " << w << "\n";
   datalog::EngineOptions engine_options;
   engine_options.library_dirs = options.library_dirs;
   engine_options.load_library = !options.no_library;
@@ -147,7 +113,7 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
     }
     engine_options.facts.push_back(datalog::FactsFile{f.substr(0, eq), f.substr(eq + 1)});
   }
-  auto engine = datalog::QueryEngine::open(db_path, engine_options);
+  auto engine = datalog::QueryEngine::open(*opened->db, engine_options);
   if (!engine.is_ok()) {
     err << kPrefix << engine.status().message() << "\n";
     return exit_code_for(engine.status());

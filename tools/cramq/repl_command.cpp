@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "commands.h"
-#include "cramq/store/importer.h"
+#include "cramq/store/inputs.h"
 #include "exit_codes.h"
 
 namespace cramq::cli {
@@ -100,25 +100,9 @@ std::string format_ms(double ms) {
 Result<std::unique_ptr<ReplSession>> ReplSession::open(const ReplOptions& options) {
   if (options.inputs.empty()) return Status::invalid_argument("give a database or log files");
   std::unique_ptr<ReplSession> session(new ReplSession());
-  std::string db_path;
-  const std::string& first = options.inputs.front();
-  std::error_code ec;
-  const bool is_log = std::filesystem::is_directory(first, ec) || first.ends_with(".cramlog");
-  if (options.inputs.size() == 1 && !is_log) {
-    db_path = first;
-  } else {
-    std::vector<std::string> logs;
-    for (const std::string& input : options.inputs) {
-      Result<std::vector<std::string>> listed = store::list_logs(input);
-      if (!listed) return listed.status();
-      logs.insert(logs.end(), listed->begin(), listed->end());
-    }
-    if (logs.empty()) return Status::not_found(first + ": no .cramlog files");
-    Result<std::unique_ptr<store::Database>> db = store::import_to_temporary(logs);
-    if (!db) return db.status();
-    session->temporary_ = std::move(*db);
-    db_path = session->temporary_->path();
-  }
+  auto opened = store::open_inputs(options.inputs);
+  if (!opened) return opened.status();
+  session->database_ = std::move(opened->db);
   datalog::EngineOptions engine_options;
   engine_options.library_dirs = options.library_dirs;
   engine_options.load_library = !options.no_library;
@@ -130,7 +114,8 @@ Result<std::unique_ptr<ReplSession>> ReplSession::open(const ReplOptions& option
     }
     engine_options.facts.push_back({spec.substr(0, eq), spec.substr(eq + 1)});
   }
-  Result<std::unique_ptr<datalog::QueryEngine>> engine = datalog::QueryEngine::open(db_path, engine_options);
+  Result<std::unique_ptr<datalog::QueryEngine>> engine =
+      datalog::QueryEngine::open(*session->database_, engine_options);
   if (!engine) return engine.status();
   session->engine_ = std::move(*engine);
   return session;

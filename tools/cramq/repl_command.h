@@ -51,7 +51,7 @@ class ReplSession {
   bool run_command(const std::string& line, std::ostream& out, std::ostream& err);
   void print_result(const datalog::QueryResult& result, std::ostream& out);
 
-  std::unique_ptr<store::Database> temporary_;  // when the inputs were logs
+  std::unique_ptr<store::Database> database_;  // before engine_: the engine borrows it
   std::unique_ptr<datalog::QueryEngine> engine_;
   std::string pending_;
   std::string last_statement_;

@@ -24,7 +24,10 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream& err) {
   report::Input input;
   std::optional<report::EpisodeSummary> episode;
-  if (std::filesystem::exists(options.episode)) {
+  // symlink_status: a symbolic link loop is an input (store::classify_input says so), not an episode
+  // name, and the non-throwing overload, so that no std::filesystem exception escapes (#14 item 18).
+  std::error_code ec;
+  if (std::filesystem::exists(std::filesystem::symlink_status(options.episode, ec))) {
     auto opened = report::open_input(options.episode);
     if (!opened) {
       err << "cramq timeline: " << opened.status().message() << "\n";
@@ -75,7 +78,7 @@ int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream
     report::CheckOptions check;
     check.rule_files = options.rules;
     check.load_library = !options.no_library;
-    auto result = report::run_check({input.db->path()}, {}, check);
+    auto result = report::run_check({input.db.get()}, {}, check);
     if (!result) {
       err << "cramq timeline: " << result.status().message() << "\n";
       return exit_code_for(result.status());

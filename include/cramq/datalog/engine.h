@@ -2,15 +2,17 @@
 //
 // The engine compiles a Datalog program (rules, inline facts, at most one query) to one SQL statement
 // (plus, for recursion SQLite's recursive CTE cannot express, an iteration over temp tables) and runs
-// it on a read-only SQLite connection. Used by `cramq query`, `cramq check` and `cramq repl`.
+// it on a database opened by store::Database (the one door to a database file: it checked that the file
+// is a cramq database of this schema version). Used by `cramq query`, `cramq check` and `cramq repl`.
 //
 // Contracts:
 // - Nothing here throws, prints or exits. Errors come back as a non-ok Status; compile errors also
 //   come back as a structured list of Diagnostic (every error found in one run, not just the first),
 //   and the Status message is the concatenation of their `rendered` text.
-// - A QueryEngine owns one SQLite connection; it is not thread-safe (use one engine per thread).
-// - The database is opened read-only (SQLITE_OPEN_READONLY, SQLITE_DBCONFIG_DEFENSIVE, an authorizer
-//   that allows reads of the main schema and writes only to the `temp` schema).
+// - A QueryEngine uses one store::Database's connection, borrowed or owned (see open()); it is not
+//   thread-safe (use one engine per thread). Open the database read-only: the engine adds
+//   SQLITE_DBCONFIG_DEFENSIVE and an authorizer that allows reads and writes only to the `temp` schema,
+//   and removes the authorizer when it is destroyed.
 // - Rules loaded with load_rules()/load_file() and the library rules stay for the engine's lifetime;
 //   each run() sees them plus the program it is given.
 #pragma once
@@ -23,6 +25,7 @@
 #include <vector>
 
 #include "cramq/core/status.h"
+#include "cramq/store/database.h"
 
 namespace cramq::datalog {
 
@@ -118,9 +121,12 @@ struct RunOptions {
 
 class QueryEngine {
  public:
-  // Opens `db_path` read-only. NotFound if it does not exist; InvalidArgument if it is not a cramq
-  // database; library rule files with errors fail the open with their diagnostics.
-  static Result<std::unique_ptr<QueryEngine>> open(const std::string& db_path, const EngineOptions& options);
+  // An engine over `db`, which must outlive it (`cramq check` reads the same connection beside it).
+  // Library rule files or --facts files with errors fail the open (InvalidArgument, NotFound).
+  static Result<std::unique_ptr<QueryEngine>> open(store::Database& db, const EngineOptions& options);
+  // The same, owning `db` (closed with the engine).
+  static Result<std::unique_ptr<QueryEngine>> open(std::unique_ptr<store::Database> db,
+                                                   const EngineOptions& options);
   ~QueryEngine();
   QueryEngine(const QueryEngine&) = delete;
   QueryEngine& operator=(const QueryEngine&) = delete;

@@ -19,8 +19,7 @@
 #include <string>
 
 #include "cramq/core/status.h"
-
-struct sqlite3;
+#include "cramq/store/database.h"
 
 namespace cramq::prolog {
 
@@ -36,18 +35,14 @@ struct ExportStats {
   std::int64_t bytes = 0;
 };
 
-// Writes the facts of the database open on `db` to `out`. Reads only; the caller owns `db` and keeps it
-// open for the call. Fails with NotSupported on a schema version other than 1, Corruption on rows that
-// break the schema's invariants (a term argument that names no term), IOError when `out` fails.
-Result<ExportStats> export_facts(sqlite3* db, std::ostream& out, const ExportOptions& options = {});
+// Writes the facts of `db` (opened by store::Database, which checked its schema version) to `out`.
+// Reads only, in one read transaction. Corruption on rows that break the schema's invariants (a term
+// argument that names no term), IOError when `out` fails.
+Result<ExportStats> export_facts(store::Database& db, std::ostream& out, const ExportOptions& options = {});
 
-// Opens `db_path` read-only and writes the facts to `out_path`: first to `out_path.tmp`, renamed over
-// `out_path` only when complete, so that a failed export leaves no partial file behind.
-Result<ExportStats> export_facts_to_file(const std::string& db_path, const std::string& out_path,
+// The same to `out_path`: first to `out_path.tmp`, renamed over `out_path` only when complete, so that
+// a failed export leaves no partial file behind.
+Result<ExportStats> export_facts_to_file(store::Database& db, const std::string& out_path,
                                          const ExportOptions& options = {});
-
-// The same, to a stream.
-Result<ExportStats> export_facts_from_path(const std::string& db_path, std::ostream& out,
-                                           const ExportOptions& options = {});
 
 }  // namespace cramq::prolog

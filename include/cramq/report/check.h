@@ -20,6 +20,7 @@
 
 #include "cramq/core/status.h"
 #include "cramq/core/time.h"
+#include "cramq/store/database.h"
 
 namespace cramq::report {
 
@@ -71,10 +72,11 @@ Result<Baseline> read_baseline(const std::string& path);
 // The findings of `report` (accepted or not) as a baseline file, sorted, with a header comment.
 std::string format_baseline(const CheckReport& report);
 
-// Runs the error rules over every episode of each database (paths to cramq databases). `sources` gives
-// the name each database is reported under (same length as `databases`, or empty: the paths).
-// Errors: the engine's (a missing database, rule files with errors: message = rendered diagnostics).
-Result<CheckReport> run_check(const std::vector<std::string>& databases,
+// Runs the error rules over every episode of each database (each opened once by the caller and read
+// through that one connection). `sources` gives the name each database is reported under (same length
+// as `databases`, or empty: the paths). Errors: the engine's (rule files with errors: message =
+// rendered diagnostics).
+Result<CheckReport> run_check(const std::vector<store::Database*>& databases,
                               const std::vector<std::string>& sources, const CheckOptions& options,
                               const Baseline& baseline = {});
 

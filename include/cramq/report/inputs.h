@@ -1,9 +1,8 @@
 // What `cramq check`, `diff` and `timeline` accept as an input path, opened as a database.
 //
-// A path names a cramq database (an SQLite file: opened read-only), a log file, or a directory of logs
-// (`*.cramlog` directly inside it). Logs are imported into a temporary database (store's
-// import_to_temporary) that is deleted when the Input is destroyed; report code itself never reads the
-// log format. Never throws, never prints.
+// A path names a cramq database (opened read-only), a log file, or a directory of logs, as for every
+// command (store::open_inputs). Logs are imported into a temporary database that is deleted when the
+// Input is destroyed; report code itself never reads the log format. Never throws, never prints.
 #pragma once
 
 #include <memory>
@@ -23,11 +22,7 @@ struct Input {
   std::vector<std::string> warnings;  // from the import, one line each (salvaged tails, ...)
 };
 
-// True when the file starts with SQLite's header ("SQLite format 3\0").
-bool is_database_file(const std::string& path);
-
-// NotFound when the path does not exist; InvalidArgument for a directory without logs; the
-// database's or the importer's error otherwise (its message starts with the path).
+// store::open_inputs of one path (its classification and messages: include/cramq/store/inputs.h).
 Result<Input> open_input(const std::string& path);
 
 }  // namespace cramq::report

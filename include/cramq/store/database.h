@@ -13,8 +13,7 @@
 #include <string>
 
 #include "cramq/core/status.h"
-
-struct sqlite3;
+#include "cramq/store/statement.h"
 
 namespace cramq::store {
 
@@ -38,8 +37,9 @@ class Database {
   //  - NotFound: the file does not exist (kReadOnly, kReadWrite);
   //  - NotSupported: user_version is newer than kSchemaVersion ("database schema version 7 is newer
   //    than this cramq (1); use a newer cramq or re-import the logs into a new file");
-  //  - InvalidArgument: the file is not a cramq database (an SQLite file with tables but user_version
-  //    0, or not an SQLite file at all);
+  //  - InvalidArgument: the file is not a cramq database: not an SQLite file, an empty file opened
+  //    without kCreate, an SQLite file with tables but user_version 0, or one whose tables are not
+  //    cramq's (a table of the schema missing, or without one of its columns), whatever its version;
   //  - IOError: SQLite could not open or lock the file.
   // Every message starts with the path.
   static Result<std::unique_ptr<Database>> open(const std::string& path, OpenMode mode);
@@ -52,11 +52,19 @@ class Database {
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
 
+  // The SQLite connection, for code that must use the C API itself (the query engine registers
+  // functions and an authorizer on it). Prefer prepare() and exec().
   sqlite3* handle() const { return db_; }
+  // The file's schema version (kSchemaVersion: open() refuses every other).
+  int schema_version() const { return kSchemaVersion; }
+
+  // A prepared statement on this connection; valid while the Database lives.
+  Result<Statement> prepare(std::string_view sql) { return Statement::make(db_, sql); }
   const std::string& path() const { return path_; }
   bool read_only() const { return read_only_; }
 
-  // Runs one or more SQL statements that return no rows we need (DDL, PRAGMA, BEGIN/COMMIT).
+  // Runs one or more SQL statements that return no rows we need (DDL, PRAGMA, BEGIN/COMMIT). Only for
+  // SQL written in cramq's code: never for text built from input.
   // Error messages carry SQLite's message and the path.
   Status exec(const std::string& sql);
 

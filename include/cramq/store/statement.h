@@ -1,5 +1,7 @@
-// A prepared SQLite statement owned RAII-style, with the few bind/step helpers the store needs.
-// Internal to src/store. Bindings survive reset(), so constant parameters are bound once.
+// cramq::store::Statement — the one prepared-statement class of cramq (store, report, prolog): owned
+// RAII-style, with bind/step/column helpers. Bindings survive reset(), so constant parameters are bound
+// once. Get one from Database::prepare (or prepare() on a connection). Not thread-safe: a statement
+// belongs to its connection's thread. Never throws.
 #pragma once
 
 #include <sqlite3.h>
@@ -18,17 +20,28 @@ class Statement {
   Statement() = default;
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
-  Statement(Statement&& other) noexcept : stmt_(other.stmt_), db_(other.db_) { other.stmt_ = nullptr; }
+  Statement(Statement&& other) noexcept
+      : stmt_(other.stmt_), db_(other.db_), status_(std::move(other.status_)) {
+    other.stmt_ = nullptr;
+  }
   Statement& operator=(Statement&& other) noexcept {
     if (this != &other) {
       sqlite3_finalize(stmt_);
       stmt_ = other.stmt_;
       db_ = other.db_;
+      status_ = std::move(other.status_);
       other.stmt_ = nullptr;
     }
     return *this;
   }
   ~Statement() { sqlite3_finalize(stmt_); }
+
+  // A new statement; the error names the statement's first characters.
+  static Result<Statement> make(sqlite3* db, std::string_view sql) {
+    Statement statement;
+    CRAMQ_RETURN_IF_ERROR(statement.prepare(db, sql));
+    return statement;
+  }
 
   Status prepare(sqlite3* db, std::string_view sql) {
     db_ = db;
@@ -36,7 +49,11 @@ class Statement {
     stmt_ = nullptr;
     int rc = sqlite3_prepare_v3(db, sql.data(), static_cast<int>(sql.size()), SQLITE_PREPARE_PERSISTENT,
                                 &stmt_, nullptr);
-    if (rc != SQLITE_OK) return error("prepare");
+    if (rc != SQLITE_OK) {
+      std::string head(sql.substr(0, 60));
+      return Status::internal(std::string("SQLite prepare: ") + sqlite3_errmsg(db) + " (in `" + head +
+                              "...`)");
+    }
     return Status::ok();
   }
 
@@ -78,8 +95,17 @@ class Statement {
     return status;
   }
   void reset() { sqlite3_reset(stmt_); }
+  // Row iteration that keeps the error: `while (s.next()) {...} CRAMQ_RETURN_IF_ERROR(s.status());`.
+  bool next() {
+    if (!status_) return false;
+    Result<bool> row = step();
+    if (!row) status_ = row.status();
+    return row && *row;
+  }
+  const Status& status() const { return status_; }
 
   std::int64_t column_int(int i) const { return sqlite3_column_int64(stmt_, i); }
+  double column_double(int i) const { return sqlite3_column_double(stmt_, i); }
   bool column_is_null(int i) const { return sqlite3_column_type(stmt_, i) == SQLITE_NULL; }
   std::string column_text(int i) const {
     const unsigned char* text = sqlite3_column_text(stmt_, i);
@@ -91,9 +117,6 @@ class Statement {
   sqlite3_stmt* get() const { return stmt_; }
 
  private:
-  Status error(const char* what) const {
-    return Status::internal(std::string("SQLite ") + what + ": " + sqlite3_errmsg(db_));
-  }
   Status error_code(int rc) const {
     std::string sql = stmt_ != nullptr ? std::string(sqlite3_sql(stmt_)).substr(0, 60) : "";
     std::string message = std::string(sqlite3_errmsg(db_)) + " (in `" + sql + "...`)";
@@ -113,6 +136,7 @@ class Statement {
 
   sqlite3_stmt* stmt_ = nullptr;
   sqlite3* db_ = nullptr;
+  Status status_;
 };
 
 }  // namespace cramq::store
