@@ -83,7 +83,9 @@ class GrowthTest : public ::testing::Test {
 
   static std::unique_ptr<QueryEngine> engine(const std::string& path) {
     EngineOptions options;
-    options.timeout_seconds = 60;  // a runaway query fails the test instead of hanging it
+    // A runaway query fails the test instead of hanging it; wall-clock, so it leaves room for a loaded
+    // machine (the slowest examples are cross products with every episode).
+    options.timeout_seconds = 240;
     auto opened = open_engine_at(path, options);
     EXPECT_TRUE(opened.is_ok()) << opened.status().to_string();
     return opened.is_ok() ? std::move(*opened) : nullptr;
