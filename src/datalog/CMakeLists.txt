@@ -14,6 +14,12 @@ add_library(cramq_datalog
   parser.cpp
   plan.cpp
   pose_functions.cpp
+  provenance.cpp
+  provenance_evidence.cpp
+  provenance_format.cpp
+  provenance_pattern.cpp
+  provenance_terms.cpp
+  provenance_witness.cpp
   resolve.cpp
   sqlite_dialect.cpp
   statistics_catalog.cpp
@@ -21,7 +27,8 @@ add_library(cramq_datalog
   term_catalog.cpp
   value_renderer.cpp)
 add_library(cramq::datalog ALIAS cramq_datalog)
-target_link_libraries(cramq_datalog PUBLIC cramq_core cramq_store PRIVATE SQLite::SQLite3 cramq_warnings)
+target_link_libraries(cramq_datalog PUBLIC cramq_core cramq_store
+  PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json cramq_warnings)
 target_compile_definitions(cramq_datalog PRIVATE
   CRAMQ_DATALOG_SOURCE_LIB="${PROJECT_SOURCE_DIR}/lib"
   CRAMQ_DATALOG_INSTALL_LIB="${CMAKE_INSTALL_FULL_DATADIR}/cramq/lib")

@@ -346,6 +346,16 @@ std::vector<Diagnostic> QueryEngine::check(std::string_view program, std::string
   return comp->diagnostics;
 }
 
+std::vector<QueryEngine::RuleText> QueryEngine::rule_texts() const {
+  std::vector<RuleText> out;
+  for (const NamedText& t : impl_->rules) out.push_back(RuleText{t.name, t.text, t.library});
+  return out;
+}
+
+std::vector<std::string> QueryEngine::include_dirs() const {
+  return impl_->library_dirs;
+}
+
 Status QueryEngine::load_rules(std::string_view text, std::string_view source_name,
                                std::vector<Diagnostic>* diagnostics) {
   NamedText t{std::string(source_name), std::string(text)};

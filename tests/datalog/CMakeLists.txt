@@ -55,6 +55,9 @@ cramq_add_test(NAME datalog_permutation_tests SOURCES permutation_test.cpp
 cramq_add_test(NAME datalog_compile_cost_tests SOURCES compile_cost_test.cpp LIBS cramq_datalog_testing GTest::gmock
   LABELS datalog)
 cramq_add_test(NAME datalog_engine_tests SOURCES engine_test.cpp LIBS cramq_datalog_testing GTest::gmock LABELS datalog)
+# #19: explanations (--why), each checked by proof_checker.cpp with its own SQL.
+cramq_add_test(NAME datalog_why_tests SOURCES provenance_test.cpp proof_checker.cpp
+  LIBS cramq_datalog_testing nlohmann_json::nlohmann_json LABELS datalog)
 cramq_add_test(NAME datalog_cli_tests SOURCES query_cli_test.cpp LIBS cramq_datalog_testing cramq_cli GTest::gmock LABELS datalog cli)
 add_dependencies(datalog_cli_tests cramq)
 

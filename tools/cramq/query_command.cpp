@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "cramq/datalog/engine.h"
+#include "cramq/datalog/provenance.h"
 #include "cramq/store/database.h"
 #include "cramq/store/inputs.h"
 #include "exit_codes.h"
@@ -79,6 +80,14 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
     err << kPrefix << "unknown --format `" << options.format << "` (table, csv, json, jsonl)\n";
     return kExitBadInput;
   }
+  if (options.why && options.format != "table" && options.format != "json") {
+    err << kPrefix << "--why prints a table with its explanations, or JSON (--format table or json)\n";
+    return kExitBadInput;
+  }
+  if (options.why_depth < 0) {
+    err << kPrefix << "--why-depth must be 0 or more, got " << options.why_depth << "\n";
+    return kExitBadInput;
+  }
   std::string program = options.expression;
   std::string source = "<query>";
   if (!options.file.empty()) {
@@ -143,6 +152,20 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
   if (!result.is_ok()) return fail(result.status());
   for (const auto& w : result->warnings) err << w.rendered;
   const datalog::QueryResult& r = *result;
+  if (options.why) {
+    datalog::WhyOptions why;
+    why.depth = options.why_depth;
+    if (!options.why_pattern.empty()) why.pattern = options.why_pattern;
+    auto explained = datalog::explain(**engine, *opened->db, program, source, run_options, r, why);
+    if (!explained.is_ok()) return fail(explained.status());
+    if (options.format == "json") {
+      out << datalog::render_why_json(r, *explained);
+    } else {
+      print_table(r, out);
+      out << "\n" << datalog::render_why_text(*explained);
+    }
+    return kExitOk;
+  }
   if (options.format == "table") {
     print_table(r, out);
   } else if (options.format == "csv") {
@@ -185,8 +208,15 @@ Command setup_query(CLI::App& app) {
   sub->add_option("-L,--lib,--library-dir", options->library_dirs,
                   "rule library directory (repeatable; default: the shipped lib/)");
   sub->add_flag("--no-lib,--no-library", options->no_library, "do not load the standard library rules");
+  CLI::Option* why = sub->add_option("--why", options->why_pattern,
+                                     "explain each answer (or those matching PATTERN, e.g. 'Name(Cup1, _)')")
+                         ->expected(0, 1);
+  sub->add_option("--why-depth", options->why_depth, "rules deep below each answer to explain (default 4)");
   command.app = sub;
-  command.run = [options](std::ostream& out, std::ostream& err) { return run_query(*options, out, err); };
+  command.run = [options, why](std::ostream& out, std::ostream& err) {
+    options->why = why->count() > 0;
+    return run_query(*options, out, err);
+  };
   return command;
 }
 

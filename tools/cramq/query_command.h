@@ -1,5 +1,6 @@
 // `cramq query DB|LOG... (-e QUERY | -f FILE.dl) [--format table|csv|json|jsonl] [--limit N]
-// [--timeout S] [--sql] [--explain] [--dump-after PASS] [--facts Name=file.csv] [-L libdir]`:
+// [--timeout S] [--sql] [--explain] [--dump-after PASS] [--facts Name=file.csv] [-L libdir]
+// [--why [PATTERN]] [--why-depth N]`:
 // runs a Datalog program (docs/query-language.md) on a database, or on logs imported into a
 // temporary database first.
 #pragma once
@@ -25,7 +26,10 @@ struct QueryOptions {
   std::vector<std::string> facts;  // Name=file.csv
   std::vector<std::string> library_dirs;
   bool no_library = false;
-  std::string predicate;  // --print NAME: print a predicate's rows
+  std::string predicate;    // --print NAME: print a predicate's rows
+  bool why = false;         // --why [PATTERN]: explain the answers (docs/query-language.md, "Why")
+  std::string why_pattern;  // only the answers matching this atom; empty: all
+  int why_depth = 4;        // --why-depth N: rules deep below each answer
 };
 
 // Answers on `out` in the chosen format; diagnostics and errors on `err`. Exit: 0 answered (also with

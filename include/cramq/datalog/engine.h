@@ -161,6 +161,17 @@ class QueryEngine {
                     std::vector<Diagnostic>* diagnostics = nullptr);
   Status load_file(const std::string& path, std::vector<Diagnostic>* diagnostics = nullptr);
 
+  // The rule texts every run() sees besides its program, in load order (the library's files, then
+  // load_rules() and load_file()), and the directories `include` searches. explain() (provenance.h)
+  // compiles them again to read the rules it explains.
+  struct RuleText {
+    std::string name;
+    std::string text;
+    bool library = false;
+  };
+  std::vector<RuleText> rule_texts() const;
+  std::vector<std::string> include_dirs() const;
+
   // Every predicate visible to `program` (built-ins, library, loaded rules, the program's own),
   // sorted by name. `cramq check` runs those whose name ends in "Error".
   Result<std::vector<PredicateInfo>> predicates(std::string_view program = {},

@@ -1,0 +1,217 @@
+#include "provenance_evidence.h"
+
+#include <initializer_list>
+
+namespace cramq::datalog {
+
+namespace {
+
+// One use of a cached statement: bound, stepped row by row, reset when done.
+class Query {
+ public:
+  Query(sqlite3_stmt* st, std::initializer_list<std::int64_t> params) : st_(st) {
+    if (!st_) return;
+    int i = 0;
+    for (std::int64_t p : params) sqlite3_bind_int64(st_, ++i, p);
+  }
+  ~Query() {
+    if (st_) {
+      sqlite3_reset(st_);
+      sqlite3_clear_bindings(st_);
+    }
+  }
+  Query(const Query&) = delete;
+  Query& operator=(const Query&) = delete;
+  bool next() { return st_ && sqlite3_step(st_) == SQLITE_ROW; }
+  bool null(int col) const { return sqlite3_column_type(st_, col) == SQLITE_NULL; }
+  std::int64_t integer(int col) const { return sqlite3_column_int64(st_, col); }
+  std::string text(int col) const {
+    const unsigned char* t = sqlite3_column_text(st_, col);
+    return t ? reinterpret_cast<const char*>(t) : "";
+  }
+
+ private:
+  sqlite3_stmt* st_;
+};
+
+std::string interval(TimeNs begin, TimeNs end) {
+  return "[" + format_time(begin) + ", " + (end == kOpenEnd ? std::string("end") : format_time(end)) + ")";
+}
+
+}  // namespace
+
+EvidenceReader::~EvidenceReader() {
+  for (auto& [sql, st] : statements_) sqlite3_finalize(st);
+}
+
+sqlite3_stmt* EvidenceReader::prepare(const char* sql) {
+  auto it = statements_.find(sql);
+  if (it != statements_.end()) return it->second;
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_prepare_v2(db_, sql, -1, &st, nullptr) != SQLITE_OK) {
+    sqlite3_finalize(st);
+    st = nullptr;
+  }
+  statements_[sql] = st;
+  return st;
+}
+
+std::string EvidenceReader::term_text(std::int64_t term) {
+  Query q(prepare("SELECT text FROM terms WHERE term = ?1"), {term});
+  return q.next() ? q.text(0) : "Term#" + std::to_string(term);
+}
+
+std::string EvidenceReader::task_path(std::int64_t task) {
+  auto it = paths_.find(task);
+  if (it != paths_.end()) return it->second;
+  std::string path = "Task#" + std::to_string(task);
+  std::int64_t parent = 0;
+  bool has_parent = false;
+  {
+    // The k-th task of this name among its siblings (the top-level tasks of the episode for a root).
+    Query q(prepare("SELECT t.parent, n.text, (SELECT count(*) FROM tasks s WHERE s.episode = t.episode "
+                    "AND s.parent IS t.parent AND s.name = t.name AND (s.t_start < t.t_start OR "
+                    "(s.t_start = t.t_start AND s.log_id < t.log_id))) FROM tasks t JOIN terms n ON "
+                    "n.term = t.name WHERE t.task = ?1"),
+            {task});
+    if (q.next()) {
+      has_parent = !q.null(0);
+      parent = q.integer(0);
+      const std::int64_t before = q.integer(2);
+      path = q.text(1) + (before > 0 ? "#" + std::to_string(before + 1) : "");
+    }
+  }
+  if (has_parent) path = task_path(parent) + "/" + path;
+  paths_[task] = path;
+  return path;
+}
+
+Evidence EvidenceReader::task(std::int64_t task) {
+  Query q(prepare("SELECT goal, t_start, t_end, outcome, log_id FROM tasks WHERE task = ?1"), {task});
+  Evidence e{"task", task_path(task)};
+  if (!q.next()) return e;
+  if (!q.null(0)) e.value += "  goal " + term_text(q.integer(0));
+  e.value += "  " + interval(q.integer(1), q.null(2) ? kOpenEnd : q.integer(2));
+  if (!q.null(3)) e.value += "  " + term_text(q.integer(3));
+  e.value += "  (log task " + std::to_string(q.integer(4)) + ")";
+  return e;
+}
+
+Evidence EvidenceReader::failure(std::int64_t failure) {
+  Query q(prepare("SELECT class, task, t FROM failures WHERE failure = ?1"), {failure});
+  Evidence e{"failure", "Failure#" + std::to_string(failure)};
+  if (q.next())
+    e.value += "  " + term_text(q.integer(0)) + " at " + format_time(q.integer(2)) + ", raised by " +
+               task_path(q.integer(1));
+  return e;
+}
+
+std::vector<Evidence> EvidenceReader::episode(std::int64_t episode) {
+  Query q(prepare("SELECT name, coalesce(source_file, ''), uuid FROM episodes WHERE episode = ?1"),
+          {episode});
+  if (!q.next()) return {};
+  std::vector<Evidence> out{{"episode", q.text(0) + " (" + q.text(2) + ")"}};
+  if (!q.text(1).empty()) out.push_back({"log", q.text(1)});
+  return out;
+}
+
+std::int64_t EvidenceReader::occasion_of(std::int64_t term) {
+  std::int64_t inner = 0;
+  {
+    Query q(prepare("SELECT a.arg FROM terms t JOIN term_args a ON a.term = t.term AND a.pos = 0 "
+                    "WHERE t.term = ?1 AND t.kind = 5 AND t.functor = 'Achieve' AND t.arity = 1"),
+            {term});
+    if (!q.next()) return term;
+    inner = q.integer(0);
+  }  // the statement is reset before it is used again for the inner term
+  return occasion_of(inner);
+}
+
+std::vector<Evidence> EvidenceReader::held(std::int64_t occasion, std::int64_t episode, TimeNs from,
+                                           TimeNs to) {
+  const std::int64_t occ = occasion_of(occasion);
+  Query q(prepare("SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_begin < ?4 "
+                  "AND t_end > ?3 ORDER BY t_begin LIMIT 1"),
+          {occ, episode, from, to});
+  if (!q.next()) return {{"occasion", term_text(occ) + ": no interval found"}};
+  return {{"occasion", term_text(occ) + " held " + interval(q.integer(0), q.integer(1))}};
+}
+
+std::int64_t EvidenceReader::innermost_task_at(std::int64_t episode, TimeNs t) {
+  // The latest-started task running (or ending) at t: the innermost one, whose step it was.
+  Query q(prepare("SELECT task FROM tasks WHERE episode = ?1 AND t_start <= ?2 AND coalesce(t_end, ?3) >= ?2 "
+                  "ORDER BY t_start DESC, log_id DESC LIMIT 1"),
+          {episode, t, kOpenEnd});
+  return q.next() ? q.integer(0) : 0;
+}
+
+std::int64_t EvidenceReader::nearest_goal_task(std::int64_t task) {
+  Query q(prepare("SELECT t.task FROM tasks t WHERE t.task = ?1 AND t.goal IS NOT NULL UNION ALL "
+                  "SELECT * FROM (SELECT c.ancestor FROM task_closure c JOIN tasks a ON a.task = c.ancestor "
+                  "WHERE c.descendant = ?1 AND a.goal IS NOT NULL ORDER BY c.depth) LIMIT 1"),
+          {task});
+  return q.next() ? q.integer(0) : 0;
+}
+
+std::int64_t EvidenceReader::one_goal(std::int64_t task) {
+  Query q(prepare("SELECT goal FROM tasks WHERE task = ?1"), {task});
+  return q.next() ? q.integer(0) : 0;
+}
+
+std::vector<Evidence> EvidenceReader::not_held(std::int64_t occasion, std::int64_t episode, TimeNs t) {
+  const std::int64_t occ = occasion_of(occasion);
+  const std::string name = term_text(occ);
+  std::vector<Evidence> out;
+  std::optional<TimeNs> ended;
+  {
+    Query q(prepare("SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_end <= ?3 "
+                    "ORDER BY t_end DESC LIMIT 1"),
+            {occ, episode, t});
+    if (q.next()) {
+      ended = q.integer(1);
+      out.push_back({"last held", name + " " + interval(q.integer(0), q.integer(1))});
+    }
+  }
+  {
+    Query q(prepare("SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_begin > ?3 "
+                    "ORDER BY t_begin LIMIT 1"),
+            {occ, episode, t});
+    if (q.next()) out.push_back({"next held", name + " " + interval(q.integer(0), q.integer(1))});
+  }
+  if (out.empty()) out.push_back({"never held", name + " has no interval in this episode"});
+  if (ended) {
+    if (const std::int64_t task = innermost_task_at(episode, *ended)) {
+      out.push_back({"ended during", task_path(task) + " at " + format_time(*ended)});
+      // The goal the robot was pursuing when it ended the occasion.
+      if (const std::int64_t goal = nearest_goal_task(task))
+        out.push_back({"pursuing", task_path(goal) + ": " + term_text(one_goal(goal))});
+    }
+    Query q(prepare("SELECT term FROM occasions WHERE episode = ?1 AND t_begin = ?2 AND term != ?3 "
+                    "ORDER BY term LIMIT 4"),
+            {episode, *ended, occ});
+    std::string began;
+    while (q.next()) began += (began.empty() ? "" : ", ") + term_text(q.integer(0));
+    if (!began.empty()) out.push_back({"began then", began});
+  }
+  return out;
+}
+
+std::vector<Evidence> EvidenceReader::occurred(std::int64_t event, std::int64_t episode, TimeNs t) {
+  Query q(prepare("SELECT count(*) FROM events WHERE term = ?1 AND episode = ?2 AND t = ?3"),
+          {event, episode, t});
+  const std::int64_t n = q.next() ? q.integer(0) : 0;
+  const std::int64_t task = innermost_task_at(episode, t);
+  return {{"event", term_text(event) + (n > 0 ? " at " : " not found at ") + format_time(t) +
+                        (task ? "  (during " + task_path(task) + ")" : "")}};
+}
+
+std::vector<Evidence> EvidenceReader::task_status(std::int64_t task, std::int64_t status, TimeNs t) {
+  Query q(prepare("SELECT t_begin, t_end FROM task_status WHERE task = ?1 AND status = ?2 AND t_begin <= ?3 "
+                  "AND t_end > ?3"),
+          {task, status, t});
+  if (!q.next())
+    return {{"status", task_path(task) + " was not " + term_text(status) + " at " + format_time(t)}};
+  return {{"status", task_path(task) + " " + term_text(status) + " " + interval(q.integer(0), q.integer(1))}};
+}
+
+}  // namespace cramq::datalog
