@@ -77,7 +77,7 @@ class Why : public ::testing::Test {
     if (!result.is_ok()) return {};
     if (result->rows.size() > rows) result->rows.resize(rows);
     auto explained =
-        datalog::explain(*engine_, db_, program, "<query>", datalog::RunOptions{}, *result, options);
+        datalog::explain(*engine_, *database_, program, "<query>", datalog::RunOptions{}, *result, options);
     EXPECT_TRUE(explained.is_ok()) << explained.status().message();
     if (out) *out = *result;
     return explained.is_ok() ? *explained : std::vector<Explanation>{};
