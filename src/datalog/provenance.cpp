@@ -7,6 +7,8 @@
 #include "cramq/core/term.h"
 #include "cramq/core/time.h"
 
+#include <sqlite3.h>
+
 #include "compiler.h"
 #include "diagnostics.h"
 #include "parser.h"
@@ -52,6 +54,9 @@ class Explainer {
   }
 
   Status status() const { return status_; }
+  void set_answers(std::size_t n) { answers_ = n; }
+  // The witness queries run so far and their VM steps.
+  std::pair<int, std::int64_t> cost() const { return {search_.queries, search_.vm_steps}; }
 
   ProofNode answer(const std::vector<Value>& row) {
     ProofNode root;
@@ -70,6 +75,19 @@ class Explainer {
       for (std::size_t i = 0; i < q->head.args.size() && i < root.args.size(); ++i)
         bound[q->head.args[i].name] = root.args[i];
       ProofNode body;
+      // The answer row binds every variable of the query's body: it is the witness itself.
+      const Clause& named = normalized(*q);
+      if (binds_every_variable(named, bound)) {
+        Substitution w = bound;
+        if (episode != 0) w[kImplicitEpisode] = row[0];
+        for (auto& [name, v] : w) shown(v);
+        if (instantiate_body(named, w, 0, body)) {
+          root.bindings = std::move(body.bindings);
+          root.children = std::move(body.children);
+          return root;
+        }
+        body = ProofNode{};
+      }
       if (prove_body(*q, bound, episode, 0, body)) {
         root.bindings = std::move(body.bindings);
         root.children = std::move(body.children);
@@ -87,6 +105,26 @@ class Explainer {
   }
 
  private:
+  static void variables(const Expr& e, std::set<std::string>& out) {
+    if (e.kind == ExprKind::kVar) out.insert(e.name);
+    for (const Expr& a : e.args) variables(a, out);
+  }
+  static bool binds_every_variable(const Clause& c, const Substitution& bound) {
+    std::set<std::string> vars;
+    for (const Literal& l : c.body) {
+      if (l.kind == LiteralKind::kCompare) {
+        variables(l.lhs, vars);
+        variables(l.rhs, vars);
+      } else {
+        for (const Expr& a : l.atom.args) variables(a, vars);
+        if (l.atom.episode) vars.insert(*l.atom.episode);
+      }
+    }
+    for (const std::string& v : vars)
+      if (!bound.count(v)) return false;
+    return true;
+  }
+
   static std::string clause_body_text(const Clause& c) {
     std::string s;
     for (const Literal& l : c.body) s += (s.empty() ? "" : ", ") + literal_to_string(l);
@@ -344,10 +382,13 @@ class Explainer {
     return true;
   }
 
-  // find_witnesses, with tasks shown by their path.
+  // find_witnesses (from the cache when many answers are explained), with tasks shown by their path.
   Result<std::vector<Substitution>> witnesses(const Clause& c, const Substitution& bound,
                                               std::int64_t episode, std::size_t limit) {
-    Result<std::vector<Substitution>> found = find_witnesses(search_, c, bound, episode, limit);
+    std::optional<Result<std::vector<Substitution>>> cached;
+    if (answers_ >= kCacheFromAnswers) cached = cache_.lookup(search_, c, bound, episode, limit);
+    Result<std::vector<Substitution>> found =
+        cached ? std::move(*cached) : find_witnesses(search_, c, bound, episode, limit);
     if (found.is_ok())
       for (Substitution& s : *found)
         for (auto& [name, v] : s) shown(v);
@@ -507,6 +548,13 @@ class Explainer {
     }
   }
 
+  // From this many answers on, a rule body is run once for all of them (WitnessCache), up to
+  // kCacheRows rows: compiling a witness query per answer costs more than the query itself.
+  static constexpr std::size_t kCacheFromAnswers = 8;
+  static constexpr std::size_t kCacheRows = 200'000;
+
+  std::size_t answers_ = 1;
+  WitnessCache cache_{kCacheRows};
   TermReader terms_;
   EvidenceReader evidence_;
   const Compilation& comp_;
@@ -545,12 +593,27 @@ Result<std::vector<Explanation>> explain(QueryEngine& engine, store::Database& d
   in.include_dirs = engine.include_dirs();
   std::unique_ptr<Compilation> comp = compile(in, nullptr, nullptr);
   if (!comp->ok) return Status::invalid_argument("cannot explain: " + render_diagnostics(comp->diagnostics));
+  // One read transaction for every witness query and evidence lookup: one snapshot of the file while
+  // an import may write, and SQLite locks it once instead of once per statement.
+  const bool own_transaction = sqlite3_get_autocommit(db.handle()) != 0;
+  if (own_transaction) CRAMQ_RETURN_IF_ERROR(db.exec("BEGIN"));
+  struct EndTransaction {
+    store::Database& db;
+    bool own;
+    ~EndTransaction() {
+      if (own && !db.exec("COMMIT")) (void)db.exec("ROLLBACK");
+    }
+  } end_transaction{db, own_transaction};
   Explainer explainer(engine, db.handle(), *comp, rules_of(program, *comp), options);
+  explainer.set_answers(asked.size());
   for (const std::vector<Value>* row : asked) {
     Explanation e;
     e.row = *row;
+    const auto before = explainer.cost();
     e.proof = explainer.answer(*row);
     CRAMQ_RETURN_IF_ERROR(explainer.status());
+    e.witness_queries = explainer.cost().first - before.first;
+    e.vm_steps = explainer.cost().second - before.second;
     out.push_back(std::move(e));
   }
   return out;

@@ -57,8 +57,10 @@ sqlite3_stmt* EvidenceReader::prepare(const char* sql) {
 }
 
 std::string EvidenceReader::term_text(std::int64_t term) {
+  auto it = texts_.find(term);
+  if (it != texts_.end()) return it->second;
   Query q(prepare("SELECT text FROM terms WHERE term = ?1"), {term});
-  return q.next() ? q.text(0) : "Term#" + std::to_string(term);
+  return texts_[term] = q.next() ? q.text(0) : "Term#" + std::to_string(term);
 }
 
 std::string EvidenceReader::task_path(std::int64_t task) {

@@ -57,6 +57,7 @@ class EvidenceReader {
   TermReader& terms_;
   std::map<std::string, sqlite3_stmt*> statements_;
   std::map<std::int64_t, std::string> paths_;
+  std::map<std::int64_t, std::string> texts_;  // a term's text never changes in a read-only snapshot
 };
 
 }  // namespace cramq::datalog

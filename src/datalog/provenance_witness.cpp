@@ -1,5 +1,6 @@
 #include "provenance_witness.h"
 
+#include "cramq/core/term.h"
 #include "parser.h"
 
 namespace cramq::datalog {
@@ -144,6 +145,8 @@ Result<std::vector<Substitution>> find_witnesses(const WitnessSearch& search, co
   std::vector<Diagnostic> diagnostics;
   Result<QueryResult> result = search.engine->run(program, "<why>", run, &diagnostics);
   if (!result.is_ok()) return result.status();
+  ++search.queries;
+  search.vm_steps += result->vm_steps;
   std::vector<Substitution> out;
   for (const std::vector<Value>& row : result->rows) {
     Substitution s = bound;
@@ -170,6 +173,60 @@ Result<std::vector<Substitution>> find_witnesses(const WitnessSearch& search, co
     if (out.size() >= limit) break;
   }
   return out;
+}
+
+std::string WitnessCache::key(const Substitution& s, const std::vector<std::string>& names,
+                              std::int64_t episode) {
+  std::string k = std::to_string(episode);
+  for (const std::string& name : names) {
+    auto it = s.find(name);
+    if (it == s.end()) return {};
+    const Value& v = it->second;
+    k += "|";
+    if (v.kind == ValueKind::kNumber)
+      k += "n" + format_float(v.number);
+    else if (v.kind == ValueKind::kString || v.id >= kProgramTermBase)
+      k += "s" + v.text;
+    else
+      k += "i" + std::to_string(v.id);
+  }
+  return k;
+}
+
+std::optional<Result<std::vector<Substitution>>> WitnessCache::lookup(const WitnessSearch& search,
+                                                                      const Clause& c,
+                                                                      const Substitution& bound,
+                                                                      std::int64_t episode,
+                                                                      std::size_t limit) {
+  std::vector<std::string> names;
+  std::string signature;
+  for (const auto& [name, value] : bound) {
+    names.push_back(name);
+    signature += name + ",";
+  }
+  auto found = indexes_.find({&c, signature});
+  if (found == indexes_.end()) {
+    Index index;
+    Result<std::vector<Substitution>> all = find_witnesses(search, c, Substitution{}, 0, max_rows_ + 1);
+    if (!all.is_ok()) return all;
+    index.usable = all->size() <= max_rows_;
+    if (index.usable) {
+      for (const Substitution& row : *all) index.episodic |= row.count(kImplicitEpisode) > 0;
+      for (Substitution& row : *all) {
+        auto e = row.find(kImplicitEpisode);
+        const std::string k = key(row, names, index.episodic && e != row.end() ? e->second.id : 0);
+        if (!k.empty()) index.rows[k].push_back(std::move(row));
+      }
+    }
+    found = indexes_.emplace(std::make_pair(&c, signature), std::move(index)).first;
+  }
+  const Index& index = found->second;
+  if (!index.usable) return std::nullopt;
+  std::vector<Substitution> out;
+  auto rows = index.rows.find(key(bound, names, index.episodic ? episode : 0));
+  if (rows != index.rows.end())
+    for (std::size_t i = 0; i < rows->second.size() && i < limit; ++i) out.push_back(rows->second[i]);
+  return Result<std::vector<Substitution>>(std::move(out));
 }
 
 }  // namespace cramq::datalog

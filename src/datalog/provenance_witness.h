@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct WitnessSearch {
   TermReader* terms = nullptr;
   const ResolvedProgram* program = nullptr;
   std::string rules;  // the explained program's rules (its query left out), prepended to each search
+  // Counted for each search run: the queries and their SQLite VM steps.
+  mutable int queries = 0;
+  mutable std::int64_t vm_steps = 0;
 };
 
 // Up to `limit` witnesses of `c`'s body (after name_anonymous_variables) under `bound`, in the
@@ -40,5 +44,30 @@ struct WitnessSearch {
 Result<std::vector<Substitution>> find_witnesses(const WitnessSearch& search, const Clause& c,
                                                  const Substitution& bound, std::int64_t episode,
                                                  std::size_t limit);
+
+// Witnesses of many answers of one clause from one run of its body: when a call explains many
+// answers, compiling and running the body once per answer costs more than the query (each run
+// compiles a program), so the body is run once with nothing bound and its rows are indexed by the
+// values of the variables the answers bind. A body with more rows than `max_rows` is not indexed (the
+// per-answer search is used instead).
+class WitnessCache {
+ public:
+  explicit WitnessCache(std::size_t max_rows) : max_rows_(max_rows) {}
+  // The witnesses of `c` under `bound` in `episode`, or nothing when the body is not indexed (then
+  // the caller runs find_witnesses). An error of the body's run is returned as it is.
+  std::optional<Result<std::vector<Substitution>>> lookup(const WitnessSearch& search, const Clause& c,
+                                                          const Substitution& bound, std::int64_t episode,
+                                                          std::size_t limit);
+
+ private:
+  struct Index {
+    bool usable = false;
+    bool episodic = false;  // rows carry the implicit episode, which is then part of the key
+    std::map<std::string, std::vector<Substitution>> rows;
+  };
+  static std::string key(const Substitution& s, const std::vector<std::string>& names, std::int64_t episode);
+  std::size_t max_rows_;
+  std::map<std::pair<const Clause*, std::string>, Index> indexes_;  // by clause and bound names
+};
 
 }  // namespace cramq::datalog

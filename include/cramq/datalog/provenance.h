@@ -72,6 +72,8 @@ struct ProofNode {
 struct Explanation {
   std::vector<Value> row;  // the answer, as run() returned it
   ProofNode proof;
+  int witness_queries = 0;    // the rule bodies run to find this proof
+  std::int64_t vm_steps = 0;  // their SQLite VM steps (QueryResult::vm_steps), a load-free cost
 };
 
 // Explains `result`'s rows (a run() of `program` on `engine`) that match options.pattern (all without
