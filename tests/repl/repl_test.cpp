@@ -137,6 +137,27 @@ TEST_F(Repl, SqlPlanTimeAndPredicatesDescribeTheLastQuery) {
   EXPECT_EQ(repl->wait_exit(), 0);
 }
 
+// #19 item 3: `:why N` explains a row of the last result, with the session's own rules.
+TEST_F(Repl, WhyExplainsARowOfTheLastResult) {
+  auto repl = start();
+  repl->type(":why\r");
+  EXPECT_TRUE(repl->expect(":why: no query yet")) << repl->output();
+  repl->type("Top(t) :- TopLevel(t).\r");
+  ASSERT_TRUE(repl->expect("ok: rules added")) << repl->output();
+  repl->type("Top(t), TaskEnd(t, e).\r");
+  ASSERT_TRUE(repl->expect("(1 row)")) << repl->output();
+  repl->type(":why 1\r");
+  EXPECT_TRUE(repl->expect("answer 1: ")) << repl->output();
+  EXPECT_TRUE(repl->expect("  by <repl>:1")) << repl->output();  // the rule typed above
+  EXPECT_TRUE(repl->expect("TopLevel(")) << repl->output();
+  EXPECT_TRUE(repl->expect("stored")) << repl->output();
+  EXPECT_TRUE(repl->expect("task: ")) << repl->output();
+  repl->type(":why 2\r");
+  EXPECT_TRUE(repl->expect(":why: give a row number from 1 to 1, got `2`")) << repl->output();
+  repl->type(":quit\r");
+  EXPECT_EQ(repl->wait_exit(), 0);
+}
+
 TEST_F(Repl, LoadedAndTypedRulesStayForTheSession) {
   const std::string rules = (*dir_ / "rules.dl").string();
   std::ofstream(rules) << "% Grasp tasks.\nGraspTask(t) :- TaskGoal(t, Achieve(ObjectInHand(_))).\n";

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "cramq/datalog/provenance.h"
 #include "cramq/store/inputs.h"
 #include "exit_codes.h"
 
@@ -31,6 +32,7 @@ constexpr const char* kHelp =
     "  :load FILE        load the rules of a .dl file into the session\n"
     "  :predicates [P]   every predicate with its arity and one line of documentation (names containing P)\n"
     "  :time [on|off]    how long the last query took; `on` prints it after every query\n"
+    "  :why [N]          why the N-th row of the last result holds (default: every row), with its evidence\n"
     "  :help             this text\n"
     "  :quit             leave (also Ctrl-D)\n";
 
@@ -164,6 +166,7 @@ void ReplSession::run_statement(const std::string& text, std::ostream& out, std:
     return;
   }
   last_query_ = text;
+  last_result_ = *result;
   last_ms_ = ms;
   last_rows_ = result->rows.size();
   if (!result->warnings.empty()) err << datalog::render_diagnostics(result->warnings);
@@ -263,6 +266,29 @@ bool ReplSession::run_command(const std::string& line, std::ostream& out, std::o
       out << "last query: " << format_ms(last_ms_) << ", " << last_rows_
           << (last_rows_ == 1 ? " row" : " rows") << " (compile and run)\n";
     }
+    return true;
+  }
+  if (name == "why") {
+    if (!last_result_) {
+      err << ":why: no query yet\n";
+      return true;
+    }
+    datalog::QueryResult asked = *last_result_;
+    if (!arg.empty()) {
+      char* end = nullptr;
+      const unsigned long n = std::strtoul(arg.c_str(), &end, 10);
+      if (end == arg.c_str() || *end != '\0' || n == 0 || n > asked.rows.size()) {
+        err << ":why: give a row number from 1 to " << asked.rows.size() << ", got `" << arg << "`\n";
+        return true;
+      }
+      asked.rows = {asked.rows[n - 1]};
+    }
+    auto explained = datalog::explain(*engine_, *database_, last_query_, "<repl>", {}, asked, {});
+    if (!explained) {
+      err << ":why: " << explained.status().message() << "\n";
+      return true;
+    }
+    out << datalog::render_why_text(*explained);
     return true;
   }
   err << "unknown command :" << name << " (:help lists the commands)\n";

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -56,6 +57,7 @@ class ReplSession {
   std::string pending_;
   std::string last_statement_;
   std::string last_query_;
+  std::optional<datalog::QueryResult> last_result_;  // for :why
   double last_ms_ = -1.0;
   std::size_t last_rows_ = 0;
   bool timing_ = false;  // `:time on`: print the time after every query
