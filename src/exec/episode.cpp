@@ -170,12 +170,11 @@ Result<EpisodeSummary> record_episode(const ScenarioOptions& options,
 log::WriterOptions deterministic_writer_options(const std::string& path) {
   log::WriterOptions w;
   w.path = path;
-  // The Writer closes a chunk at every background cycle, and cycles start on a timer or when a
-  // producer buffer passes half full — both depend on real time. A timer that never fires and a
-  // buffer larger than an episode leave one cycle, at close(), whose chunks close by size alone.
-  // (Only touched pages of the buffer are ever allocated.)
-  w.flush_interval = std::chrono::hours(24);
-  w.thread_buffer_bytes = std::size_t{64} << 20;
+  // Chunks end where the records say, never on the background thread's timer, so identical runs give
+  // identical bytes while the writer still streams every flush_interval (a crash loses at most the
+  // open chunk). Smaller chunks than the default bound that loss at some cost in compression.
+  w.chunk_boundaries = log::ChunkBoundaries::kContent;
+  w.chunk_bytes = kDeterministicChunkBytes;
   return w;
 }
 

@@ -3,6 +3,7 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <utility>
 
 #include "bytes.h"
 #include "crc32c.h"
@@ -11,8 +12,13 @@ namespace cramq::log::detail {
 
 using format::ChunkType;
 
-ChunkBuilder::ChunkBuilder(Sink& sink, bool zstd, int zstd_level, std::size_t chunk_bytes)
-    : sink_(sink), zstd_(zstd), zstd_level_(zstd_level), chunk_bytes_(chunk_bytes) {
+ChunkBuilder::ChunkBuilder(Sink& sink, bool zstd, int zstd_level, std::size_t chunk_bytes,
+                           std::function<void(std::uint64_t)> chunk_written)
+    : sink_(sink),
+      zstd_(zstd),
+      zstd_level_(zstd_level),
+      chunk_bytes_(chunk_bytes),
+      chunk_written_(std::move(chunk_written)) {
   if (zstd_) cctx_ = ZSTD_createCCtx();
   payload_.reserve(chunk_bytes_ + format::kMaxRecordBody);
 }
@@ -98,6 +104,7 @@ Status ChunkBuilder::emit(ChunkType type, const std::vector<std::uint8_t>& paylo
   if (type == ChunkType::kRecords) {
     bytes_uncompressed_ += payload.size();
     index_.push_back({offset, records, t_min, t_max});
+    if (chunk_written_) chunk_written_(index_.size());
   }
   return Status::ok();
 }

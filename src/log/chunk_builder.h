@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "cramq/core/status.h"
@@ -33,7 +34,10 @@ struct SummaryCounts {
 
 class ChunkBuilder {
  public:
-  ChunkBuilder(Sink& sink, bool zstd, int zstd_level, std::size_t chunk_bytes);
+  // `chunk_written` (may be empty) is called after each record chunk reached the sink, with the number
+  // of record chunks written so far.
+  ChunkBuilder(Sink& sink, bool zstd, int zstd_level, std::size_t chunk_bytes,
+               std::function<void(std::uint64_t)> chunk_written = {});
   ~ChunkBuilder();
   ChunkBuilder(const ChunkBuilder&) = delete;
   ChunkBuilder& operator=(const ChunkBuilder&) = delete;
@@ -68,6 +72,7 @@ class ChunkBuilder {
   bool zstd_;
   int zstd_level_;
   std::size_t chunk_bytes_;
+  std::function<void(std::uint64_t)> chunk_written_;
   ZSTD_CCtx_s* cctx_ = nullptr;
   std::vector<std::uint8_t> payload_;
   std::vector<std::uint8_t> body_;

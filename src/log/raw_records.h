@@ -14,6 +14,10 @@ namespace cramq::log::detail {
 struct RawHeader {
   std::uint32_t type;  // format::RecordType
   std::uint32_t size;  // bytes of the whole raw record, this header included
+  // Definitions interned (by any thread) when the event was handed over: the background thread writes
+  // exactly these before the event, so where a definition lands depends on the event order alone, not
+  // on when the background thread ran.
+  std::uint64_t defs;
 };
 
 struct RawTaskBegin {
@@ -84,7 +88,7 @@ struct RawAnnotation {  // followed by `length` bytes of text
 };
 
 static_assert(std::is_trivially_copyable_v<FailureAttribute> && sizeof(FailureAttribute) == 8);
-static_assert(sizeof(RawHeader) == 8);
+static_assert(sizeof(RawHeader) == 16);
 static_assert(sizeof(RawPose) == 72);
 
 }  // namespace cramq::log::detail

@@ -1,10 +1,12 @@
 // The Writer: producers append raw records to their own ThreadBuffer (hot path: no lock, no
 // allocation once the thread is registered); one background thread drains all buffers every
 // flush_interval (or when a buffer passes half full, or on flush()), then takes the pending symbol and
-// term definitions, and encodes definitions first, events after, into chunks. Taking the definitions
-// after draining is what guarantees that every definition an event uses is in the file before it:
-// the producer interned it before enqueueing the event, so it is pending by the time the event is
-// drained.
+// term definitions, and encodes them into chunks: before each event, the definitions that had been
+// interned when that event was handed over (RawHeader::defs). Taking the definitions after draining is
+// what guarantees that every definition an event uses is in the file before it: the producer interned
+// it before enqueueing the event, so it is pending by the time the event is drained. Placing them by
+// that count, not by the cycle they were taken in, is what makes the record sequence independent of
+// the background thread's timing (ChunkBoundaries::kContent).
 #include "cramq/log/writer.h"
 
 #include <nlohmann/json.hpp>
@@ -87,7 +89,8 @@ class WriterImpl final : public Writer {
         sink_(std::move(sink)),
         chunks_(*sink_, options.compression == Compression::kZstd, options.zstd_level,
                 std::clamp<std::size_t>(options.chunk_bytes, format::kMinChunkBytes,
-                                        format::kMaxChunkPayload / 2)) {
+                                        format::kMaxChunkPayload / 2),
+                options.chunk_written) {
     term_info_.push_back({});  // id 0: none
   }
 
@@ -332,7 +335,8 @@ class WriterImpl final : public Writer {
     if (buffer == nullptr) return;
     const std::size_t size = sizeof(RawHeader) + sizeof(Raw) + extra_bytes;
     if (!buffer->has_room(size) && !wait_for_room(*buffer, size)) return;
-    RawHeader header{static_cast<std::uint32_t>(type), static_cast<std::uint32_t>(size)};
+    RawHeader header{static_cast<std::uint32_t>(type), static_cast<std::uint32_t>(size),
+                     defs_interned_.load(std::memory_order_relaxed)};
     buffer->put(&header, sizeof header);
     buffer->put(&raw, sizeof raw);
     if (extra_bytes != 0) buffer->put(extra, extra_bytes);
@@ -393,9 +397,13 @@ class WriterImpl final : public Writer {
       });
       bool stopping = stop_;
       std::uint64_t ticket = flush_requested_;
+      // kContent: only flush() and close() end a chunk early; a timer or a full buffer must not, or
+      // the boundaries would depend on timing.
+      const bool end_chunk =
+          stopping || ticket > flush_completed_ || options_.chunk_boundaries == ChunkBoundaries::kEveryFlush;
       lock.unlock();
       wake_.store(false, std::memory_order_release);
-      Status s = cycle();
+      Status s = cycle(end_chunk);
       lock.lock();
       if (!s.is_ok() && status_.is_ok()) {
         status_ = s;
@@ -407,7 +415,7 @@ class WriterImpl final : public Writer {
     }
   }
 
-  Status cycle() {
+  Status cycle(bool end_chunk) {
     staging_.clear();
     {
       std::lock_guard lock(registry_mu_);
@@ -415,15 +423,19 @@ class WriterImpl final : public Writer {
       for (std::size_t i = 0; i < buffers_.size(); ++i) snapshot_[i] = buffers_[i].get();
     }
     for (detail::ThreadBuffer* b : snapshot_) b->drain(staging_);
-    defs_.clear();
+    // Definitions not yet needed by an event stay in defs_ for a later cycle.
+    defs_.erase(defs_.begin(), defs_.begin() + static_cast<std::ptrdiff_t>(defs_cursor_));
+    defs_cursor_ = 0;
     {
       std::lock_guard lock(intern_mu_);
-      defs_.swap(pending_defs_);
+      defs_.insert(defs_.end(), pending_defs_.begin(), pending_defs_.end());
+      pending_defs_.clear();
     }
     if (!status_ok_cached_) return Status::ok();  // after an error: drain and discard
-    Status s = encode_definitions();
-    if (s.is_ok()) s = encode_events();
-    if (s.is_ok()) s = chunks_.finish();
+    Status s = encode_events();
+    // Ending the chunk (a flush, close, or every cycle of kEveryFlush) writes every definition taken.
+    if (s.is_ok() && end_chunk) s = encode_definitions(~std::uint64_t{0});
+    if (s.is_ok() && end_chunk) s = chunks_.finish();
     if (s.is_ok() && options_.sync_to_disk) s = sink_->sync();
     bytes_written_.store(sink_->offset());
     bytes_uncompressed_.store(chunks_.bytes_uncompressed());
@@ -432,10 +444,11 @@ class WriterImpl final : public Writer {
     return s;
   }
 
-  // pending_defs_ holds complete records (type, length, body) in id order.
-  Status encode_definitions() {
-    detail::ByteReader r(defs_.data(), defs_.size());
-    while (!r.at_end()) {
+  // Encodes the taken definitions until `count` have been written in all. defs_ holds complete
+  // records (type, length, body) in interning order, from defs_cursor_ on.
+  Status encode_definitions(std::uint64_t count) {
+    detail::ByteReader r(defs_.data() + defs_cursor_, defs_.size() - defs_cursor_);
+    while (defs_written_ < count && !r.at_end()) {
       auto type = static_cast<RecordType>(r.u8());
       std::uint64_t len = r.varint();
       CRAMQ_RETURN_IF_ERROR(chunks_.make_room());
@@ -443,7 +456,9 @@ class WriterImpl final : public Writer {
       body.insert(body.end(), r.position(), r.position() + len);
       r.skip(len);
       chunks_.append(type, false, 0);
+      ++defs_written_;
     }
+    defs_cursor_ = static_cast<std::size_t>(r.position() - defs_.data());
     return Status::ok();
   }
 
@@ -454,6 +469,7 @@ class WriterImpl final : public Writer {
       RawHeader h;
       std::memcpy(&h, p, sizeof h);
       const std::uint8_t* body = p + sizeof h;
+      if (h.defs > defs_written_) CRAMQ_RETURN_IF_ERROR(encode_definitions(h.defs));
       CRAMQ_RETURN_IF_ERROR(chunks_.make_room());
       encode_event(static_cast<RecordType>(h.type), body);
       p += h.size;
@@ -605,6 +621,7 @@ class WriterImpl final : public Writer {
     if (it != symbols_.end()) return it->second;
     auto id = static_cast<SymbolId>(symbols_.size() + 1);
     symbols_.emplace(std::string(text), id);
+    defs_interned_.store(defs_interned_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     ByteWriter w(pending_defs_);
     w.u8(static_cast<std::uint8_t>(RecordType::kSymbolDef));
     ByteWriter idw(scratch_);
@@ -624,6 +641,7 @@ class WriterImpl final : public Writer {
     auto id = static_cast<TermId>(term_info_.size());
     terms_.emplace(std::move(key), id);
     term_info_.push_back(info);
+    defs_interned_.store(defs_interned_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     scratch_.clear();
     ByteWriter idw(scratch_);
     idw.varint(id);
@@ -729,6 +747,9 @@ class WriterImpl final : public Writer {
 
   std::atomic<int> state_{static_cast<int>(State::kRunning)};
   std::atomic<bool> wake_{false};
+  // Written under intern_mu_; read on the hot path (a producer sees its own definitions, and other
+  // threads' through whatever handed it their ids).
+  std::atomic<std::uint64_t> defs_interned_{0};
   std::atomic<TaskId> next_task_{0};
   std::atomic<DesignatorId> next_designator_{0};
   std::atomic<FailureId> next_failure_{0};
@@ -761,6 +782,8 @@ class WriterImpl final : public Writer {
   std::vector<detail::ThreadBuffer*> snapshot_;
   std::vector<std::uint8_t> staging_;
   std::vector<std::uint8_t> defs_;
+  std::size_t defs_cursor_ = 0;     // defs_ before this is written
+  std::uint64_t defs_written_ = 0;  // definitions encoded so far
   std::array<std::uint64_t, format::kLastKnownType + 1> type_counts_{};
   bool status_ok_cached_ = true;
 

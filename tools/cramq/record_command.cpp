@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <system_error>
@@ -25,6 +27,18 @@ void draw_progress(std::ostream& err, int done, int total) {
   err << "\r[" << std::string(static_cast<std::size_t>(filled), '=')
       << std::string(static_cast<std::size_t>(width - filled), ' ') << "] " << done << "/" << total
       << " episodes" << std::flush;
+}
+
+// Test hook, for the crash tests only (tests/log/record_crash_test.cpp): with
+// CRAMQ_TEST_STOP_AFTER_CHUNKS=N the process stops itself (SIGSTOP) right after its N-th record chunk
+// reached the file, so that a test can SIGKILL it at a known point in the episode.
+void install_stop_hook(log::WriterOptions& writer) {
+  const char* text = std::getenv("CRAMQ_TEST_STOP_AFTER_CHUNKS");
+  if (text == nullptr) return;
+  const std::uint64_t stop_at = std::strtoull(text, nullptr, 10);
+  writer.chunk_written = [stop_at](std::uint64_t chunks) {
+    if (chunks == stop_at) std::raise(SIGSTOP);
+  };
 }
 
 }  // namespace
@@ -56,6 +70,7 @@ int run_record(const RecordOptions& options, std::ostream& out, std::ostream& er
     const std::string path = to_directory ? (fs::path(options.output) / name).string() : options.output;
     log::WriterOptions writer = exec::deterministic_writer_options(path);
     if (options.chunk_bytes > 0) writer.chunk_bytes = options.chunk_bytes;
+    install_stop_hook(writer);
     Result<exec::EpisodeSummary> summary = exec::record_episode(episode, writer);
     if (!summary.is_ok()) {
       if (options.progress) err << "\n";

@@ -64,8 +64,10 @@ Result<EpisodeSummary> run_episode(const ScenarioOptions& options, log::Writer& 
 Result<EpisodeSummary> record_episode(const ScenarioOptions& options,
                                       const log::WriterOptions& writer_options);
 
-// Writer options that make the file a pure function of the events: chunks close by size only (the
-// flush timer never fires during an episode), so the same options give the same bytes.
+// Writer options that make the file a pure function of the events: chunks close where the encoded
+// records reach kDeterministicChunkBytes (log::ChunkBoundaries::kContent), so the same options give
+// the same bytes, while complete chunks still reach the file every flush interval.
+inline constexpr std::size_t kDeterministicChunkBytes = 64u << 10;
 log::WriterOptions deterministic_writer_options(const std::string& path);
 
 }  // namespace cramq::exec

@@ -10,12 +10,17 @@
 // allocate; call it once per distinct value and keep the id.
 // Errors: an I/O error in the background thread is kept; flush() and close() return it, status()
 // shows it at any time. Events submitted after an error are discarded (the file is already damaged).
-// Crash safety: what was handed to the writer more than flush_interval ago is on disk (written with
-// write(2); `sync_to_disk` adds fdatasync). A killed process leaves a file the Reader salvages.
+// Crash safety: with ChunkBoundaries::kEveryFlush, what was handed to the writer more than
+// flush_interval ago is on disk (written with write(2); `sync_to_disk` adds fdatasync); with kContent,
+// all of it but the chunk still open (at most chunk_bytes of records). A killed process leaves a file
+// the Reader salvages.
+// Determinism: with kContent, one producer thread and fixed EpisodeInfo (uuid, wall clock), the same
+// calls give the same bytes, whatever the timing of the background thread.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -31,6 +36,16 @@ namespace cramq::log {
 
 enum class Compression : std::uint8_t { kNone = 0, kZstd = 1 };
 
+// Where a chunk ends (docs/log-format.md, "Chunk boundaries").
+enum class ChunkBoundaries : std::uint8_t {
+  // At chunk_bytes and at every background cycle (each flush_interval, a producer buffer half full,
+  // flush()): the least loss on a crash, boundaries depend on timing.
+  kEveryFlush = 0,
+  // Only where the encoded records reach chunk_bytes, and at flush() and close(): a cycle writes the
+  // chunks completed so far and keeps the open one, so the boundaries depend on content alone.
+  kContent = 1,
+};
+
 struct WriterOptions {
   // Where the log goes. Ignored when null_sink is set.
   std::string path;
@@ -39,8 +54,13 @@ struct WriterOptions {
   std::chrono::milliseconds flush_interval{50};
   Compression compression = Compression::kZstd;
   int zstd_level = 3;
-  // A chunk is closed when its uncompressed payload reaches this size, or at every flush.
+  // A chunk is closed when its uncompressed payload reaches this size (clamped to 4 KiB .. 32 MiB),
+  // and as chunk_boundaries says.
   std::size_t chunk_bytes = 1 << 20;
+  ChunkBoundaries chunk_boundaries = ChunkBoundaries::kEveryFlush;
+  // Called on the writer's background thread after each record chunk was written, with the number of
+  // record chunks written so far; must not call back into the writer. May be empty.
+  std::function<void(std::uint64_t chunks)> chunk_written;
   // Size of each producer thread's buffer.
   std::size_t thread_buffer_bytes = 1 << 20;
   bool sync_to_disk = false;
