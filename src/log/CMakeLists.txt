@@ -11,6 +11,7 @@ add_library(cramq_log
   jsonl_terms.cpp
   reader.cpp
   records.cpp
+  threaded_reader.cpp
   writer.cpp)
 add_library(cramq::log ALIAS cramq_log)
 target_link_libraries(cramq_log

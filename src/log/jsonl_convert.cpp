@@ -366,6 +366,8 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
   wo.path = tmp;
   wo.compression = options.compression;
   wo.flush_interval = std::chrono::milliseconds(1000);
+  // The same input gives the same bytes (the header's UUID and wall clock come from the input).
+  wo.chunk_boundaries = ChunkBoundaries::kContent;
   auto writer = Writer::open(wo, info);
   if (!writer.is_ok()) return writer.status();
   Writer& w = **writer;

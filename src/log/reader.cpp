@@ -12,6 +12,8 @@
 #include "bytes.h"
 #include "chunk_reader.h"
 #include "pose_codec.h"
+#include "term_tree.h"
+#include "threaded_reader.h"
 
 namespace cramq::log {
 namespace {
@@ -87,31 +89,7 @@ class ReaderImpl final : public Reader {
     return &terms_[id];
   }
 
-  Term term(TermId id) const override {
-    const TermDef* d = term_def(id);
-    if (d == nullptr) return Term();
-    switch (d->kind) {
-      case TermKind::kAtom:
-        return Term::atom(symbol(d->symbol));
-      case TermKind::kInteger:
-        return Term::integer(d->int_value);
-      case TermKind::kFloat:
-        return Term::real(d->float_value);
-      case TermKind::kString:
-        return Term::string(d->text);
-      case TermKind::kDesignator:
-        return Term::designator(static_cast<std::uint64_t>(d->int_value));
-      case TermKind::kPose:
-        return Term::pose(d->pose);
-      case TermKind::kCompound: {
-        std::vector<Term> args;
-        args.reserve(d->args.size());
-        for (TermId a : d->args) args.push_back(term(a));  // depth bounded by kMaxTermDepth
-        return Term::compound(symbol(d->symbol), std::move(args));
-      }
-    }
-    return Term();
-  }
+  Term term(TermId id) const override { return detail::term_tree(*this, id); }
 
   const ReadStats& stats() const override { return stats_; }
 
@@ -471,6 +449,12 @@ Result<std::unique_ptr<Reader>> Reader::open(const std::string& path, Reporter* 
   auto source = detail::open_file_source(path);
   if (!source) return source.status();
   return open_source(std::move(source).value(), reporter, path);
+}
+
+Result<std::unique_ptr<Reader>> Reader::open(const std::string& path, Reporter* reporter,
+                                             const ReaderOptions& options) {
+  if (!options.decode_thread) return open(path, reporter);
+  return detail::decode_on_thread([&path](Reporter* queue) { return open(path, queue); }, reporter);
 }
 
 Result<std::unique_ptr<Reader>> Reader::open_bytes(std::vector<std::uint8_t> bytes, Reporter* reporter,

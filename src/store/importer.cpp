@@ -307,7 +307,8 @@ Result<ImportOutcome> EpisodeImport::run() {
   std::error_code ec;
   if (std::filesystem::is_directory(path_, ec)) return Status::invalid_argument(path_ + ": is a directory");
   file_bytes_ = std::filesystem::file_size(path_, ec);
-  Result<std::unique_ptr<log::Reader>> reader = log::Reader::open(path_, &reporter_);
+  Result<std::unique_ptr<log::Reader>> reader =
+      log::Reader::open(path_, &reporter_, {.decode_thread = options_.decode_thread});
   if (!reader) return in_file(reader.status(), path_);
   reader_ = std::move(reader).value();
 

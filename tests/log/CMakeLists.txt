@@ -1,13 +1,13 @@
 cramq_add_test(NAME log_tests
   SOURCES round_trip_test.cpp damage_test.cpp crash_test.cpp jsonl_test.cpp reliability_test.cpp fault_injection_test.cpp
-    content_chunks_test.cpp
+    content_chunks_test.cpp threaded_reader_test.cpp
   LIBS cramq_log
   LABELS log)
 # The damage tests build bytes with the library's own CRC and field helpers.
 target_include_directories(log_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/log)
 
 # Black-box tests of the log subcommands of the built binary.
-cramq_add_test(NAME log_cli_tests SOURCES cli_log_test.cpp record_crash_test.cpp LIBS cramq_log LABELS log)
+cramq_add_test(NAME log_cli_tests SOURCES cli_log_test.cpp record_crash_test.cpp convert_many_test.cpp LIBS cramq_log LABELS log)
 add_dependencies(log_cli_tests cramq)
 
 # The C API from a C program.

@@ -18,3 +18,10 @@ cramq_add_test(NAME store_io_error_tests
   SOURCES io_error_test.cpp
   LIBS cramq_store cramq_log SQLite::SQLite3
   LABELS store)
+
+# The import's decode thread against one thread, through the built binary (#20 item 2).
+cramq_add_test(NAME store_threaded_import_tests
+  SOURCES threaded_import_test.cpp
+  LIBS cramq_store cramq_log SQLite::SQLite3
+  LABELS store cli)
+add_dependencies(store_threaded_import_tests cramq)

@@ -124,6 +124,7 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
   ProgressBar bar(err, total_bytes, logs.size());
   store::ImportOptions import_options;
   import_options.replace = options.replace;
+  import_options.decode_thread = options.decode_thread;
   if (options.progress) import_options.progress = [&bar](const store::ImportProgress& p) { bar.update(p); };
 
   std::size_t imported = 0, present = 0, failed = 0;
@@ -191,6 +192,8 @@ Command setup_import(CLI::App& app) {
   command.app->add_flag("--compact", options->compact,
                         "Rewrite the database file at the end so that each table and index is contiguous "
                         "(VACUUM; for a bulk import: queries then read pages that lie together)");
+  command.app->add_flag("--decode-thread", options->decode_thread,
+                        "Decode each log on a second thread while this one writes SQLite");
   command.run = [options](std::ostream& out, std::ostream& err) {
     ImportOptions run_options = *options;
     run_options.progress = isatty(STDERR_FILENO) != 0;

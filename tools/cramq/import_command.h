@@ -15,6 +15,10 @@ struct ImportOptions {
   bool replace = false;                  // re-import episodes whose UUID is already present
   bool compact = false;                  // VACUUM at the end (Database::compact)
   bool progress = false;                 // draw a progress bar on `err` (setup: only when stderr is a tty)
+  // A second thread decodes each log while this one writes SQLite (store::ImportOptions::decode_thread).
+  // Off by default: decoding is a few percent of an import, and on this 2-core machine the hand-over
+  // costs about as much as it saves (docs/performance.md, "Many logs in one process").
+  bool decode_thread = false;
 };
 
 // One line per log on `out` ("imported", "already present", "replaced"), warnings and errors on `err`,

@@ -55,12 +55,23 @@ struct ReadStats {
   TimeNs last_time = 0;
 };
 
+struct ReaderOptions {
+  // Decode on a thread of the Reader's own: file reads, CRCs, zstd and record decoding run ahead of
+  // the caller (a few thousand records, in batches), so that the caller's work on the records
+  // overlaps the decoding. The caller still sees one Reader used from one thread, the same records
+  // and reports in the same order; stats() runs ahead of the records yielded by up to one batch
+  // and is exact once next() returned false or an error.
+  bool decode_thread = false;
+};
+
 class Reader {
  public:
   // Opens and reads the header. Errors: NotFound, IOError, Corruption (not a cramq log: "bad magic"),
   // NotSupported (newer major version). `reporter` may be null (reports are then only counted) and
   // must outlive the reader.
   static Result<std::unique_ptr<Reader>> open(const std::string& path, Reporter* reporter = nullptr);
+  static Result<std::unique_ptr<Reader>> open(const std::string& path, Reporter* reporter,
+                                              const ReaderOptions& options);
   // The same over bytes in memory (tests, fuzzing); `name` appears in messages in place of a path.
   static Result<std::unique_ptr<Reader>> open_bytes(std::vector<std::uint8_t> bytes,
                                                     Reporter* reporter = nullptr,

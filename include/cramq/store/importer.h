@@ -39,6 +39,9 @@ struct ImportOptions {
   // Called every few hundred thousand events and once at the end of each log, on the importing
   // thread. May be empty.
   std::function<void(const ImportProgress&)> progress;
+  // Decode the log on a second thread while this one writes SQLite (log::ReaderOptions::decode_thread).
+  // The same rows, outcome and errors either way.
+  bool decode_thread = false;
 };
 
 struct ImportOutcome {
