@@ -115,6 +115,12 @@ nlohmann::ordered_json json_node(const ProofNode& n) {
 
 }  // namespace
 
+std::string render_proof_text(const ProofNode& proof) {
+  std::string out;
+  text_node(proof, 0, out);
+  return out;
+}
+
 std::string render_why_text(const std::vector<Explanation>& explanations) {
   std::string out;
   for (std::size_t i = 0; i < explanations.size(); ++i) {

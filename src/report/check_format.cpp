@@ -120,6 +120,10 @@ std::string format_junit(const CheckReport& report) {
         for (const Finding& f : c->findings) {
           if (!f.accepted) s << xml_escape(finding_line(f)) << "\n";
         }
+        for (const Finding& f : c->findings) {
+          if (!f.accepted && !f.why.empty())
+            s << "\nwhy " << xml_escape(f.answer) << ":\n" << xml_escape(f.why);
+        }
         s << "</failure>\n";
       }
       if (accepted > 0) {
@@ -155,6 +159,7 @@ std::string format_check_json(const CheckReport& report) {
       } else {
         x["t_ns"] = nullptr;
       }
+      if (!f.why.empty()) x["why"] = f.why;
       j["findings"].push_back(std::move(x));
     }
   }
@@ -163,6 +168,23 @@ std::string format_check_json(const CheckReport& report) {
   j["timing"] = timing;
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
+
+namespace {
+
+// `text` with `prefix` before each line (a fenced block inside a list item).
+std::string indented(const std::string& text, const std::string& prefix) {
+  std::string out;
+  std::size_t begin = 0;
+  while (begin < text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    out += prefix + text.substr(begin, end - begin) + "\n";
+    begin = end + 1;
+  }
+  return out;
+}
+
+}  // namespace
 
 std::string format_check_markdown(const CheckReport& report) {
   std::ostringstream s;
@@ -194,6 +216,9 @@ std::string format_check_markdown(const CheckReport& report) {
         if (shown > kMaxShown) continue;
         s << "- **" << md_escape(c.episode_name) << "**: `" << f.answer << "`"
           << (f.t >= 0 ? " at " + format_time(f.t) : std::string()) << "\n";
+        if (!f.why.empty())
+          s << "  <details><summary>why</summary>\n\n  ```text\n"
+            << indented(f.why, "  ") << "  ```\n  </details>\n";
       }
     }
   }

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "cramq/datalog/engine.h"
+#include "cramq/datalog/provenance.h"
 #include "cramq/report/check.h"
 #include "cramq/report/episode.h"
 
@@ -119,12 +120,20 @@ Result<CheckReport> run_check(const std::vector<store::Database*>& databases,
       if (!result) return result.status().with_context(rule);
       report.query_seconds += spent;
       report.rule_seconds[rule] += spent;
-      for (const auto& row : result->rows) {
+      std::vector<datalog::Explanation> explained;
+      if (options.explain && !result->rows.empty()) {
+        auto why = datalog::explain(*o.engine, *databases[d], "", "<check " + rule + ">", run, *result, {});
+        if (!why) return why.status().with_context(rule);
+        explained = std::move(*why);
+      }
+      for (std::size_t i = 0; i < result->rows.size(); ++i) {
+        const auto& row = result->rows[i];
         if (row.empty()) continue;
         auto it = first_case.find(row[0].id);
         if (it == first_case.end()) continue;
         CheckCase& c = report.cases[it->second + r];
         Finding f = to_finding(rule, row);
+        if (i < explained.size()) f.why = datalog::render_proof_text(explained[i].proof);
         f.accepted = baseline.count({c.episode_name, f.answer}) > 0;
         c.findings.push_back(std::move(f));
       }

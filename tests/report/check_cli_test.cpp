@@ -108,6 +108,33 @@ TEST_F(CheckCli, MarkdownSummarisesPerRule) {
   EXPECT_NE(md.find("- **gives-up**: `FailedTaskError(Task#"), std::string::npos) << md;
 }
 
+// #19 item 3: with --why every finding carries its proof in JUnit, JSON and Markdown.
+TEST_F(CheckCli, WhyPutsEachFindingsExplanationInEveryReport) {
+  ASSERT_EQ(run({db_, "--why", "--junit", path("junit.xml"), "--json", path("check.json"), "--markdown",
+                 path("summary.md")}),
+            cli::kExitFindings)
+      << err_.str();
+  const cramq::testing::ProcessResult valid =
+      cramq::testing::run_shell("xmllint --noout --schema " + std::string(CRAMQ_SOURCE_DIR) +
+                                "/tests/report/junit.xsd " + path("junit.xml"));
+  EXPECT_EQ(valid.exit_code, 0) << valid.describe();
+  const std::string xml = read(path("junit.xml"));
+  EXPECT_NE(xml.find("why FailedTaskError(Task#"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("by report/check_rules.dl:3"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("TaskOutcome("), std::string::npos) << xml;
+  const auto j = nlohmann::json::parse(read(path("check.json")));
+  ASSERT_FALSE(j["findings"].empty());
+  for (const auto& f : j["findings"]) {
+    ASSERT_TRUE(f.contains("why")) << f.dump();
+    EXPECT_NE(f["why"].get<std::string>().find(" stored"), std::string::npos) << f.dump();
+  }
+  const std::string md = read(path("summary.md"));
+  EXPECT_NE(md.find("<details><summary>why</summary>"), std::string::npos) << md;
+  // Without --why the reports stay as they were.
+  ASSERT_EQ(run({db_, "--json", path("plain.json")}), cli::kExitFindings) << err_.str();
+  EXPECT_FALSE(nlohmann::json::parse(read(path("plain.json")))["findings"][0].contains("why"));
+}
+
 TEST_F(CheckCli, NoFindingsExitsZero) {
   std::ofstream(path("quiet.dl")) << "NeverError(t) :- Task(t), TaskOutcome(t, Evaporated).\n";
   EXPECT_EQ(run({db_}, path("quiet.dl")), cli::kExitOk) << err_.str();

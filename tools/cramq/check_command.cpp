@@ -52,6 +52,7 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
   check.rule_files = options.rules;
   check.library_dirs = options.library_dirs;
   check.load_library = !options.no_library;
+  check.explain = options.why;
   const bool bar = options.progress && ::isatty(STDERR_FILENO);
   if (bar) {
     check.progress = [&err](std::size_t done, std::size_t total) {
@@ -117,6 +118,7 @@ Command setup_check(CLI::App& app) {
   sub->add_option("-L,--lib,--library-dir", options->library_dirs,
                   "Directories of library rules (default: lib/)");
   sub->add_flag("--no-lib,--no-library", options->no_library, "Do not load the standard library of rules");
+  sub->add_flag("--why", options->why, "Explain each finding (its rule, facts and intervals) in the reports");
   sub->add_option("--junit", options->junit, "Write JUnit XML here");
   sub->add_option("--json", options->json, "Write JSON here");
   sub->add_option("--markdown", options->markdown, "Write a Markdown summary here (a CI job summary)");

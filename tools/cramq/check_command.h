@@ -14,6 +14,7 @@ struct CheckOptions {
   std::vector<std::string> rules;   // extra .dl rule files
   std::vector<std::string> library_dirs;
   bool no_library = false;
+  bool why = false;  // --why: each finding carries its explanation (docs/query-language.md, "Why")
   std::string junit, json, markdown;  // output files; empty: not written
   std::string baseline;               // accepted findings (read)
   std::string write_baseline;         // write every current finding as the new baseline

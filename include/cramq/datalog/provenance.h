@@ -90,6 +90,8 @@ Result<std::vector<Explanation>> explain(QueryEngine& engine, store::Database& d
 // parse as one atom.
 Result<bool> matches_pattern(std::string_view pattern, const std::vector<Value>& row);
 
+// One proof as an indented tree (two spaces a level), without the `answer N:` line.
+std::string render_proof_text(const ProofNode& proof);
 // The explanations as an indented tree (two spaces a level), for a terminal.
 std::string render_why_text(const std::vector<Explanation>& explanations);
 // The explanations as JSON: stable key order and one value per line, so that two runs diff cleanly.

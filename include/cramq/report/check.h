@@ -29,6 +29,8 @@ struct CheckOptions {
   std::vector<std::string>
       library_dirs;          // empty: the engine's default (lib/ of the source tree, installed lib)
   bool load_library = true;  // false: only rule_files
+  // Explain every finding (`cramq check --why`, docs/query-language.md "Why"): Finding::why.
+  bool explain = false;
   // Called after each (database, rule) query with the number done and the total.
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
@@ -37,6 +39,7 @@ struct Finding {
   std::string answer;     // `Rule(arg, ...)` in the paper's notation
   TimeNs t = -1;          // when the problem shows; -1: the answer has no time
   bool accepted = false;  // listed in the baseline
+  std::string why;        // CheckOptions::explain: the finding's proof as an indented tree
 };
 
 // One JUnit test case: one rule on one episode.
