@@ -115,11 +115,36 @@ std::string quote_string(std::string_view value) {
   return out;
 }
 
+bool is_bare_atom(std::string_view name) {
+  if (name.empty() || name[0] < 'A' || name[0] > 'Z') return false;
+  for (char c : name) {
+    bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::string quote_atom(std::string_view name) {
+  if (is_bare_atom(name)) return std::string(name);
+  std::string out = "'";
+  for (char c : name) {
+    switch (c) {
+      case '\'': out += "\\'"; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default: out += c;
+    }
+  }
+  out += '\'';
+  return out;
+}
+
 namespace {
 
 void render(const Term& term, std::string& out) {
   switch (term.kind()) {
-    case TermKind::kAtom: out += term.name(); return;
+    case TermKind::kAtom: out += quote_atom(term.name()); return;
     case TermKind::kInteger: out += std::to_string(term.int_value()); return;
     case TermKind::kFloat: out += format_float(term.float_value()); return;
     case TermKind::kString: out += quote_string(term.name()); return;
@@ -137,7 +162,7 @@ void render(const Term& term, std::string& out) {
       return;
     }
     case TermKind::kCompound: {
-      out += term.name();
+      out += quote_atom(term.name());
       out += '(';
       for (std::size_t i = 0; i < term.args().size(); ++i) {
         if (i) out += ", ";

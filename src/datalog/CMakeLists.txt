@@ -25,6 +25,7 @@ add_library(cramq_datalog
   statistics_catalog.cpp
   table_names.cpp
   term_catalog.cpp
+  unknown_constants.cpp
   value_renderer.cpp)
 add_library(cramq::datalog ALIAS cramq_datalog)
 target_link_libraries(cramq_datalog PUBLIC cramq_core cramq_store

@@ -18,6 +18,7 @@
 #include "csv_facts.h"
 #include "sql_dialect.h"
 #include "term_catalog.h"
+#include "unknown_constants.h"
 #include "value_renderer.h"
 
 namespace cramq::datalog {
@@ -511,6 +512,8 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
   QueryResult result;
   for (const Diagnostic& d : comp->diagnostics)
     if (d.severity != Diagnostic::Severity::kError) result.warnings.push_back(d);
+  if (options.warn_unknown)
+    for (Diagnostic& d : unknown_constant_warnings(*comp, im.db)) result.warnings.push_back(std::move(d));
   Status s = im.setup(catalog, comp->lowered, cleanup, &result.vm_steps);
   const LoweredProgram& lw = comp->lowered;
   if (s) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "cramq/core/term.h"
+
 namespace cramq::datalog {
 
 namespace {
@@ -246,6 +248,42 @@ std::vector<Token> lex(int source, const std::string& text, DiagnosticSink& sink
       i = e;
       continue;
     }
+    if (c == '\'') {
+      // A quoted atom, as in Prolog: `'navigate'`, `'Cup #1'`, with the escapes of strings plus `\'`
+      // and a doubled `''`. It is the same token as a Capitalized name, so it stands wherever a name
+      // can; `'Cup1'` and `Cup1` are one atom.
+      std::string value;
+      std::size_t e = i + 1;
+      bool closed = false;
+      while (e < n) {
+        char d = text[e];
+        if (d == '\'' && e + 1 < n && text[e + 1] == '\'') {
+          value += '\'';
+          e += 2;
+          continue;
+        }
+        if (d == '\'') {
+          closed = true;
+          ++e;
+          break;
+        }
+        if (d == '\n') break;
+        if (d == '\\' && e + 1 < n) {
+          char x = text[e + 1];
+          value += x == 'n' ? '\n' : x == 't' ? '\t' : x;
+          e += 2;
+          continue;
+        }
+        value += d;
+        ++e;
+      }
+      if (!closed) {
+        sink.error("E003", span(b, e), "unterminated quoted atom", {"a quoted atom ends with `'` on the same line"});
+      }
+      push(TokenKind::kUpper, b, e, value).quoted = true;
+      i = e;
+      continue;
+    }
     if (c == '"') {
       std::string value;
       std::size_t e = i + 1;
@@ -335,7 +373,7 @@ std::string dump_tokens(const std::vector<Token>& tokens) {
   std::string s;
   for (const Token& t : tokens) {
     s += std::to_string(t.span.begin) + "-" + std::to_string(t.span.end) + " " + token_kind_name(t.kind);
-    if (!t.text.empty()) s += " " + t.text;
+    if (!t.text.empty()) s += " " + (t.quoted ? quote_atom(t.text) : t.text);
     s += "\n";
   }
   return s;

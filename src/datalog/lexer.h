@@ -12,7 +12,7 @@ namespace cramq::datalog {
 
 enum class TokenKind {
   kEnd,
-  kUpper,  // Capitalized identifier
+  kUpper,  // Capitalized identifier, or a quoted atom `'move-base'` (then `quoted` is set)
   kLower,  // lowercase identifier (a variable, `not`, `include`, aggregate names)
   kAnon,   // _
   kInt,
@@ -48,6 +48,7 @@ struct Token {
   std::int64_t ival = 0;
   double fval = 0.0;
   std::string doc;  // `%` / `//` comment lines directly above this token
+  bool quoted = false;  // a kUpper written as a quoted atom (`'move-base'`); text is the unescaped name
 };
 
 std::vector<Token> lex(int source, const std::string& text, DiagnosticSink& sink);

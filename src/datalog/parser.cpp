@@ -296,8 +296,20 @@ class Parser {
     e.args.push_back(std::move(b));
     return e;
   }
+  // Every nesting of terms, parentheses and unary minus passes through here once, so the depth
+  // bounds the parser's recursion (and that of every pass after it) before the stack runs out (#14 item 2).
   Expr factor(bool allow_aggregate) {
     const Token& tok = peek();
+    if (depth_ >= kMaxNesting) {
+      sink_.error("E013", tok.span, "nested too deeply",
+                  {"terms and parentheses nest at most " + std::to_string(kMaxNesting) + " levels"});
+      throw SyntaxError{};
+    }
+    ++depth_;
+    struct Leave {
+      int& depth;
+      ~Leave() { --depth; }
+    } leave{depth_};
     if (tok.kind == TokenKind::kMinus) {
       next();
       Expr inner = factor(false);
@@ -386,9 +398,13 @@ class Parser {
     }
   }
 
+  // Room for a pattern of any term a log can hold (log-format.md: depth <= 256), inside an atom.
+  static constexpr int kMaxNesting = 300;
+
   const std::vector<Token>& t_;
   DiagnosticSink& sink_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace
@@ -408,7 +424,7 @@ std::string expr_to_string(const Expr& e) {
     case ExprKind::kAnon:
       return "_";
     case ExprKind::kSymbol:
-      return e.name;
+      return quote_atom(e.name);
     case ExprKind::kInt:
       return std::to_string(e.ival);
     case ExprKind::kFloat:
@@ -418,7 +434,7 @@ std::string expr_to_string(const Expr& e) {
     case ExprKind::kString:
       return quote_string(e.name);
     case ExprKind::kCompound: {
-      std::string s = e.name + "(";
+      std::string s = quote_atom(e.name) + "(";
       for (std::size_t i = 0; i < e.args.size(); ++i) s += (i ? ", " : "") + expr_to_string(e.args[i]);
       return s + ")";
     }

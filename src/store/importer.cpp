@@ -687,9 +687,25 @@ Status EpisodeImport::write_tasks_and_failures() {
     if (!atom) return atom.status();
     task.ended = true;
     task.t_end = end.t;
+    if (end.t < task.t_start) {
+      // A clock that went backwards, or a forged log: stored as it reads, the task's status intervals
+      // would be inverted (Created holding after the end, #14 item 7). The task ends when it began.
+      problem("task ends before their begin clamped to the begin",
+              "task " + std::to_string(end.task) + " ends at " + std::to_string(end.t) + " ns, began at " +
+                  std::to_string(task.t_start) + " ns");
+      task.t_end = task.t_start;
+    }
     task.outcome = *atom;
     if (end.result != log::kNoTerm) task.result = terms_.term(end.result);
-    task.statuses.push_back(Change{end.t, *atom});
+    // Status changes outside [begin, end] would leave a status holding before the task or after it.
+    bool outside = false;
+    for (Change& change : task.statuses) {
+      TimeNs clamped = std::clamp(change.t, task.t_start, task.t_end);
+      if (clamped != change.t) outside = true;
+      change.t = clamped;
+    }
+    if (outside) problem("task status changes outside their task clamped into it", "task " + std::to_string(end.task));
+    task.statuses.push_back(Change{task.t_end, *atom});
   }
 
   std::vector<std::int64_t> parents(tasks_.size(), -1);

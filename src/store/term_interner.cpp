@@ -115,7 +115,7 @@ Status TermInterner::define(const log::TermDef& def, std::string_view symbol_tex
   switch (def.kind) {
     case TermKind::kAtom:
       key = atom_key(TermKind::kAtom, symbol_text);
-      text = std::string(symbol_text);
+      text = quote_atom(symbol_text);
       fields.functor = symbol_text;
       fields.has_functor = true;
       break;
@@ -141,7 +141,7 @@ Status TermInterner::define(const log::TermDef& def, std::string_view symbol_tex
       break;
     case TermKind::kCompound: {
       args.reserve(def.args.size());
-      text = std::string(symbol_text);
+      text = quote_atom(symbol_text);
       text += '(';
       for (std::size_t i = 0; i < def.args.size(); ++i) {
         const log::TermId arg = def.args[i];

@@ -72,3 +72,7 @@ if(TARGET cramq_exec AND TARGET cramq_store)
   cramq_add_test(NAME datalog_growth_tests SOURCES growth_test.cpp
     LIBS cramq_datalog_testing cramq_corpus cramq_store LABELS datalog)
 endif()
+
+# #15, #14 item 2: quoted atoms, unknown constants, documented examples on `cramq record` output.
+cramq_add_test(NAME datalog_names_tests SOURCES names_test.cpp LIBS GTest::gmock LABELS datalog cli)
+add_dependencies(datalog_names_tests cramq)

@@ -1,5 +1,5 @@
-// Every ```datalog block of docs/query-language.md compiles and answers on the kitchen trace: the
-// documentation's examples are tests.
+// Every ```datalog block of docs/query-language.md compiles and runs on the kitchen trace. That they
+// answer is asserted on episodes `cramq record` writes (names_test.cpp), whose names the examples use.
 #include <gtest/gtest.h>
 
 #include "docs_examples.h"
@@ -8,7 +8,7 @@
 namespace cramq::datalog::testing {
 namespace {
 
-TEST(DocsTest, EveryDatalogExampleOfTheLanguageDocAnswers) {
+TEST(DocsTest, EveryDatalogExampleOfTheLanguageDocRuns) {
   {
     FixtureDb db(fixture_db_path("docs"));
     build_kitchen(db);
@@ -21,7 +21,6 @@ TEST(DocsTest, EveryDatalogExampleOfTheLanguageDocAnswers) {
     auto result = engine->run(program, "docs/query-language.md", RunOptions{});
     ASSERT_TRUE(result.is_ok()) << "example at docs/query-language.md:" << line << "\n"
                                 << result.status().message();
-    EXPECT_FALSE(result->rows.empty()) << "example at docs/query-language.md:" << line << " has no answers";
   }
 }
 

@@ -129,6 +129,7 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
   }
   datalog::RunOptions run_options;
   run_options.limit = options.limit;
+  run_options.warn_unknown = !options.no_warn_unknown;
   if (!options.predicate.empty()) run_options.predicate = options.predicate;
   auto fail = [&](const Status& s) {
     // Diagnostics are already rendered, one per error; other errors get the prefix.
@@ -212,6 +213,8 @@ Command setup_query(CLI::App& app) {
                                      "explain each answer (or those matching PATTERN, e.g. 'Name(Cup1, _)')")
                          ->expected(0, 1);
   sub->add_option("--why-depth", options->why_depth, "rules deep below each answer to explain (default 4)");
+  sub->add_flag("--no-warn-unknown", options->no_warn_unknown,
+                "do not warn about constants that occur in no episode");
   command.app = sub;
   command.run = [options, why](std::ostream& out, std::ostream& err) {
     options->why = why->count() > 0;

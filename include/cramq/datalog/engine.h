@@ -117,6 +117,8 @@ struct RunOptions {
   // contain no query.
   std::optional<std::string> predicate;
   std::size_t limit = 0;  // 0 = all rows
+  // Warn (W002, in QueryResult::warnings) about each constant of the program that no episode holds.
+  bool warn_unknown = true;
 };
 
 class QueryEngine {
