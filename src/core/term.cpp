@@ -5,17 +5,26 @@
 #include <cstdio>
 #include <system_error>
 
+#include "cramq/core/quote.h"
+
 namespace cramq {
 
 const char* term_kind_name(TermKind kind) {
   switch (kind) {
-    case TermKind::kAtom: return "atom";
-    case TermKind::kInteger: return "integer";
-    case TermKind::kFloat: return "float";
-    case TermKind::kString: return "string";
-    case TermKind::kCompound: return "compound";
-    case TermKind::kDesignator: return "designator";
-    case TermKind::kPose: return "pose";
+    case TermKind::kAtom:
+      return "atom";
+    case TermKind::kInteger:
+      return "integer";
+    case TermKind::kFloat:
+      return "float";
+    case TermKind::kString:
+      return "string";
+    case TermKind::kCompound:
+      return "compound";
+    case TermKind::kDesignator:
+      return "designator";
+    case TermKind::kPose:
+      return "pose";
   }
   return "unknown";
 }
@@ -100,19 +109,32 @@ std::string format_float(double value) {
   return text;
 }
 
-std::string quote_string(std::string_view value) {
-  std::string out = "\"";
+namespace {
+
+// `value` between two `quote` characters, with \quote \\ \n \t escapes: how the query language reads
+// strings ("...") and quoted atoms ('...').
+std::string quoted(std::string_view value, char quote) {
+  std::string out(1, quote);
   for (char c : value) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default: out += c;
+    if (c == quote || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      out += c;
     }
   }
-  out += '"';
+  out += quote;
   return out;
+}
+
+}  // namespace
+
+std::string quote_string(std::string_view value) {
+  return quoted(value, '"');
 }
 
 bool is_bare_atom(std::string_view name) {
@@ -126,29 +148,28 @@ bool is_bare_atom(std::string_view name) {
 
 std::string quote_atom(std::string_view name) {
   if (is_bare_atom(name)) return std::string(name);
-  std::string out = "'";
-  for (char c : name) {
-    switch (c) {
-      case '\'': out += "\\'"; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default: out += c;
-    }
-  }
-  out += '\'';
-  return out;
+  return quoted(name, '\'');
 }
 
 namespace {
 
 void render(const Term& term, std::string& out) {
   switch (term.kind()) {
-    case TermKind::kAtom: out += quote_atom(term.name()); return;
-    case TermKind::kInteger: out += std::to_string(term.int_value()); return;
-    case TermKind::kFloat: out += format_float(term.float_value()); return;
-    case TermKind::kString: out += quote_string(term.name()); return;
-    case TermKind::kDesignator: out += "Desig#" + std::to_string(term.designator_id()); return;
+    case TermKind::kAtom:
+      out += quote_atom(term.name());
+      return;
+    case TermKind::kInteger:
+      out += std::to_string(term.int_value());
+      return;
+    case TermKind::kFloat:
+      out += format_float(term.float_value());
+      return;
+    case TermKind::kString:
+      out += quote_string(term.name());
+      return;
+    case TermKind::kDesignator:
+      out += "Desig#" + std::to_string(term.designator_id());
+      return;
     case TermKind::kPose: {
       const Pose& p = term.pose_value();
       out += "Pose(";
@@ -186,12 +207,17 @@ bool Term::operator==(const Term& other) const {
   if (kind_ != other.kind_) return false;
   switch (kind_) {
     case TermKind::kAtom:
-    case TermKind::kString: return name_ == other.name_;
+    case TermKind::kString:
+      return name_ == other.name_;
     case TermKind::kInteger:
-    case TermKind::kDesignator: return int_ == other.int_;
-    case TermKind::kFloat: return float_ == other.float_ || (std::isnan(float_) && std::isnan(other.float_));
-    case TermKind::kPose: return pose_ == other.pose_;
-    case TermKind::kCompound: return name_ == other.name_ && args_ == other.args_;
+    case TermKind::kDesignator:
+      return int_ == other.int_;
+    case TermKind::kFloat:
+      return float_ == other.float_ || (std::isnan(float_) && std::isnan(other.float_));
+    case TermKind::kPose:
+      return pose_ == other.pose_;
+    case TermKind::kCompound:
+      return name_ == other.name_ && args_ == other.args_;
   }
   return false;
 }

@@ -158,6 +158,7 @@ std::unique_ptr<Compilation> compile_units(const CompileInput& input, TermCatalo
   DiagnosticSink sink(c->sources);
   const std::string& stop = input.stop_after;
   std::string tokens, parsed;
+  int main_source = 0;
   auto lex_and_parse = [&] {
     // Rule files first; includes are parsed where they appear.
     std::set<std::string> seen;
@@ -170,6 +171,7 @@ std::unique_ptr<Compilation> compile_units(const CompileInput& input, TermCatalo
       for (const NamedText& rules : input.rules)
         load_unit(c->sources, c->units, sink, rules, false, input.include_dirs, seen, nullptr, nullptr);
     }
+    main_source = static_cast<int>(c->sources.size());  // load_unit adds the main text, then its includes
     load_unit(c->sources, c->units, sink, input.main, true, input.include_dirs, seen,
               stop == "lex" ? &tokens : nullptr, stop == "parse" ? &parsed : nullptr);
     return true;
@@ -180,7 +182,7 @@ std::unique_ptr<Compilation> compile_units(const CompileInput& input, TermCatalo
     for (const auto& u : c->units) units.push_back(u.get());
     resolve(units, input.csv, input.print_predicate, c->resolved, sink);
     if (!sink.has_errors() && c->resolved.query_pred.empty() && stop.empty() && catalog) {
-      sink.error("E023", Span{}, "nothing to answer: the program has no query",
+      sink.error("E023", Span{main_source, 0, 0}, "nothing to answer: the program has no query",
                  {"add a query (`?- Body.` or `Body.`), or name a predicate to print"});
     }
     return true;

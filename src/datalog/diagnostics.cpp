@@ -49,7 +49,8 @@ const char* severity_name(Diagnostic::Severity s) {
 }  // namespace
 
 std::string DiagnosticSink::location(Span span) const {
-  if (span.source < 0 || span.source >= sources_->size()) return "<builtin>";
+  // A definition without a source: a --facts relation or a synthesized rule.
+  if (span.source < 0 || span.source >= sources_->size()) return "the command line";
   const Source& src = sources_->get(span.source);
   LineCol lc = line_col(src.text, span.begin);
   return src.name + ":" + std::to_string(lc.line) + ":" + std::to_string(lc.col);
@@ -83,9 +84,8 @@ void DiagnosticSink::add(Diagnostic::Severity severity, const std::string& code,
     d.length = std::max<int>(1, static_cast<int>(end) - static_cast<int>(span.begin));
     source_line = src.text.substr(lc.line_begin, lc.line_end - lc.line_begin);
   }
-  std::string r = d.file.empty() ? std::string("<builtin>")
-                                 : d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.col);
-  r += ": ";
+  std::string r = d.file.empty() ? std::string()
+                                 : d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.col) + ": ";
   r += severity_name(severity);
   r += "[" + d.code + "]: " + d.message + "\n";
   if (!d.file.empty()) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "compiler.h"
@@ -47,6 +48,25 @@ std::string statement_head(const std::string& sql) {
   std::size_t end = 0;
   for (int words = 0; words < 3 && end != std::string::npos; ++words) end = sql.find(' ', end + 1);
   return sql.substr(0, end);
+}
+
+// The standard library: beside an installed binary (`PREFIX/bin/cramq` reads `PREFIX/share/cramq/lib`)
+// first, so that an installed cramq never reads the source tree it was built from; then lib/ of that
+// source tree; then the configured install prefix. The first that exists, or "".
+std::string standard_library_dir() {
+  std::error_code ec;
+  std::vector<fs::path> candidates;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(exe.parent_path().parent_path() / "share" / "cramq" / "lib");
+#ifdef CRAMQ_DATALOG_SOURCE_LIB
+  candidates.emplace_back(CRAMQ_DATALOG_SOURCE_LIB);
+#endif
+#ifdef CRAMQ_DATALOG_INSTALL_LIB
+  candidates.emplace_back(CRAMQ_DATALOG_INSTALL_LIB);
+#endif
+  for (const fs::path& dir : candidates)
+    if (fs::is_directory(dir, ec)) return dir.string();
+  return {};
 }
 
 }  // namespace
@@ -300,31 +320,33 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(store::Database& database
   impl->prepared = true;
   impl->renderer = std::make_unique<ValueRenderer>(impl->db);
 
-  impl->library_dirs = options.library_dirs;
-  if (impl->library_dirs.empty()) {
-#ifdef CRAMQ_DATALOG_SOURCE_LIB
-    impl->library_dirs.push_back(CRAMQ_DATALOG_SOURCE_LIB);
-#endif
-#ifdef CRAMQ_DATALOG_INSTALL_LIB
-    impl->library_dirs.push_back(CRAMQ_DATALOG_INSTALL_LIB);
-#endif
+  // The library path: the caller's directories in order, then the standard library (#15: `-L DIR`
+  // adds to it). Every *.dl of the caller's directories is loaded, and, if load_library, those of the
+  // standard library.
+  std::vector<std::string> load_dirs;
+  for (const std::string& dir : options.library_dirs) {
+    impl->library_dirs.push_back(dir);
+    load_dirs.push_back(dir);
   }
-  if (options.load_library) {
-    // The first library directory that exists provides the default rules.
-    for (const std::string& dir : impl->library_dirs) {
-      if (!fs::is_directory(dir, ec)) continue;
-      std::vector<std::string> files;
-      for (const auto& entry : fs::directory_iterator(dir, ec))
-        if (entry.path().extension() == ".dl") files.push_back(entry.path().string());
-      std::sort(files.begin(), files.end());
-      for (const std::string& f : files) {
-        NamedText t;
-        t.name = f;
-        t.library = true;
-        if (!read_file(f, t.text)) return Status::io_error(f + ": cannot read");
-        impl->rules.push_back(std::move(t));
-      }
-      break;
+  if (std::string standard = standard_library_dir(); !standard.empty()) {
+    impl->library_dirs.push_back(standard);
+    if (options.load_library) load_dirs.push_back(standard);
+  }
+  std::set<std::string> loaded;
+  for (const std::string& dir : load_dirs) {
+    if (!fs::is_directory(dir, ec)) continue;
+    // The same directory twice (`-L lib` of the source tree) is loaded once.
+    if (!loaded.insert(fs::weakly_canonical(dir, ec).string()).second) continue;
+    std::vector<std::string> files;
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      if (entry.path().extension() == ".dl") files.push_back(entry.path().string());
+    std::sort(files.begin(), files.end());
+    for (const std::string& f : files) {
+      NamedText t;
+      t.name = f;
+      t.library = true;
+      if (!read_file(f, t.text)) return Status::io_error(f + ": cannot read");
+      impl->rules.push_back(std::move(t));
     }
   }
   for (const FactsFile& facts : options.facts) {

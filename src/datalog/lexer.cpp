@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "cramq/core/term.h"
+#include "cramq/core/quote.h"
 
 namespace cramq::datalog {
 
@@ -278,7 +278,8 @@ std::vector<Token> lex(int source, const std::string& text, DiagnosticSink& sink
         ++e;
       }
       if (!closed) {
-        sink.error("E003", span(b, e), "unterminated quoted atom", {"a quoted atom ends with `'` on the same line"});
+        sink.error("E003", span(b, e), "unterminated quoted atom",
+                   {"a quoted atom ends with `'` on the same line"});
       }
       push(TokenKind::kUpper, b, e, value).quoted = true;
       i = e;

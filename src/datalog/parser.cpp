@@ -1,5 +1,6 @@
 #include "parser.h"
 
+#include "cramq/core/quote.h"
 #include "cramq/core/term.h"
 
 namespace cramq::datalog {
@@ -110,6 +111,12 @@ class Parser {
     }
     return next();
   }
+  // The `.` that ends a clause; the program's last clause may leave it out (`-e 'UnachievedGoalError'`),
+  // as nothing can follow it. Returns the token that ends the clause.
+  const Token& clause_end(const char* what) {
+    if (peek().kind == TokenKind::kEnd && pos_ > 0) return t_[pos_ - 1];
+    return expect(TokenKind::kDot, what);
+  }
   static std::string describe(const Token& t) {
     if (t.kind == TokenKind::kEnd) return "end of input";
     if (!t.text.empty()) return "`" + t.text + "`";
@@ -135,7 +142,7 @@ class Parser {
     if (accept(TokenKind::kQuery)) {
       c.kind = ClauseKind::kQuery;
       c.body = body();
-      const Token& dot = expect(TokenKind::kDot, "`.` at the end of the query");
+      const Token& dot = clause_end("`.` at the end of the query");
       c.span = join(first.span, dot.span);
       p.clauses.push_back(std::move(c));
       return;
@@ -151,12 +158,12 @@ class Parser {
       c.kind = ClauseKind::kRule;
       c.head = std::move(lits[0].atom);
       c.body = body();
-      const Token& dot = expect(TokenKind::kDot, "`,` or `.` after the rule body");
+      const Token& dot = clause_end("`,` or `.` after the rule body");
       c.span = join(first.span, dot.span);
       p.clauses.push_back(std::move(c));
       return;
     }
-    const Token& dot = expect(TokenKind::kDot, "`:-`, `,` or `.`");
+    const Token& dot = clause_end("`:-`, `,` or `.`");
     c.span = join(first.span, dot.span);
     bool single_atom = lits.size() == 1 && lits[0].kind == LiteralKind::kAtom;
     bool ground = single_atom && !lits[0].atom.episode;

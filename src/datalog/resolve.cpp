@@ -59,7 +59,7 @@ class Resolver {
     const Clause* main_query = nullptr;
     for (const Unit* unit : units) {
       for (const Clause& c : unit->program.clauses) {
-        if (c.kind == ClauseKind::kQuery || (c.kind == ClauseKind::kFact && fact_is_query(c, units))) {
+        if (c.kind == ClauseKind::kQuery || (c.kind == ClauseKind::kFact && fact_is_query(c, *unit, units))) {
           if (!unit->is_main) {
             sink_.error("E021", c.span, "a rule file cannot contain a query");
             continue;
@@ -118,9 +118,12 @@ class Resolver {
     return false;
   }
 
-  bool fact_is_query(const Clause& c, const std::vector<const Unit*>& units) const {
+  bool fact_is_query(const Clause& c, const Unit& unit, const std::vector<const Unit*>& units) const {
     if (is_builtin_name(c.head.pred)) return true;
     if (c.head.has_parens || !c.head.args.empty()) return false;
+    // A program that is one bare name (`-e 'FailureCont.'`) asks to print it, so that a mistyped
+    // name gets a did-you-mean instead of "nothing to answer" (#15).
+    if (unit.is_main && unit.program.clauses.size() == 1) return true;
     // `Name.`: a query when Name is defined with arguments.
     for (const Unit* u : units)
       for (const Clause& o : u->program.clauses)
@@ -293,6 +296,7 @@ class Resolver {
     if (!found) {
       std::vector<std::string> names;
       for (const auto& [key, def] : out_.preds) names.push_back(def.name);
+      for (const BuiltinInfo& b : builtins()) names.push_back(b.name);
       std::string best = closest_name(name, names);
       std::vector<std::string> notes;
       if (!best.empty()) notes.push_back("did you mean `" + best + "`?");

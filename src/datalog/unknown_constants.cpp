@@ -5,6 +5,7 @@
 #include <set>
 #include <string>
 
+#include "cramq/core/quote.h"
 #include "cramq/core/term.h"
 
 namespace cramq::datalog {
@@ -132,6 +133,13 @@ class Finder {
     return {};
   }
 
+  // Compounds that built-ins read rather than match against stored terms: `Holds(TaskStatus(t, s), ...)`,
+  // `Holds(o, During(a, b))`, `Throughout(a, b)`, `Holds(Achieve(s), ...)`.
+  static bool is_builtin_form(const Expr& e) {
+    return (e.args.size() == 2 && (e.name == "TaskStatus" || e.name == "During" || e.name == "Throughout")) ||
+           (e.args.size() == 1 && e.name == "Achieve");
+  }
+
   void visit(const Expr& e) {
     switch (e.kind) {
       case ExprKind::kSymbol:
@@ -139,7 +147,8 @@ class Finder {
         report(e, "`" + quote_atom(e.name) + "` occurs in no episode of the database");
         return;
       case ExprKind::kCompound:
-        if (!in_facts_.count(key(e)) && !db_has(e.name, TermKind::kCompound, e.args.size())) {
+        if (!is_builtin_form(e) && !in_facts_.count(key(e)) &&
+            !db_has(e.name, TermKind::kCompound, e.args.size())) {
           report(e, "no episode holds a term `" + quote_atom(e.name) + "(...)` with " +
                         std::to_string(e.args.size()) + (e.args.size() == 1 ? " argument" : " arguments"));
           return;
@@ -149,9 +158,11 @@ class Finder {
       case ExprKind::kString:
         // A string is also compared with episode names and other text; only a string that is
         // spelled like one of the database's atoms is surely a mistake.
-        if (in_facts_.count(key(e)) || db_has(e.name, TermKind::kString, 0) || is_episode_name(e.name)) return;
+        if (in_facts_.count(key(e)) || db_has(e.name, TermKind::kString, 0) || is_episode_name(e.name))
+          return;
         if (std::string s = suggestion(e.name); !s.empty() && normalized(s) == normalized(e.name)) {
-          sink_.warning("W002", e.span, "the string " + quote_string(e.name) + " occurs in no episode of the database",
+          sink_.warning("W002", e.span,
+                        "the string " + quote_string(e.name) + " occurs in no episode of the database",
                         {"did you mean the atom `" + quote_atom(s) + "`? (a string never equals an atom)"});
         }
         return;
@@ -165,7 +176,8 @@ class Finder {
 
   void report(const Expr& e, std::string message) {
     std::vector<std::string> notes;
-    if (std::string s = suggestion(e.name); !s.empty()) notes.push_back("did you mean `" + quote_atom(s) + "`?");
+    if (std::string s = suggestion(e.name); !s.empty())
+      notes.push_back("did you mean `" + quote_atom(s) + "`?");
     sink_.warning("W002", e.span, std::move(message), std::move(notes));
   }
 

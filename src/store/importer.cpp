@@ -704,7 +704,8 @@ Status EpisodeImport::write_tasks_and_failures() {
       if (clamped != change.t) outside = true;
       change.t = clamped;
     }
-    if (outside) problem("task status changes outside their task clamped into it", "task " + std::to_string(end.task));
+    if (outside)
+      problem("task status changes outside their task clamped into it", "task " + std::to_string(end.task));
     task.statuses.push_back(Change{task.t_end, *atom});
   }
 

@@ -3,6 +3,8 @@
 #include <bit>
 #include <cstring>
 
+#include "cramq/core/quote.h"
+
 namespace cramq::store {
 
 namespace {

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -70,8 +71,8 @@ class Recorded : public ::testing::Test {
   // Two set-table episodes and one with the same-object-twice bug, imported into one database.
   void record() {
     const std::string logs = dir_.file("logs");
-    ASSERT_EQ(cramq({"record", "--scenario", "set-table", "--seed", "1", "--episodes", "2", "--pose-rate", "10",
-                     "-o", logs})
+    ASSERT_EQ(cramq({"record", "--scenario", "set-table", "--seed", "1", "--episodes", "2", "--pose-rate",
+                     "10", "-o", logs})
                   .code,
               0);
     ASSERT_EQ(cramq({"record", "--scenario", "set-table", "--seed", "11", "--bug", "same-object-twice",
@@ -108,7 +109,8 @@ TEST_F(Recorded, QuotedAtomsAskForTheRecordersNames) {
   EXPECT_THAT(r.out, HasSubstr("Achieve(Loc(Robot,"));
   EXPECT_EQ(r.err, "");
   // The name prints quoted, and the printed text pastes back into a query.
-  r = cramq({"query", db(), "--format", "csv", "-e", "?- TaskName(t, n), TaskGoal(t, Achieve(Loc(Robot, _)))."});
+  r = cramq(
+      {"query", db(), "--format", "csv", "-e", "?- TaskName(t, n), TaskGoal(t, Achieve(Loc(Robot, _)))."});
   EXPECT_THAT(r.out, HasSubstr(",'navigate'\n"));
   r = cramq({"query", db(), "--format", "csv", "-e", "?- FluentValueAt('gripper-state', v, 1s)."});
   EXPECT_EQ(r.code, 0) << r.err;
@@ -136,6 +138,7 @@ TEST_F(Recorded, QuotedAtomsEscapesAndStrings) {
                       "Name('Cup #1'). Name('it''s'). Name('back\\\\slash'). Name('Cup1'). ?- Name(" +
                           std::string(printed) + ")."});
     EXPECT_EQ(back.code, 0) << printed << ": " << back.err;
+    EXPECT_EQ(back.out, "episode\n-\n") << printed;
   }
   r = cramq({"query", db(), "-e", "?- TaskName(t, 'navigate)."});
   EXPECT_EQ(r.code, 2);
@@ -146,7 +149,8 @@ TEST_F(Recorded, AConstantNoEpisodeHoldsIsWarnedWithTheDatabasesSpelling) {
   record();
   Run r = cramq({"query", db(), "-e", "?- TaskName(t, Navigate)."});
   EXPECT_EQ(r.code, 0);
-  EXPECT_THAT(r.err, HasSubstr("<query>:1:16: warning[W002]: `Navigate` occurs in no episode of the database"));
+  EXPECT_THAT(r.err,
+              HasSubstr("<query>:1:16: warning[W002]: `Navigate` occurs in no episode of the database"));
   EXPECT_THAT(r.err, HasSubstr("did you mean `'navigate'`?"));
   EXPECT_THAT(r.out, HasSubstr("(0 rows)"));
   // `-`/`_` and quote-insensitive; a compound's functor with its arity; a string spelled like an atom.
@@ -187,18 +191,18 @@ TEST_F(Recorded, DeepNestingIsADiagnosticNotACrash) {
   deep_parens += ".";
   Run r = cramq({"query", db(), "-e", deep_term});
   EXPECT_EQ(r.code, 2);
-  // 300 levels are allowed: the 299th `F(` inside TaskGoal's argument is at column 16 + 2 * 299.
-  EXPECT_THAT(r.err, HasSubstr("<query>:1:614: error[E013]: nested too deeply"));
+  // 300 levels are allowed: the 301st `F(` inside TaskGoal's argument, at column 16 + 2 * 300, is one too many.
+  EXPECT_THAT(r.err, HasSubstr("<query>:1:616: error[E013]: nested too deeply"));
   r = cramq({"query", db(), "-e", deep_parens});
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("error[E013]: nested too deeply"));
   write(dir_.file("deep.dl"), "% deep\n" + deep_term + "\n");
   r = cramq({"query", db(), "-f", dir_.file("deep.dl")});
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("deep.dl:2:614: error[E013]: nested too deeply"));
+  EXPECT_THAT(r.err, HasSubstr("deep.dl:2:616: error[E013]: nested too deeply"));
   r = cramq({"repl", db()}, deep_parens + "\n");
   EXPECT_THAT(r.out + r.err, HasSubstr("error[E013]: nested too deeply"));
-  write(dir_.file("rules.dl"), "DeepError(t) :- TaskStart(t, s), s > " + deep_parens.substr(25) + "\n");
+  write(dir_.file("rules.dl"), "DeepError(t) :- TaskStart(t, s), s > " + deep_parens.substr(24) + "\n");
   r = cramq({"check", db(), "--rules", dir_.file("rules.dl")});
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("rules.dl:1:"));
@@ -211,6 +215,40 @@ TEST_F(Recorded, DeepNestingIsADiagnosticNotACrash) {
   ok += ").";
   r = cramq({"query", db(), "--no-warn-unknown", "--sql", "-e", ok});
   EXPECT_THAT(r.err, Not(HasSubstr("E013")));
+}
+
+TEST_F(Recorded, QueriesTheWayPeopleTypeThem) {
+  record();
+  // The final `.` may be left out.
+  Run r = cramq({"query", db(), "--format", "csv", "-e", "UnachievedGoalError"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("Achieve(ObjectPlacedAt(Cup1, Table))"));
+  r = cramq({"query", db(), "--format", "csv", "-e", "?- TaskName(t, 'navigate'), TaskOutcome(t, Failed)"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  // A mistyped predicate as the whole query gets a did-you-mean, with its location.
+  r = cramq({"query", db(), "-e", "FailureCont."});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("<query>:1:1: error[E030]: no rules define `FailureCont`"));
+  EXPECT_THAT(r.err, HasSubstr("did you mean `FailureCount`?"));
+  r = cramq({"query", db(), "-e", "?- FailureCont(c, n)."});
+  EXPECT_THAT(r.err, HasSubstr("did you mean `FailureCount`?"));
+  // No diagnostic without a place.
+  r = cramq({"query", db(), "-e", "Mine(t) :- Task(t)."});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("<query>:1:1: error[E023]: nothing to answer"));
+  EXPECT_THAT(r.err, Not(HasSubstr("<builtin>")));
+  // -L adds to the library path, in order; --no-lib removes only the standard library.
+  std::filesystem::create_directories(dir_.file("a"));
+  std::filesystem::create_directories(dir_.file("b"));
+  write(dir_.file("a/mine.dl"), "include \"shared\".\nMine(o) :- UnachievedGoalError(o), Shared(o).\n");
+  write(dir_.file("b/shared.dl"), "Shared(o) :- TaskGoal(t, o).\n");
+  r = cramq({"query", db(), "--format", "csv", "-L", dir_.file("a"), "-L", dir_.file("b"), "-e", "Mine"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("Achieve(ObjectPlacedAt(Cup1, Table))"));
+  r = cramq({"query", db(), "--format", "csv", "--no-lib", "-L", dir_.file("b"), "-e", "Shared"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = cramq({"query", db(), "--no-lib", "-L", dir_.file("b"), "-e", "UnachievedGoalError"});
+  EXPECT_EQ(r.code, 2);
 }
 
 // #14 item 7: a task that ends before it begins was stored with inverted status intervals, so
@@ -229,7 +267,8 @@ TEST_F(Recorded, ATaskEndingBeforeItBeginsIsClampedWithAWarning) {
   EXPECT_THAT(r.err, HasSubstr("1 task ends before their begin clamped to the begin (first: task 1 ends at "
                                "1000 ns, began at 3000 ns)"));
   EXPECT_THAT(r.err, HasSubstr("1 task status changes outside their task clamped into it"));
-  r = cramq({"query", db(), "--format", "csv", "-e", "?- TaskStart(t, s), TaskEnd(t, e), s = e, s > 2000ns."});
+  r = cramq(
+      {"query", db(), "--format", "csv", "-e", "?- TaskStart(t, s), TaskEnd(t, e), s = e, s > 2000ns."});
   EXPECT_THAT(r.out, HasSubstr("backwards,"));
   for (const char* status : {"Created", "Active"}) {
     for (const char* at : {"2000ns", "3000ns", "4000ns", "6000ns"}) {
@@ -251,7 +290,7 @@ std::vector<std::pair<std::string, std::string>> documented_queries() {
     std::string line, block;
     int line_no = 0, start = 0;
     bool inside = false;
-    const std::regex inline_query(R"(cramq query \S+ (?:[^']*?)-e '([^']*)')");
+    const std::regex inline_query(R"(cramq query \S+ (?:[^'"]*?)-e (?:'([^']*)'|"([^"]*)"))");
     while (std::getline(in, line)) {
       ++line_no;
       if (!inside && line == "```datalog") {
@@ -266,7 +305,7 @@ std::vector<std::pair<std::string, std::string>> documented_queries() {
       } else {
         std::smatch m;
         if (std::regex_search(line, m, inline_query) && line.find("--sql") == std::string::npos)
-          out.emplace_back(std::string(doc) + ":" + std::to_string(line_no), m[1].str());
+          out.emplace_back(std::string(doc) + ":" + std::to_string(line_no), m[1].matched ? m[1].str() : m[2].str());
       }
     }
   }

@@ -14,4 +14,16 @@ cmake --build "$work/build" >"$work/build.log"
 "$work/build/consumer" "$work/episode.cramlog"
 LD_LIBRARY_PATH="$work/prefix/lib" "$work/build/consumer_c" "$work/episode_c.cramlog"
 "$work/prefix/bin/cramq" verify "$work/episode.cramlog" "$work/episode_c.cramlog"
+# The installed cramq reads its installed library first, not lib/ of the source tree it was built
+# from (#15): a rule only the installed copy has answers, and `-L DIR` adds to it.
+echo 'InstalledLibrary(Yes).' >"$work/prefix/share/cramq/lib/zz_installed.dl"
+mkdir -p "$work/extra"
+echo 'ExtraLibrary(Too).' >"$work/extra/extra.dl"
+"$work/prefix/bin/cramq" record --scenario fetch-cup --seed 1 --pose-rate 10 -o "$work/fetch.cramlog" >/dev/null
+answer=$("$work/prefix/bin/cramq" query "$work/fetch.cramlog" --format csv -L "$work/extra" \
+  -e '?- InstalledLibrary(x), ExtraLibrary(y).')
+if [[ "$answer" != *"-,Yes,Too"* ]]; then
+  echo "install test: the installed cramq did not load its installed library and -L: $answer" >&2
+  exit 1
+fi
 echo "install test: ok"

@@ -116,7 +116,7 @@ Command setup_check(CLI::App& app) {
   sub->add_option("INPUT", options->inputs, "Databases, log files or directories of logs")->required();
   sub->add_option("--rules", options->rules, "Extra rule files (.dl)");
   sub->add_option("-L,--lib,--library-dir", options->library_dirs,
-                  "Directories of library rules (default: lib/)");
+                  "add a rule directory before the standard library (repeatable, in order)");
   sub->add_flag("--no-lib,--no-library", options->no_library, "Do not load the standard library of rules");
   sub->add_flag("--why", options->why, "Explain each finding (its rule, facts and intervals) in the reports");
   sub->add_option("--junit", options->junit, "Write JUnit XML here");

@@ -207,7 +207,7 @@ Command setup_query(CLI::App& app) {
                   "print what a compiler pass produced (lex, parse, resolve, check, plan, lower)");
   sub->add_option("--facts", options->facts, "load a relation from CSV: Name=file.csv (repeatable)");
   sub->add_option("-L,--lib,--library-dir", options->library_dirs,
-                  "rule library directory (repeatable; default: the shipped lib/)");
+                  "add a rule directory before the standard library (repeatable, in order)");
   sub->add_flag("--no-lib,--no-library", options->no_library, "do not load the standard library rules");
   CLI::Option* why = sub->add_option("--why", options->why_pattern,
                                      "explain each answer (or those matching PATTERN, e.g. 'Name(Cup1, _)')")

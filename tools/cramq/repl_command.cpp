@@ -390,7 +390,7 @@ Command setup_repl(CLI::App& app) {
       ->required();
   command.app->add_option("--facts", options->facts, "A user relation from CSV: Name=file.csv (repeatable)");
   command.app->add_option("-L,--lib,--library-dir", options->library_dirs,
-                          "Rule library directory (repeatable)");
+                          "add a rule directory before the standard library (repeatable, in order)");
   command.app->add_flag("--no-lib,--no-library", options->no_library,
                         "Do not load the standard library (lib/*.dl)");
   command.app->add_option("--timeout", options->timeout_seconds, "Stop a query after this many seconds");

@@ -61,8 +61,7 @@ class Term {
   std::size_t arity() const { return args_.size(); }
   const Pose& pose_value() const { return pose_; }
 
-  // The paper's notation: `Achieve(ObjectInHand(Cup1))`, atoms and functors that are not a
-  // Capitalized identifier quoted as the query language reads them (`'move-base'`, `Perform('navigate')`), `"a string"`, `3`, `2.5`, `Desig#12`,
+  // The paper's notation: `Achieve(ObjectInHand(Cup1))`, `"a string"`, `3`, `2.5`, `Desig#12`,
   // `Pose(1.2, 0.5, 0, 1, 0, 0, 0)` (x, y, z, qw, qx, qy, qz). Floats print with the shortest
   // representation that reads back to the same double, and always with a `.` or exponent.
   std::string to_string() const;
@@ -83,10 +82,5 @@ class Term {
 std::string format_float(double value);
 // Renders a string as a double-quoted literal with \" \\ \n \t escapes.
 std::string quote_string(std::string_view value);
-// True when an atom name reads back bare in the query language: `[A-Z][A-Za-z0-9_]*`.
-bool is_bare_atom(std::string_view name);
-// An atom or functor name as the query language reads it: bare when is_bare_atom, else single-quoted
-// with \' \\ \n \t escapes (`'move-base'`, `'Cup #1'`), so that a printed value pastes back into a query.
-std::string quote_atom(std::string_view name);
 
 }  // namespace cramq

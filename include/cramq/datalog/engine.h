@@ -103,10 +103,12 @@ struct FactsFile {
 inline constexpr const char* kReadConnectionSettings = "PRAGMA mmap_size = 0; PRAGMA cache_size = -65536";
 
 struct EngineOptions {
-  // Directories searched (in order) by `include "name"` and, if load_library, whose *.dl files are
-  // loaded at open. Empty: the default, `lib/` of the source tree this cramq was built from, then
-  // `${prefix}/share/cramq/lib`.
+  // Directories added to the library path, in order, before the standard library: `include "name"`
+  // searches them, then the standard library, and every *.dl in them is loaded at open. The standard
+  // library is `PREFIX/share/cramq/lib` beside an installed binary, else `lib/` of the source tree this
+  // cramq was built from, else the configured `${prefix}/share/cramq/lib`.
   std::vector<std::string> library_dirs;
+  // false: the standard library's rules are not loaded (an include can still name its files).
   bool load_library = true;
   std::vector<FactsFile> facts;  // user relations loaded from CSV
   double timeout_seconds = 0.0;  // per run(); 0 = no limit. Exceeding it is StatusCode::kTimeout.
