@@ -128,9 +128,7 @@ class Finder {
       if (best.empty()) return {};
       it = by_norm.find(best);
     }
-    for (const std::string& candidate : it->second)
-      if (candidate != name) return candidate;
-    return {};
+    return it->second.front();
   }
 
   // Compounds that built-ins read rather than match against stored terms: `Holds(TaskStatus(t, s), ...)`,

@@ -185,7 +185,7 @@ Status TermInterner::define(const log::TermDef& def, std::string_view symbol_tex
 
 Result<std::int64_t> TermInterner::atom(std::string_view name) {
   std::string key = atom_key(TermKind::kAtom, name);
-  std::string text(name);
+  std::string text = quote_atom(name);
   NewTerm term{TermKind::kAtom, name, true, 0, false, 0, false, 0.0};
   return find_or_insert(key, term, text, nullptr, nullptr);
 }

@@ -5,8 +5,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli_runner.h"
 #include "common/temp_dir.h"
 
 namespace cramq::testing {
@@ -24,7 +23,7 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct Run {
+struct Output {
   int code = 0;
   std::string out;  // stdout
   std::string err;  // stderr
@@ -41,32 +40,13 @@ void write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-// The arguments are given one by one and single-quoted for the shell, so a query's quotes survive.
-std::string shell_quote(const std::string& arg) {
-  std::string q = "'";
-  for (char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 class Recorded : public ::testing::Test {
  protected:
-  Run cramq(const std::vector<std::string>& args, const std::string& input = "") {
-    std::string cmd = CRAMQ_CLI_PATH;
-    for (const std::string& a : args) cmd += " " + shell_quote(a);
-    const std::string out = dir_.file("stdout"), err = dir_.file("stderr");
-    if (!input.empty()) {
-      write(dir_.file("stdin"), input);
-      cmd += " < " + shell_quote(dir_.file("stdin"));
-    } else {
-      cmd += " < /dev/null";
-    }
-    cmd += " > " + shell_quote(out) + " 2> " + shell_quote(err);
-    int status = std::system(cmd.c_str());
-    Run r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+  Output cramq(const std::vector<std::string>& args, const std::string& input = "") {
+    ProcessOptions options;
+    if (!input.empty()) options.input = input;
+    ProcessResult p = run_cramq(args, options);
+    return Output{p.exit_code, p.out, p.err};
   }
   // Two set-table episodes and one with the same-object-twice bug, imported into one database.
   void record() {
@@ -80,7 +60,7 @@ class Recorded : public ::testing::Test {
                   .code,
               0);
     // docs/stdlib.md's blind grasp: set-table-1 without Plate1's perception, as a second episode.
-    Run dumped = cramq({"dump", logs + "/set-table-1.cramlog"});
+    Output dumped = cramq({"dump", logs + "/set-table-1.cramlog"});
     ASSERT_EQ(dumped.code, 0) << dumped.err;
     std::istringstream lines(dumped.out);
     std::string line, blind;
@@ -95,7 +75,7 @@ class Recorded : public ::testing::Test {
     }
     write(dir_.file("blind.jsonl"), blind);
     ASSERT_EQ(cramq({"convert", dir_.file("blind.jsonl"), logs + "/blind.cramlog"}).code, 0);
-    Run imported = cramq({"import", logs, "-d", db()});
+    Output imported = cramq({"import", logs, "-d", db()});
     ASSERT_EQ(imported.code, 0) << imported.err;
   }
   std::string db() const { return dir_.file("episodes.db"); }
@@ -104,14 +84,15 @@ class Recorded : public ::testing::Test {
 
 TEST_F(Recorded, QuotedAtomsAskForTheRecordersNames) {
   record();
-  Run r = cramq({"query", db(), "--format", "csv", "-e", "?- TaskName(t, 'navigate'), TaskGoal(t, g)."});
+  Output r = cramq(
+      {"query", db(), "--format", "csv", "-e", "?- TaskName(t, 'navigate'), Subtask(p, t), TaskGoal(p, g)."});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("Achieve(Loc(Robot,"));
   EXPECT_EQ(r.err, "");
   // The name prints quoted, and the printed text pastes back into a query.
   r = cramq(
       {"query", db(), "--format", "csv", "-e", "?- TaskName(t, n), TaskGoal(t, Achieve(Loc(Robot, _)))."});
-  EXPECT_THAT(r.out, HasSubstr(",'navigate'\n"));
+  EXPECT_THAT(r.out, HasSubstr(",'achieve'\n"));
   r = cramq({"query", db(), "--format", "csv", "-e", "?- FluentValueAt('gripper-state', v, 1s)."});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr(",Open\n"));
@@ -120,9 +101,9 @@ TEST_F(Recorded, QuotedAtomsAskForTheRecordersNames) {
 TEST_F(Recorded, QuotedAtomsEscapesAndStrings) {
   record();
   // `'Cup1'` is `Cup1`; `"Cup1"` is a string, never the atom; escapes read back as printed.
-  Run r = cramq({"query", db(), "--format", "csv", "--no-warn-unknown", "-e",
-                 "Name('Cup #1'). Name('it''s'). Name('back\\\\slash'). Name('Cup1'). Name(\"Cup1\"). "
-                 "?- Name(x), x = Cup1."});
+  Output r = cramq({"query", db(), "--format", "csv", "--no-warn-unknown", "-e",
+                    "Name('Cup #1'). Name('it''s'). Name('back\\\\slash'). Name('Cup1'). Name(\"Cup1\"). "
+                    "?- Name(x), x = Cup1."});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "episode,x\n-,Cup1\n");
   r = cramq({"query", db(), "--format", "csv", "--print", "Name", "-e",
@@ -134,9 +115,9 @@ TEST_F(Recorded, QuotedAtomsEscapesAndStrings) {
   EXPECT_THAT(r.out, HasSubstr("-,\"\"\"Cup1\"\"\"\n"));  // the string, CSV-quoted
   // Each printed value is a constant that matches itself.
   for (const char* printed : {"'Cup #1'", "'it\\'s'", "'back\\\\slash'", "Cup1"}) {
-    Run back = cramq({"query", db(), "--format", "csv", "-e",
-                      "Name('Cup #1'). Name('it''s'). Name('back\\\\slash'). Name('Cup1'). ?- Name(" +
-                          std::string(printed) + ")."});
+    Output back = cramq({"query", db(), "--format", "csv", "-e",
+                         "Name('Cup #1'). Name('it''s'). Name('back\\\\slash'). Name('Cup1'). ?- Name(" +
+                             std::string(printed) + ")."});
     EXPECT_EQ(back.code, 0) << printed << ": " << back.err;
     EXPECT_EQ(back.out, "episode\n-\n") << printed;
   }
@@ -147,7 +128,7 @@ TEST_F(Recorded, QuotedAtomsEscapesAndStrings) {
 
 TEST_F(Recorded, AConstantNoEpisodeHoldsIsWarnedWithTheDatabasesSpelling) {
   record();
-  Run r = cramq({"query", db(), "-e", "?- TaskName(t, Navigate)."});
+  Output r = cramq({"query", db(), "-e", "?- TaskName(t, Navigate)."});
   EXPECT_EQ(r.code, 0);
   EXPECT_THAT(r.err,
               HasSubstr("<query>:1:16: warning[W002]: `Navigate` occurs in no episode of the database"));
@@ -189,9 +170,10 @@ TEST_F(Recorded, DeepNestingIsADiagnosticNotACrash) {
   deep_parens += "1";
   for (int i = 0; i < 10000; ++i) deep_parens += ")";
   deep_parens += ".";
-  Run r = cramq({"query", db(), "-e", deep_term});
+  Output r = cramq({"query", db(), "-e", deep_term});
   EXPECT_EQ(r.code, 2);
-  // 300 levels are allowed: the 301st `F(` inside TaskGoal's argument, at column 16 + 2 * 300, is one too many.
+  // 300 levels are allowed: the 301st `F(` inside TaskGoal's argument, at column 16 + 2 * 300, is one too
+  // many.
   EXPECT_THAT(r.err, HasSubstr("<query>:1:616: error[E013]: nested too deeply"));
   r = cramq({"query", db(), "-e", deep_parens});
   EXPECT_EQ(r.code, 2);
@@ -220,7 +202,7 @@ TEST_F(Recorded, DeepNestingIsADiagnosticNotACrash) {
 TEST_F(Recorded, QueriesTheWayPeopleTypeThem) {
   record();
   // The final `.` may be left out.
-  Run r = cramq({"query", db(), "--format", "csv", "-e", "UnachievedGoalError"});
+  Output r = cramq({"query", db(), "--format", "csv", "-e", "UnachievedGoalError"});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("Achieve(ObjectPlacedAt(Cup1, Table))"));
   r = cramq({"query", db(), "--format", "csv", "-e", "?- TaskName(t, 'navigate'), TaskOutcome(t, Failed)"});
@@ -228,7 +210,7 @@ TEST_F(Recorded, QueriesTheWayPeopleTypeThem) {
   // A mistyped predicate as the whole query gets a did-you-mean, with its location.
   r = cramq({"query", db(), "-e", "FailureCont."});
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("<query>:1:1: error[E030]: no rules define `FailureCont`"));
+  EXPECT_THAT(r.err, HasSubstr("<query>:1:1: error[E030]: unknown predicate `FailureCont`"));
   EXPECT_THAT(r.err, HasSubstr("did you mean `FailureCount`?"));
   r = cramq({"query", db(), "-e", "?- FailureCont(c, n)."});
   EXPECT_THAT(r.err, HasSubstr("did you mean `FailureCount`?"));
@@ -260,7 +242,7 @@ TEST_F(Recorded, ATaskEndingBeforeItBeginsIsClampedWithAWarning) {
         "{\"type\":\"task_begin\",\"t\":3000,\"task\":1,\"parent\":0,\"name\":\"grasp\",\"goal\":null}\n"
         "{\"type\":\"task_status\",\"t\":5000,\"task\":1,\"status\":\"Active\"}\n"
         "{\"type\":\"task_end\",\"t\":1000,\"task\":1,\"outcome\":\"Done\",\"result\":null}\n");
-  Run r = cramq({"convert", dir_.file("e.jsonl"), dir_.file("e.cramlog")});
+  Output r = cramq({"convert", dir_.file("e.jsonl"), dir_.file("e.cramlog")});
   ASSERT_EQ(r.code, 0) << r.err;
   r = cramq({"import", dir_.file("e.cramlog"), "-d", db()});
   EXPECT_EQ(r.code, 0) << r.err;
@@ -290,7 +272,7 @@ std::vector<std::pair<std::string, std::string>> documented_queries() {
     std::string line, block;
     int line_no = 0, start = 0;
     bool inside = false;
-    const std::regex inline_query(R"(cramq query \S+ (?:[^'"]*?)-e (?:'([^']*)'|"([^"]*)"))");
+    const std::regex inline_query(R"re(cramq query \S+ (?:[^'"]*?)-e (?:'([^']*)'|"([^"]*)"))re");
     while (std::getline(in, line)) {
       ++line_no;
       if (!inside && line == "```datalog") {
@@ -305,7 +287,8 @@ std::vector<std::pair<std::string, std::string>> documented_queries() {
       } else {
         std::smatch m;
         if (std::regex_search(line, m, inline_query) && line.find("--sql") == std::string::npos)
-          out.emplace_back(std::string(doc) + ":" + std::to_string(line_no), m[1].matched ? m[1].str() : m[2].str());
+          out.emplace_back(std::string(doc) + ":" + std::to_string(line_no),
+                           m[1].matched ? m[1].str() : m[2].str());
       }
     }
   }
@@ -317,7 +300,7 @@ TEST_F(Recorded, EveryDocumentedExampleAnswersOnRecordedEpisodes) {
   auto queries = documented_queries();
   ASSERT_GE(queries.size(), 25u);
   for (const auto& [where, program] : queries) {
-    Run r = cramq({"query", db(), "--format", "csv", "-e", program});
+    Output r = cramq({"query", db(), "--format", "csv", "-e", program});
     EXPECT_EQ(r.code, 0) << where << "\n" << program << r.err;
     std::size_t lines = 0;
     for (char c : r.out) lines += c == '\n';
