@@ -28,12 +28,14 @@ EpisodeSummary read_summary(const Statement& s) {
 }
 
 Status load_tasks(sqlite3* db, EpisodeData& data) {
-  auto stmt =
-      Statement::make(db,
-                      "SELECT k.task, COALESCE(k.parent, 0), n.text, COALESCE(g.text, ''), k.t_start, "
-                      "k.t_end, COALESCE(o.text, '') FROM tasks k JOIN terms n ON n.term = k.name "
-                      "LEFT JOIN terms g ON g.term = k.goal LEFT JOIN terms o ON o.term = k.outcome "
-                      "WHERE k.episode = ? ORDER BY k.t_start, k.log_id");
+  auto stmt = Statement::make(
+      db,
+      // A task's name as the log wrote it (`navigate`, not the quoted term text): it names bars and
+      // diff paths, which are not read back as Datalog.
+      "SELECT k.task, COALESCE(k.parent, 0), COALESCE(n.functor, n.text), COALESCE(g.text, ''), "
+      "k.t_start, k.t_end, COALESCE(o.text, '') FROM tasks k JOIN terms n ON n.term = k.name "
+      "LEFT JOIN terms g ON g.term = k.goal LEFT JOIN terms o ON o.term = k.outcome "
+      "WHERE k.episode = ? ORDER BY k.t_start, k.log_id");
   if (!stmt) return stmt.status();
   Statement& s = *stmt;
   s.bind(1, data.info.id);

@@ -195,7 +195,7 @@ TEST_F(Stdlib, FailureRouteClimbsToTheTopLevelTask) {
   auto route = rows(*e, "FailureRouteTask(e, task, name).");
   EXPECT_EQ(static_cast<long long>(route.size()), route_rows);
   std::size_t top = 0;
-  for (const auto& r : route) top += r.ends_with("|set-table") || r.ends_with("|fetch-cup") ? 1 : 0;
+  for (const auto& r : route) top += r.ends_with("|'set-table'") || r.ends_with("|'fetch-cup'") ? 1 : 0;
   EXPECT_EQ(static_cast<long long>(top), failures) << "every route ends at the top-level set-table task";
   EXPECT_EQ(static_cast<long long>(rows(*e, "FailureRaised(e, cls, task).").size()), failures);
 }

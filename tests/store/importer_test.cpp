@@ -142,18 +142,18 @@ TEST_F(ImporterTest, EveryEventTypeLandsInItsTableWithTheValuesWritten) {
             (Rows{{outcome->uuid, "demo", "set-table", "1700000000000000001", "100000000",
                    R"({"name":"demo","scenario":"set-table","seed":7})", "complete", "36", "0", "0", "1"}}));
 
-  // tasks: parent by log id, terms by text; t4 never ended.
+  // tasks: parent by log id, terms by text (an atom that is not Capitalized quoted, #15); t4 never ended.
   EXPECT_EQ(q("SELECT t.log_id, coalesce(p.log_id, 'top'), n.text, coalesce(g.text, '-'), t.t_start, "
               "coalesce(t.t_end, 'open'), coalesce(o.text, '?'), coalesce(r.text, '-') FROM tasks t "
               "LEFT JOIN tasks p ON p.task = t.parent JOIN terms n ON n.term = t.name "
               "LEFT JOIN terms g ON g.term = t.goal LEFT JOIN terms o ON o.term = t.outcome "
               "LEFT JOIN terms r ON r.term = t.result WHERE t.episode = " +
               e + " ORDER BY t.log_id"),
-            (Rows{{"1", "top", "achieve", "Achieve(ObjectInHand(Cup1))", "0", "100000000", "Done",
+            (Rows{{"1", "top", "'achieve'", "Achieve(ObjectInHand(Cup1))", "0", "100000000", "Done",
                    "\"said \\\"done\\\"\""},
-                  {"2", "1", "navigate", "Achieve(Loc(Robot, Table))", "10000000", "30000000", "Done", "Ok"},
-                  {"3", "1", "grasp", "Achieve(ObjectInHand(Cup1))", "20000000", "40000000", "Failed", "-"},
-                  {"4", "3", "open-gripper", "-", "25000000", "open", "?", "-"}}));
+                  {"2", "1", "'navigate'", "Achieve(Loc(Robot, Table))", "10000000", "30000000", "Done", "Ok"},
+                  {"3", "1", "'grasp'", "Achieve(ObjectInHand(Cup1))", "20000000", "40000000", "Failed", "-"},
+                  {"4", "3", "'open-gripper'", "-", "25000000", "open", "?", "-"}}));
   // The same goal term is stored once.
   EXPECT_EQ(count(h(), "SELECT count(DISTINCT goal) FROM tasks WHERE goal IS NOT NULL"), 2);
 
@@ -180,13 +180,13 @@ TEST_F(ImporterTest, EveryEventTypeLandsInItsTableWithTheValuesWritten) {
             (Rows{{"1", "3", "ManipulationFailed", "39000000"}}));
   EXPECT_EQ(q("SELECT n.text, v.text FROM failure_attributes a JOIN terms n ON n.term = a.name "
               "JOIN terms v ON v.term = a.value ORDER BY 1"),
-            (Rows{{"attempt", "2"}, {"object", "Cup1"}}));
+            (Rows{{"'attempt'", "2"}, {"'object'", "Cup1"}}));
 
   EXPECT_EQ(q("SELECT n.text, v.text, f.t_begin, f.t_end FROM fluents f JOIN terms n ON n.term = f.fluent "
               "JOIN terms v ON v.term = f.value ORDER BY f.t_begin"),
-            (Rows{{"gripper-opening", "0.5", "5000000", "22000000"},
-                  {"gripper-opening", "0.0", "22000000", "41000000"},
-                  {"gripper-opening", "1", "41000000", "9223372036854775807"}}));
+            (Rows{{"'gripper-opening'", "0.5", "5000000", "22000000"},
+                  {"'gripper-opening'", "0.0", "22000000", "41000000"},
+                  {"'gripper-opening'", "1", "41000000", "9223372036854775807"}}));
 
   // Designators are terms: the reference term's id, text Desig#<id>, ival = episode.
   EXPECT_EQ(q("SELECT d.log_id, d.type, d.t_created, t.kind, t.text = 'Desig#' || d.designator, t.ival FROM "
