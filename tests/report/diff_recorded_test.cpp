@@ -71,7 +71,8 @@ std::map<std::string, LogicalTask> logical_tasks(const std::string& db, const st
   };
   std::map<std::string, std::vector<Row>> children;  // parent id ("" at top level) -> in start order
   for (const auto& r : sql(db,
-                           "SELECT x.task, COALESCE(x.parent, ''), n.text, COALESCE(g.text, ''), x.t_start, "
+                           "SELECT x.task, COALESCE(x.parent, ''), COALESCE(n.functor, n.text), "
+                           "COALESCE(g.text, ''), x.t_start, "
                            "x.t_end, COALESCE(o.text, '') FROM tasks x JOIN episodes e USING (episode) "
                            "JOIN terms n ON n.term = x.name LEFT JOIN terms g ON g.term = x.goal "
                            "LEFT JOIN terms o ON o.term = x.outcome WHERE e.name = '" +
