@@ -2,6 +2,8 @@
 // so that the paper's formulas become index seeks: Subtask+ is the closure table, Holds at a time is
 // a seek on (term, episode, t_begin) or on poses (episode, frame, t) for the latest sample, and
 // entity-keyed tables take their episode from a row already joined when they can.
+#include <cstdint>
+
 #include "lower_internal.h"
 
 namespace cramq::datalog {
@@ -284,9 +286,20 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
                           ".designator FROM designator_values AS " + dv + " WHERE " + dv + ".value = " + d +
                           (episode ? " AND " + dv + ".episode = " + episode->sql : std::string()) + " AND " +
                           dv + ".t_begin <= " + ts.t + " AND " + ts.t + " < " + dv + ".t_end)");
-      } else {
+      } else if (x[0].kind == ExprKind::kAnon) {
         bind(s, x[0], dn + ".designator", Type::kTerm);
-        if (x[0].kind == ExprKind::kVar) s.designators.insert(x[0].name);
+      } else {
+        // An unbound d ranges over what a bound d matches: the designators themselves and the objects
+        // they resolved to at t, so that the literal means the same wherever the plan puts it.
+        std::string dc = alias("dc");
+        s.from.push_back("(SELECT designator AS via, designator AS d, " + std::to_string(-INT64_MAX) +
+                         " AS t_begin, " + std::to_string(INT64_MAX) +
+                         " AS t_end FROM designators UNION ALL SELECT designator, value, t_begin, t_end FROM "
+                         "designator_values) AS " +
+                         dc);
+        s.where.push_back(dc + ".via = " + dn + ".designator");
+        interval(ts, dc + ".t_begin", dc + ".t_end");
+        bind(s, x[0], dc + ".d", Type::kTerm);
       }
       interval(ts, dn + ".t_begin", dn + ".t_end");
       s.where.push_back(dp + ".designator = " + dn + ".newest");

@@ -165,6 +165,14 @@ TEST_F(AnswerTest, FluentsEventsAndDesignators) {
   EXPECT_THAT(
       q("?- DesignatorValueAt@e1(d, Cup1, 16s), DesignatorPropertyAt@e2(d, Color(c), 16s), e1 != e2."),
       ElementsAre());
+  // An unbound first argument ranges over designators and the objects they resolved to, so that an
+  // object bound by another literal matches wherever the planner puts this one.
+  EXPECT_THAT(q("?- DesignatorPropertyAt(x, Color(c), 16s)."),
+              ElementsAre("ep-1 | Cup1 | Green", "ep-1 | Desig#1 | Green", "ep-1 | Desig#2 | Green"));
+  EXPECT_THAT(q("?- Occurs(PickUp(o), _), DesignatorPropertyAt(o, Color(c), 16s)."),
+              ElementsAre("ep-1 | Cup1 | Green"));
+  EXPECT_THAT(q("?- DesignatorPropertyAt(o, Color(c), 16s), Occurs(PickUp(o), _)."),
+              ElementsAre("ep-1 | Cup1 | Green"));
 }
 
 TEST_F(AnswerTest, NegationAndComparisons) {

@@ -38,7 +38,7 @@ const std::set<std::string> kKnownSuperlinear = {
     "90s)).",                                                                             // 5.6x
     "ObjectManipulatedTwiceError",                                                        // 9.8x
     "Fragile(Cup1). Fragile(Glass2).",                                                    // 15.2x
-    "?- Holds(ObjectInHand(o), 30s), Holds(TaskStatus(t, Active), 30s).",                 // 19.2x
+    "?- Holds(ObjectInHand(o), 20s), Holds(TaskStatus(t, Active), 20s).",  // 15.8x
     "% Pose functions: was the robot within half a metre of where it was 10 s earlier?",  // 6.4x
 };
 // Examples whose answers themselves grow faster than the corpus (a cross product with every
