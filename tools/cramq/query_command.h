@@ -27,10 +27,10 @@ struct QueryOptions {
   std::vector<std::string> library_dirs;
   bool no_library = false;
   bool no_warn_unknown = false;  // --no-warn-unknown: no W002 for constants no episode holds
-  std::string predicate;    // --print NAME: print a predicate's rows
-  bool why = false;         // --why [PATTERN]: explain the answers (docs/query-language.md, "Why")
-  std::string why_pattern;  // only the answers matching this atom; empty: all
-  int why_depth = 4;        // --why-depth N: rules deep below each answer
+  std::string predicate;         // --print NAME: print a predicate's rows
+  bool why = false;              // --why [PATTERN]: explain the answers (docs/query-language.md, "Why")
+  std::string why_pattern;       // only the answers matching this atom; empty: all
+  int why_depth = 4;             // --why-depth N: rules deep below each answer
 };
 
 // Answers on `out` in the chosen format; diagnostics and errors on `err`. Exit: 0 answered (also with
