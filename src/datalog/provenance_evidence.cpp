@@ -70,8 +70,10 @@ std::string EvidenceReader::task_path(std::int64_t task) {
   std::int64_t parent = 0;
   bool has_parent = false;
   {
-    // The k-th task of this name among its siblings (the top-level tasks of the episode for a root).
-    Query q(prepare("SELECT t.parent, n.text, (SELECT count(*) FROM tasks s WHERE s.episode = t.episode "
+    // The k-th task of this name among its siblings (the top-level tasks of the episode for a root),
+    // named as the log wrote it (`set-table`, not the quoted atom), as diff and timeline show paths.
+    Query q(prepare("SELECT t.parent, COALESCE(n.functor, n.text), (SELECT count(*) FROM tasks s WHERE "
+                    "s.episode = t.episode "
                     "AND s.parent IS t.parent AND s.name = t.name AND (s.t_start < t.t_start OR "
                     "(s.t_start = t.t_start AND s.log_id < t.log_id))) FROM tasks t JOIN terms n ON "
                     "n.term = t.name WHERE t.task = ?1"),
