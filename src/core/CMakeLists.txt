@@ -4,6 +4,8 @@ add_library(cramq_core
   status.cpp
   term.cpp
   term_key.cpp
+  text_file.cpp
+  display_text.cpp
   time.cpp)
 add_library(cramq::core ALIAS cramq_core)
 target_include_directories(cramq_core PUBLIC

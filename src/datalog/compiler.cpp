@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "cramq/core/text_file.h"
 #include "lexer.h"
 #include "parser.h"
 #include "plan.h"
@@ -20,15 +21,6 @@ const std::vector<std::string>& pass_names_in_order() {
 }
 
 namespace {
-
-bool read_text(const std::string& path, std::string& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
-  return true;
-}
 
 // Lexes and parses one source, then the files it includes (each once), into `units`.
 void load_unit(SourceSet& sources, std::vector<std::shared_ptr<const Unit>>& units, DiagnosticSink& sink,
@@ -71,10 +63,12 @@ void load_unit(SourceSet& sources, std::vector<std::shared_ptr<const Unit>>& uni
     NamedText included;
     included.name = found;
     included.library = text.library;
-    if (!read_text(found, included.text)) {
-      sink.error("E022", inc.span, "cannot read rule file `" + found + "`");
+    auto read = read_text_file(found, "rule file");
+    if (!read) {
+      sink.error("E022", inc.span, "cannot read rule file `" + found + "`: " + read.status().message());
       continue;
     }
+    included.text = std::move(*read);
     load_unit(sources, units, sink, included, false, include_dirs, seen, nullptr, nullptr);
   }
 }

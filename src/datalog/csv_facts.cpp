@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "connection.h"
+#include "cramq/core/text_file.h"
 #include "lexer.h"
 #include "parser.h"
 #include "table_names.h"
@@ -94,8 +95,10 @@ Result<CsvData> read_facts(const FactsFile& facts) {
                                     ": the relation name must be one Capitalized identifier (letters, "
                                     "digits and `_`, starting with an uppercase letter)");
   }
-  std::ifstream in(facts.path, std::ios::binary);
-  if (!in) return Status::not_found(facts.path + ": cannot read facts file");
+  // A FIFO or /dev/zero is refused before it is read, and the size is capped (#14 item 14).
+  auto text = read_text_file(facts.path, "facts file");
+  if (!text) return text.status();
+  std::istringstream in(std::move(*text));
   std::string line;
   int line_no = 0;
   SourceSet sources;

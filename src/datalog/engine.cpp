@@ -14,6 +14,7 @@
 #include "compiler.h"
 #include "connection.h"
 #include "cramq/core/term.h"
+#include "cramq/core/text_file.h"
 #include "cramq/core/time.h"
 #include "cramq/store/database.h"
 #include "csv_facts.h"
@@ -33,15 +34,6 @@ std::string render_diagnostics(const std::vector<Diagnostic>& diagnostics) {
 }
 
 namespace {
-
-bool read_file(const std::string& path, std::string& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
-  return true;
-}
 
 // The first three words of a statement (`INSERT INTO temp.cramq_n_Even_1`), to name it in --explain.
 std::string statement_head(const std::string& sql) {
@@ -345,7 +337,9 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(store::Database& database
       NamedText t;
       t.name = f;
       t.library = true;
-      if (!read_file(f, t.text)) return Status::io_error(f + ": cannot read");
+      auto text = read_text_file(f, "rule file");
+      if (!text) return text.status();
+      t.text = std::move(*text);
       impl->rules.push_back(std::move(t));
     }
   }
@@ -397,9 +391,9 @@ Status QueryEngine::load_rules(std::string_view text, std::string_view source_na
 }
 
 Status QueryEngine::load_file(const std::string& path, std::vector<Diagnostic>* diagnostics) {
-  std::string text;
-  if (!read_file(path, text)) return Status::not_found(path + ": cannot read rule file");
-  return load_rules(text, path, diagnostics);
+  auto text = read_text_file(path, "rule file");  // a FIFO or /dev/zero is refused, not read (#14 item 14)
+  if (!text) return text.status();
+  return load_rules(*text, path, diagnostics);
 }
 
 Result<std::vector<PredicateInfo>> QueryEngine::predicates(std::string_view program,

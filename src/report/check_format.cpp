@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cramq/core/text_file.h"
 #include "cramq/report/check.h"
 #include "xml_text.h"
 
@@ -47,8 +48,10 @@ std::string md_escape(const std::string& s) {
 }  // namespace
 
 Result<Baseline> read_baseline(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Status::not_found(path + ": cannot read the baseline file");
+  // A directory or a FIFO is refused, not taken for an empty baseline (#14 item 20).
+  auto text = read_text_file(path, "baseline file");
+  if (!text) return text.status();
+  std::istringstream in(std::move(*text));
   Baseline baseline;
   std::string line;
   int number = 0;

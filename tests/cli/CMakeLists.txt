@@ -1,1 +1,11 @@
 cramq_add_test(NAME cli_tests SOURCES cli_test.cpp LIBS cramq_cli LABELS cli)
+
+# #14 item 11: lost writes through the real CLI (/dev/full, a full tmpfs when run as root).
+cramq_add_test(NAME cli_output_tests SOURCES output_errors_test.cpp LABELS cli)
+
+# #14 items 14 and 20: rule, query, facts and baseline files that are not regular files.
+cramq_add_test(NAME cli_input_tests SOURCES input_files_test.cpp LABELS cli)
+
+# #14 items 13 and 9: escapes and invalid UTF-8 from logs in the CLI's output.
+cramq_add_test(NAME cli_display_tests SOURCES display_text_test.cpp
+  LIBS cramq_fixture_db nlohmann_json::nlohmann_json LABELS cli)

@@ -1,6 +1,7 @@
 # cramq_cli: every subcommand as a library, so tests can run them in-process; cramq: main() only.
 add_library(cramq_cli STATIC
   cli.cpp
+  output.cpp
   version_command.cpp
   # -- command sources: one line each --
   check_command.cpp

@@ -6,23 +6,15 @@
 #include <memory>
 
 #include "commands.h"
+#include "cramq/core/display_text.h"
 #include "cramq/report/check.h"
 #include "cramq/report/check_html.h"
 #include "cramq/report/inputs.h"
 #include "exit_codes.h"
+#include "output.h"
 
 namespace cramq::cli {
-namespace {
-
-Status write_file(const std::string& path, const std::string& text) {
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  file << text;
-  file.close();
-  if (!file) return Status::io_error(path + ": cannot write");
-  return Status::ok();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err) {
   std::vector<report::Input> inputs;
@@ -78,7 +70,7 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
   };
   for (const auto& [path, text] : outputs) {
     if (path->empty()) continue;
-    if (Status s = write_file(*path, text); !s) {
+    if (Status s = write_output_file(*path, text); !s) {
       err << "cramq check: " << s.message() << "\n";
       return kExitFailure;
     }
@@ -97,8 +89,8 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
     for (const report::Finding& f : c.findings) {
       if (f.accepted) continue;
       if (++shown > 50) continue;
-      out << c.episode_name << ": " << f.answer << (f.t >= 0 ? " at " + format_time(f.t) : std::string())
-          << "\n";
+      out << display_text(c.episode_name) << ": " << display_text(f.answer)
+          << (f.t >= 0 ? " at " + format_time(f.t) : std::string()) << "\n";
     }
   }
   if (shown > 50) out << "... " << shown - 50 << " more findings\n";

@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "exit_codes.h"
+#include "output.h"
 
 namespace cramq::cli {
 
@@ -54,7 +55,13 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   for (const Command& command : commands) {
     if (command.app->parsed()) {
       try {
-        return command.run(out, err);
+        int code = command.run(out, err);
+        // Every command's output is checked here, once: answers lost to a full disk are a failure.
+        if (Status written = check_written(out, standard_output_name()); !written) {
+          err << "cramq " << command.app->get_name() << ": " << written.message() << "\n";
+          if (code == kExitOk || code == kExitFindings) code = kExitFailure;
+        }
+        return code;
       } catch (const std::exception& e) {
         // Library code does not throw; reaching this is a bug, but it still gets one clear line.
         err << "cramq " << command.app->get_name() << ": internal error: " << e.what() << "\n";

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "cramq/core/display_text.h"
 #include "cramq/report/diff.h"
 #include "cramq/report/inputs.h"
 #include "cramq/store/database.h"
@@ -148,7 +149,10 @@ int run_diff(const DiffOptions& options, std::ostream& out, std::ostream& err) {
     err << "cramq diff: " << diff.status().message() << "\n";
     return exit_code_for(diff.status());
   }
-  out << (options.json ? report::format_diff_json(*diff) : report::format_diff_text(*diff));
+  // Names and goals come from logs: valid UTF-8 in JSON, and no terminal escapes in the text (#14 items 9,
+  // 13).
+  out << (options.json ? valid_utf8(report::format_diff_json(*diff))
+                       : display_text(report::format_diff_text(*diff), Newlines::kKeep));
   return report::has_differences(*diff, *fail_on) ? kExitFindings : kExitOk;
 }
 

@@ -1,11 +1,11 @@
 #include "dump_command.h"
 
-#include <fstream>
 #include <memory>
 
 #include "commands.h"
 #include "cramq/log/jsonl.h"
 #include "exit_codes.h"
+#include "output.h"
 
 namespace cramq::cli {
 namespace {
@@ -35,22 +35,30 @@ int run_dump(const DumpOptions& options, std::ostream& out, std::ostream& err) {
     err << "cramq dump: " << reader.status().message() << "\n";
     return exit_code_for(reader.status());
   }
-  std::ofstream file;
-  std::ostream* sink = &out;
+  std::unique_ptr<OutputFile> file;
   if (!options.output.empty() && options.output != "-") {
-    file.open(options.output, std::ios::binary | std::ios::trunc);
-    if (!file) {
-      err << "cramq dump: " << options.output << ": cannot create\n";
+    auto created = OutputFile::create(options.output);
+    if (!created) {
+      err << "cramq dump: " << created.status().message() << "\n";
       return kExitFailure;
     }
-    sink = &file;
+    file = std::move(*created);
   }
-  auto stats = log::dump_jsonl(**reader, *sink);
-  if (!stats.is_ok()) {
+  std::ostream& sink = file ? file->stream() : out;
+  auto stats = log::dump_jsonl(**reader, sink);
+  // A write error is reported with the path that failed: by commit() for a file, by run_cli for
+  // standard output.
+  if (!stats.is_ok() && sink.good()) {
     err << "cramq dump: " << stats.status().message() << "\n";
     return exit_code_for(stats.status());
   }
-  return kExitOk;
+  if (file) {
+    if (Status s = file->commit(); !s) {
+      err << "cramq dump: " << s.message() << "\n";
+      return kExitFailure;
+    }
+  }
+  return stats.is_ok() ? kExitOk : kExitFailure;
 }
 
 Command setup_dump(CLI::App& app) {

@@ -1,9 +1,12 @@
 #include "export_command.h"
 
+#include <memory>
+
 #include "commands.h"
 #include "cramq/prolog/export.h"
 #include "cramq/store/database.h"
 #include "exit_codes.h"
+#include "output.h"
 
 namespace cramq::cli {
 
@@ -20,13 +23,29 @@ int run_export(const ExportOptions& options, std::ostream& out, std::ostream& er
     err << "cramq export: " << db.status().message() << "\n";
     return exit_code_for(db.status());
   }
-  Result<prolog::ExportStats> stats =
-      to_stream ? prolog::export_facts(**db, out, export_options)
-                : prolog::export_facts_to_file(**db, options.output, export_options);
-  if (!stats) {
+  std::unique_ptr<OutputFile> file;
+  if (!to_stream) {
+    auto created = OutputFile::create(options.output);
+    if (!created) {
+      err << "cramq export: " << created.status().message() << "\n";
+      return kExitFailure;
+    }
+    file = std::move(*created);
+  }
+  std::ostream& sink = file ? file->stream() : out;
+  Result<prolog::ExportStats> stats = prolog::export_facts(**db, sink, export_options);
+  // A write error names the output (commit() for a file, run_cli for standard output), not the database.
+  if (!stats && sink.good()) {
     err << "cramq export: " << stats.status().with_context(options.database).message() << "\n";
     return exit_code_for(stats.status());
   }
+  if (file) {
+    if (Status s = file->commit(); !s) {
+      err << "cramq export: " << s.message() << "\n";
+      return kExitFailure;
+    }
+  }
+  if (!stats) return kExitFailure;
   if (!options.quiet && !to_stream) {
     err << "cramq export: wrote " << stats->facts << " facts (" << stats->bytes << " bytes) to "
         << options.output << "\n";

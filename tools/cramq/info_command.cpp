@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "cramq/core/display_text.h"
 #include "cramq/log/inspect.h"
 #include "cramq/log/records.h"
 #include "exit_codes.h"
@@ -75,7 +76,7 @@ int run_info(const InfoOptions& options, std::ostream& out, std::ostream& err) {
     return kExitOk;
   }
   auto row = [&](const std::string& k, const std::string& v) {
-    out << std::left << std::setw(12) << k << v << "\n";
+    out << std::left << std::setw(12) << k << display_text(v) << "\n";
   };
   row("file", options.log);
   row("episode", log::uuid_to_string(i.header.uuid));

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "cramq/core/display_text.h"
+#include "cramq/core/text_file.h"
 #include "cramq/datalog/engine.h"
 #include "cramq/datalog/provenance.h"
 #include "cramq/store/database.h"
@@ -19,24 +21,34 @@ namespace cramq::cli {
 
 namespace {
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+// Valid UTF-8 (#14 item 9); quoted when it holds a separator, a quote or a line break.
+std::string csv_field(const std::string& text) {
+  const std::string s = valid_utf8(text);
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
 }
 
+// Code points, not bytes: a cell's width on a terminal for the scripts in robot logs (no wide glyphs).
+std::size_t display_width(const std::string& text) {
+  const std::string shown = display_text(text);
+  return static_cast<std::size_t>(std::count_if(
+      shown.begin(), shown.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+}
+
+// Cells are display_text: no terminal escapes, invalid UTF-8 as U+FFFD (#14 items 9, 13).
 void print_table(const datalog::QueryResult& r, std::ostream& out) {
   std::vector<std::size_t> width(r.columns.size());
-  for (std::size_t i = 0; i < r.columns.size(); ++i) width[i] = r.columns[i].size();
+  for (std::size_t i = 0; i < r.columns.size(); ++i) width[i] = display_width(r.columns[i]);
   for (const auto& row : r.rows)
     for (std::size_t i = 0; i < row.size() && i < width.size(); ++i)
-      width[i] = std::max(width[i], row[i].text.size());
+      width[i] = std::max(width[i], display_width(row[i].text));
   auto line = [&](const std::vector<std::string>& cells) {
     std::string s;
     for (std::size_t i = 0; i < cells.size(); ++i) {
-      s += cells[i];
-      if (i + 1 < cells.size()) s += std::string(width[i] - cells[i].size() + 2, ' ');
+      s += display_text(cells[i]);
+      if (i + 1 < cells.size()) s += std::string(width[i] - display_width(cells[i]) + 2, ' ');
     }
     out << s << "\n";
   };
@@ -62,7 +74,7 @@ nlohmann::json row_object(const datalog::QueryResult& r, const std::vector<datal
     else if (v.kind == datalog::ValueKind::kNumber)
       o[r.columns[i]] = v.number;
     else
-      o[r.columns[i]] = v.text;
+      o[r.columns[i]] = valid_utf8(v.text);  // nlohmann throws on invalid UTF-8 (#14 item 9)
   }
   return o;
 }
@@ -91,14 +103,12 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
   std::string program = options.expression;
   std::string source = "<query>";
   if (!options.file.empty()) {
-    std::ifstream in(options.file, std::ios::binary);
-    if (!in) {
-      err << kPrefix << options.file << ": cannot read\n";
-      return kExitBadInput;
+    auto text = read_text_file(options.file, "query file");
+    if (!text) {
+      err << kPrefix << text.status().message() << "\n";
+      return exit_code_for(text.status());
     }
-    std::stringstream ss;
-    ss << in.rdbuf();
-    program = ss.str();
+    program = std::move(*text);
     source = options.file;
   }
   // The database: one database file, or logs imported into a temporary one (store::open_inputs).

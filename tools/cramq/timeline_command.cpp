@@ -5,12 +5,14 @@
 #include <memory>
 
 #include "commands.h"
+#include "cramq/core/display_text.h"
 #include "cramq/report/check.h"
 #include "cramq/report/episode.h"
 #include "cramq/report/inputs.h"
 #include "cramq/report/timeline.h"
 #include "cramq/store/database.h"
 #include "exit_codes.h"
+#include "output.h"
 
 namespace cramq::cli {
 namespace {
@@ -95,14 +97,11 @@ int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream
   const std::string text =
       html ? report::render_timeline_html(*data, checks, render) : report::render_timeline_svg(*data, render);
   if (options.output.empty()) {
-    out << text;
+    out << valid_utf8(text);
     return kExitOk;
   }
-  std::ofstream file(options.output, std::ios::binary | std::ios::trunc);
-  file << text;
-  file.close();
-  if (!file) {
-    err << "cramq timeline: " << options.output << ": cannot write\n";
+  if (Status written = write_output_file(options.output, valid_utf8(text)); !written) {
+    err << "cramq timeline: " << written.message() << "\n";
     return kExitFailure;
   }
   out << "wrote " << options.output << " (" << data->tasks.size() << " tasks, " << data->failures.size()
