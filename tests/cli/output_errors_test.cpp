@@ -78,7 +78,10 @@ TEST_F(OutputErrors, EveryCommandPrintingToAFullStandardOutputExits3NamingIt) {
 }
 
 TEST_F(OutputErrors, OutputFilesOnAFullDeviceNameTheirPathAndLeaveNothingBehind) {
-  const std::string out = "/dev/full";
+  // Through a symlink: a regression that renames a temporary over the output (as export did) then
+  // replaces the link, not /dev/full itself, which run as root it would turn into a regular file.
+  const std::string out = dir_.file("full-device");
+  fs::create_symlink("/dev/full", out);
   const std::vector<std::vector<std::string>> commands = {
       {"dump", kLog, "-o", out},
       {"export", "--prolog", db_, "-o", out},
@@ -88,10 +91,11 @@ TEST_F(OutputErrors, OutputFilesOnAFullDeviceNameTheirPathAndLeaveNothingBehind)
   for (const auto& args : commands) {
     const ProcessResult r = run_cramq(args);
     EXPECT_EQ(r.exit_code, 3) << args[0] << "\n" << r.describe();
-    EXPECT_NE(r.err.find("cramq " + args[0] + ": /dev/full: cannot write: No space left on device"),
+    EXPECT_NE(r.err.find("cramq " + args[0] + ": " + out + ": cannot write: No space left on device"),
               std::string::npos)
         << args[0] << "\n"
         << r.err;
+    EXPECT_TRUE(fs::is_symlink(out)) << args[0] << " replaced the output instead of writing to it";
   }
 }
 
