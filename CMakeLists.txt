@@ -34,7 +34,7 @@ find_package(SQLite3 REQUIRED)
 find_package(zstd REQUIRED)
 
 # Component libraries, in the order data flows (design.md): nothing downstream is linked upstream.
-foreach(component core log exec store datalog prolog report)
+foreach(component core log btcpp source exec store datalog prolog report)
   if(EXISTS "${PROJECT_SOURCE_DIR}/src/${component}/CMakeLists.txt")
     add_subdirectory(src/${component})
   endif()

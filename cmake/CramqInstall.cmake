@@ -25,3 +25,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cramqConfig.cmake ${CMAKE_CURRENT_BINA
 if(EXISTS "${PROJECT_SOURCE_DIR}/lib")
   install(DIRECTORY lib/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cramq/lib FILES_MATCHING PATTERN "*.dl")
 endif()
+# The example mapping of behaviour-tree nodes to goals and effects (docs/btcpp.md).
+if(EXISTS "${PROJECT_SOURCE_DIR}/share/btcpp")
+  install(DIRECTORY share/btcpp/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cramq/btcpp FILES_MATCHING PATTERN "*.json")
+endif()

@@ -5,6 +5,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang libclang-rt-14-dev
   libsqlite3-dev sqlite3 libeigen3-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
   libzstd-dev libreadline-dev
+  libexpat1-dev  # the tree XML in BehaviorTree.CPP logs (src/btcpp)
   python3 libxml2-utils
   swi-prolog-nox  # the SWI-Prolog peer of tests/prolog and bench/race
   chromium  # headless browser for the timeline HTML test (tests/report)

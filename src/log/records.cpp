@@ -19,6 +19,8 @@ const char* task_status_name(TaskStatus status) {
       return "Failed";
     case TaskStatus::kEvaporated:
       return "Evaporated";
+    case TaskStatus::kSkipped:
+      return "Skipped";
   }
   return "Unknown";
 }

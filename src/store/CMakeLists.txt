@@ -15,5 +15,5 @@ target_link_libraries(cramq_store PUBLIC cramq_core SQLite::SQLite3
 # The importer reads logs; until the log library exists in the tree only the database part builds.
 if(TARGET cramq_log)
   target_sources(cramq_store PRIVATE importer.cpp inputs.cpp term_interner.cpp)
-  target_link_libraries(cramq_store PUBLIC cramq_log)
+  target_link_libraries(cramq_store PUBLIC cramq_log cramq_source)
 endif()

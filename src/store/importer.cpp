@@ -137,8 +137,9 @@ struct Problem {
 // depend on later records (intervals, parents, chains) is kept in memory and written at the end.
 class EpisodeImport {
  public:
-  EpisodeImport(Database& db, const std::string& path, const ImportOptions& options)
-      : db_(db), path_(path), options_(options) {}
+  EpisodeImport(Database& db, const std::string& path, const ImportOptions& options,
+                source::EpisodeSource& source, std::size_t index)
+      : db_(db), path_(path), options_(options), source_(source), index_(index) {}
 
   Result<ImportOutcome> run();
 
@@ -180,6 +181,8 @@ class EpisodeImport {
   Database& db_;
   const std::string& path_;
   const ImportOptions& options_;
+  source::EpisodeSource& source_;
+  std::size_t index_;
   std::unique_ptr<log::Reader> reader_;
   CollectingReporter reporter_;
   std::chrono::steady_clock::time_point started_;
@@ -218,7 +221,7 @@ class EpisodeImport {
   std::vector<DesignatorEvent> properties_;
   std::vector<DesignatorEvent> equates_;
   std::vector<DesignatorEvent> resolutions_;
-  std::int64_t status_atoms_[6] = {0, 0, 0, 0, 0, 0};
+  std::int64_t status_atoms_[7] = {0, 0, 0, 0, 0, 0, 0};
 
   std::map<std::string, Problem> problems_;
 };
@@ -230,7 +233,7 @@ void EpisodeImport::problem(const std::string& kind, const std::string& example)
 
 Result<std::int64_t> EpisodeImport::status_atom(log::TaskStatus status) {
   const auto index = static_cast<std::size_t>(status);
-  if (index == 0 || index > 5) return Status::corruption("unknown task status " + std::to_string(index));
+  if (index == 0 || index > 6) return Status::corruption("unknown task status " + std::to_string(index));
   if (status_atoms_[index] == 0) {
     Result<std::int64_t> id = terms_.atom(log::task_status_name(status));
     if (!id) return id;
@@ -307,8 +310,7 @@ Result<ImportOutcome> EpisodeImport::run() {
   std::error_code ec;
   if (std::filesystem::is_directory(path_, ec)) return Status::invalid_argument(path_ + ": is a directory");
   file_bytes_ = std::filesystem::file_size(path_, ec);
-  Result<std::unique_ptr<log::Reader>> reader =
-      log::Reader::open(path_, &reporter_, {.decode_thread = options_.decode_thread});
+  Result<std::unique_ptr<log::Reader>> reader = source_.open(index_, &reporter_);
   if (!reader) return in_file(reader.status(), path_);
   reader_ = std::move(reader).value();
 
@@ -400,6 +402,7 @@ Result<ImportOutcome> EpisodeImport::run() {
   for (const auto& [kind, p] : problems_) {
     outcome.warnings.push_back(std::to_string(p.count) + " " + kind + " (first: " + p.example + ")");
   }
+  for (std::string& note : source_.notes(index_)) outcome.warnings.push_back(std::move(note));
   report_progress(true);
   return outcome;
 }
@@ -1025,11 +1028,38 @@ Status EpisodeImport::write_episode_row() {
   return insert.run();
 }
 
+// The source's options with the importer's: a cramq log is decoded on a second thread if asked.
+source::SourceOptions source_options(const ImportOptions& opts) {
+  source::SourceOptions options = opts.source;
+  options.decode_thread = opts.decode_thread;
+  return options;
+}
+
 }  // namespace
 
 Result<ImportOutcome> import_log(Database& db, const std::string& log_path, const ImportOptions& opts) {
-  EpisodeImport import(db, log_path, opts);
+  Result<std::unique_ptr<source::EpisodeSource>> source = source::open_source(log_path, source_options(opts));
+  if (!source) return in_file(source.status(), log_path);
+  if ((*source)->episodes() != 1) {
+    return Status::invalid_argument(log_path + ": holds " + std::to_string((*source)->episodes()) +
+                                    " episodes; import it with import_file");
+  }
+  EpisodeImport import(db, log_path, opts, **source, 0);
   return import.run();
+}
+
+Result<std::vector<ImportOutcome>> import_file(Database& db, const std::string& path,
+                                               const ImportOptions& opts) {
+  Result<std::unique_ptr<source::EpisodeSource>> source = source::open_source(path, source_options(opts));
+  if (!source) return in_file(source.status(), path);
+  std::vector<ImportOutcome> outcomes;
+  for (std::size_t i = 0; i < (*source)->episodes(); ++i) {
+    EpisodeImport import(db, path, opts, **source, i);
+    Result<ImportOutcome> outcome = import.run();
+    if (!outcome) return outcome.status();
+    outcomes.push_back(std::move(outcome).value());
+  }
+  return outcomes;
 }
 
 Result<std::vector<std::string>> list_logs(const std::string& path) {
@@ -1038,7 +1068,7 @@ Result<std::vector<std::string>> list_logs(const std::string& path) {
   if (!std::filesystem::is_directory(path, ec)) return std::vector<std::string>{path};
   std::vector<std::string> logs;
   for (const auto& entry : std::filesystem::directory_iterator(path, ec)) {
-    if (entry.is_regular_file(ec) && entry.path().extension() == ".cramlog")
+    if (entry.is_regular_file(ec) && source::is_episode_file(entry.path().string()))
       logs.push_back(entry.path().string());
   }
   if (ec) return Status::io_error(path + ": cannot list directory: " + ec.message());
@@ -1047,15 +1077,18 @@ Result<std::vector<std::string>> list_logs(const std::string& path) {
 }
 
 Result<std::unique_ptr<Database>> import_to_temporary(const std::vector<std::string>& logs,
-                                                      std::vector<ImportOutcome>* outcomes) {
+                                                      std::vector<ImportOutcome>* outcomes,
+                                                      const ImportOptions& opts) {
   Result<std::unique_ptr<Database>> db = Database::create_temporary();
   if (!db) return db;
   // A scratch database needs no durability: a crash loses nothing that the logs do not still hold.
   CRAMQ_RETURN_IF_ERROR((*db)->exec("PRAGMA synchronous = OFF"));
   for (const std::string& path : logs) {
-    Result<ImportOutcome> outcome = import_log(**db, path);
-    if (!outcome) return outcome.status();
-    if (outcomes != nullptr) outcomes->push_back(std::move(outcome).value());
+    Result<std::vector<ImportOutcome>> imported = import_file(**db, path, opts);
+    if (!imported) return imported.status();
+    if (outcomes != nullptr) {
+      for (ImportOutcome& outcome : *imported) outcomes->push_back(std::move(outcome));
+    }
   }
   CRAMQ_RETURN_IF_ERROR((*db)->update_planner_statistics());
   return db;

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "cramq/log/format.h"
+#include "cramq/source/episode_source.h"
 #include "cramq/store/importer.h"
 
 namespace cramq::store {
@@ -46,14 +47,16 @@ Result<InputKind> classify_input(const std::string& path) {
   if (fd < 0) return Status::invalid_argument(path + ": cannot be read: " + std::strerror(errno));
   const std::string head = head_of(fd);
   ::close(fd);
+  // A behaviour-tree .btdb is an SQLite file too, but of episodes to import.
+  if (source::is_foreign_database(path)) return InputKind::kLog;
   if (head.size() >= 16 && head.compare(0, 16, std::string("SQLite format 3\0", 16)) == 0)
     return InputKind::kDatabase;
   const std::string magic(log::format::kFileMagic.begin(), log::format::kFileMagic.end());
-  if (head.compare(0, magic.size(), magic) == 0 || path.ends_with(".cramlog")) return InputKind::kLog;
+  if (head.compare(0, magic.size(), magic) == 0 || source::is_episode_file(path)) return InputKind::kLog;
   return InputKind::kDatabase;
 }
 
-Result<OpenedInput> open_inputs(const std::vector<std::string>& paths) {
+Result<OpenedInput> open_inputs(const std::vector<std::string>& paths, const ImportOptions& import_options) {
   if (paths.empty()) return Status::invalid_argument("no input: give a database, log files or a directory");
   std::vector<std::string> logs;
   OpenedInput input;
@@ -73,12 +76,13 @@ Result<OpenedInput> open_inputs(const std::vector<std::string>& paths) {
     if (*kind == InputKind::kLogDirectory) input.collection = true;
     auto listed = list_logs(path);
     if (!listed) return listed.status();
-    if (listed->empty()) return Status::invalid_argument(path + ": directory holds no *.cramlog files");
+    if (listed->empty())
+      return Status::invalid_argument(path + ": directory holds no *.cramlog, *.btlog or *.btdb files");
     logs.insert(logs.end(), listed->begin(), listed->end());
   }
   if (paths.size() > 1) input.collection = true;
   std::vector<ImportOutcome> outcomes;
-  auto db = import_to_temporary(logs, &outcomes);
+  auto db = import_to_temporary(logs, &outcomes, import_options);
   if (!db) return db.status();
   for (const ImportOutcome& o : outcomes)
     input.warnings.insert(input.warnings.end(), o.warnings.begin(), o.warnings.end());

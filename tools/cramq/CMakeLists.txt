@@ -20,7 +20,7 @@ add_library(cramq_cli STATIC
 target_include_directories(cramq_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(cramq_cli PRIVATE CRAMQ_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cramq_cli PUBLIC cramq_core CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE cramq_warnings)
-foreach(component log exec store datalog prolog report)
+foreach(component log btcpp source exec store datalog prolog report)
   if(TARGET cramq_${component})
     target_link_libraries(cramq_cli PUBLIC cramq_${component})
   endif()

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "cramq/btcpp/btcpp.h"
 #include "cramq/store/database.h"
 #include "cramq/store/importer.h"
 #include "exit_codes.h"
@@ -87,6 +88,15 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
   int exit = kExitOk;
   auto worse = [&exit](int code) { exit = std::max(exit, code); };
 
+  store::ImportOptions import_options;
+  if (!options.map.empty()) {
+    auto mapping = btcpp::load_mapping(options.map);
+    if (!mapping) {
+      err << "cramq import: error: " << mapping.status().message() << "\n";
+      return kExitBadInput;
+    }
+    import_options.source.bt_mapping = *mapping;
+  }
   std::vector<std::string> logs;
   for (const std::string& input : options.inputs) {
     Result<std::vector<std::string>> found = store::list_logs(input);
@@ -96,7 +106,8 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
       continue;
     }
     if (found->empty()) {
-      err << "cramq import: error: " << input << ": no *.cramlog files in this directory\n";
+      err << "cramq import: error: " << input
+          << ": no *.cramlog, *.btlog or *.btdb files in this directory\n";
       worse(kExitBadInput);
     }
     logs.insert(logs.end(), found->begin(), found->end());
@@ -122,7 +133,6 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
     total_bytes += std::filesystem::file_size(log, ec);
   }
   ProgressBar bar(err, total_bytes, logs.size());
-  store::ImportOptions import_options;
   import_options.replace = options.replace;
   import_options.decode_thread = options.decode_thread;
   if (options.progress) import_options.progress = [&bar](const store::ImportProgress& p) { bar.update(p); };
@@ -130,35 +140,36 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
   std::size_t imported = 0, present = 0, failed = 0;
   for (std::size_t i = 0; i < logs.size(); ++i) {
     bar.start_log(i);
-    Result<store::ImportOutcome> outcome = store::import_log(**db, logs[i], import_options);
+    Result<std::vector<store::ImportOutcome>> outcomes = store::import_file(**db, logs[i], import_options);
     bar.clear();
-    if (!outcome) {
+    if (!outcomes) {
       ++failed;
-      err << "cramq import: error: " << outcome.status().message() << "\n";
-      worse(exit_code_for(outcome.status()));
+      err << "cramq import: error: " << outcomes.status().message() << "\n";
+      worse(exit_code_for(outcomes.status()));
       continue;
     }
-    const store::ImportOutcome& o = *outcome;
-    if (o.already_present) {
-      ++present;
-      out << "already present " << logs[i] << ": episode " << o.episode << " (" << o.uuid
-          << "); use --replace to import it again\n";
-      continue;
+    for (const store::ImportOutcome& o : *outcomes) {
+      if (o.already_present) {
+        ++present;
+        out << "already present " << logs[i] << ": episode " << o.episode << " (" << o.uuid
+            << "); use --replace to import it again\n";
+        continue;
+      }
+      ++imported;
+      out << (o.replaced ? "replaced " : "imported ") << logs[i] << ": episode " << o.episode << " ("
+          << o.uuid << "), " << o.events << " events";
+      if (o.integrity != log::Integrity::kComplete) out << ", " << log::integrity_name(o.integrity);
+      out << "\n";
+      // A damaged log (chunks lost in the middle) is imported as far as it could be read, but it is an
+      // error: data the user has is missing. A torn tail is the normal result of a crash: a warning.
+      const bool damaged = o.integrity == log::Integrity::kDamaged;
+      for (std::size_t w = 0; w < o.warnings.size(); ++w) {
+        const bool as_error = damaged && w == 0;
+        err << "cramq import: " << (as_error ? "error: " : "warning: ") << logs[i] << ": " << o.warnings[w]
+            << "\n";
+      }
+      if (damaged) worse(kExitBadInput);
     }
-    ++imported;
-    out << (o.replaced ? "replaced " : "imported ") << logs[i] << ": episode " << o.episode << " (" << o.uuid
-        << "), " << o.events << " events";
-    if (o.integrity != log::Integrity::kComplete) out << ", " << log::integrity_name(o.integrity);
-    out << "\n";
-    // A damaged log (chunks lost in the middle) is imported as far as it could be read, but it is an
-    // error: data the user has is missing. A torn tail is the normal result of a crash: a warning.
-    const bool damaged = o.integrity == log::Integrity::kDamaged;
-    for (std::size_t w = 0; w < o.warnings.size(); ++w) {
-      const bool as_error = damaged && w == 0;
-      err << "cramq import: " << (as_error ? "error: " : "warning: ") << logs[i] << ": " << o.warnings[w]
-          << "\n";
-    }
-    if (damaged) worse(kExitBadInput);
   }
   if (imported > 0) {
     Status stats = (*db)->update_planner_statistics();
@@ -185,10 +196,15 @@ Command setup_import(CLI::App& app) {
   auto options = std::make_shared<ImportOptions>();
   Command command;
   command.app = app.add_subcommand("import", "Import episode logs into an indexed SQLite database");
-  command.app->add_option("logs", options->inputs, "Log files (.cramlog) or directories of logs")->required();
+  command.app
+      ->add_option("logs", options->inputs, "Log files (.cramlog, .btlog, .btdb) or directories of logs")
+      ->required();
   command.app->add_option("-d,--database", options->database, "Database file (created if missing)")
       ->capture_default_str();
   command.app->add_flag("--replace", options->replace, "Re-import episodes already in the database");
+  command.app->add_option(
+      "--map", options->map,
+      "Goals and effects of behaviour-tree nodes, for .btlog/.btdb files (docs/btcpp.md)");
   command.app->add_flag("--compact", options->compact,
                         "Rewrite the database file at the end so that each table and index is contiguous "
                         "(VACUUM; for a bulk import: queries then read pages that lie together)");

@@ -19,6 +19,7 @@ struct ImportOptions {
   // Off by default: decoding is a few percent of an import, and on this 2-core machine the hand-over
   // costs about as much as it saves (docs/performance.md, "Many logs in one process").
   bool decode_thread = false;
+  std::string map;  // behaviour-tree goals and effects (docs/btcpp.md); "" = none
 };
 
 // One line per log on `out` ("imported", "already present", "replaced"), warnings and errors on `err`,

@@ -9,10 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "cramq/btcpp/btcpp.h"
 #include "cramq/core/display_text.h"
 #include "cramq/core/text_file.h"
 #include "cramq/datalog/engine.h"
 #include "cramq/datalog/provenance.h"
+#include "cramq/source/episode_source.h"
 #include "cramq/store/database.h"
 #include "cramq/store/inputs.h"
 #include "exit_codes.h"
@@ -114,7 +116,16 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
   // The database: one database file, or logs imported into a temporary one (store::open_inputs).
   std::vector<std::string> inputs = options.inputs;
   if (inputs.empty()) inputs.push_back(store::kDefaultDatabaseName);
-  auto opened = store::open_inputs(inputs);
+  store::ImportOptions import_options;
+  if (!options.map.empty()) {
+    auto mapping = btcpp::load_mapping(options.map);
+    if (!mapping) {
+      err << kPrefix << mapping.status().message() << "\n";
+      return kExitBadInput;
+    }
+    import_options.source.bt_mapping = *mapping;
+  }
+  auto opened = store::open_inputs(inputs, import_options);
   if (!opened) {
     err << kPrefix << opened.status().message() << "\n";
     return exit_code_for(opened.status());
@@ -215,6 +226,8 @@ Command setup_query(CLI::App& app) {
   sub->add_flag("--explain", options->explain, "print SQLite's query plan instead of answers");
   sub->add_option("--dump-after", options->dump_after,
                   "print what a compiler pass produced (lex, parse, resolve, check, plan, lower)");
+  sub->add_option("--map", options->map,
+                  "goals and effects of behaviour-tree nodes for .btlog/.btdb inputs (docs/btcpp.md)");
   sub->add_option("--facts", options->facts, "load a relation from CSV: Name=file.csv (repeatable)");
   sub->add_option("-L,--lib,--library-dir", options->library_dirs,
                   "add a rule directory before the standard library (repeatable, in order)");

@@ -31,6 +31,7 @@ struct QueryOptions {
   bool why = false;              // --why [PATTERN]: explain the answers (docs/query-language.md, "Why")
   std::string why_pattern;       // only the answers matching this atom; empty: all
   int why_depth = 4;             // --why-depth N: rules deep below each answer
+  std::string map;               // --map: behaviour-tree goals and effects for .btlog/.btdb inputs
 };
 
 // Answers on `out` in the chosen format; diagnostics and errors on `err`. Exit: 0 answered (also with

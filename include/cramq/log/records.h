@@ -29,7 +29,15 @@ inline constexpr TermId kNoTerm = 0;
 inline constexpr TaskId kNoTask = 0;
 
 // Numbering is part of the format: do not renumber.
-enum class TaskStatus : std::uint8_t { kCreated = 1, kActive = 2, kDone = 3, kFailed = 4, kEvaporated = 5 };
+// kSkipped is BehaviorTree.CPP's SKIPPED outcome (docs/btcpp.md); cramq's own logs never carry it.
+enum class TaskStatus : std::uint8_t {
+  kCreated = 1,
+  kActive = 2,
+  kDone = 3,
+  kFailed = 4,
+  kEvaporated = 5,
+  kSkipped = 6
+};
 enum class DesignatorType : std::uint8_t { kObject = 1, kLocation = 2, kAction = 3 };
 
 const char* task_status_name(TaskStatus status);        // "Created", "Active", "Done", ...

@@ -20,6 +20,7 @@
 
 #include "cramq/core/status.h"
 #include "cramq/log/reader.h"
+#include "cramq/source/episode_source.h"
 #include "cramq/store/database.h"
 
 namespace cramq::store {
@@ -42,6 +43,8 @@ struct ImportOptions {
   // Decode the log on a second thread while this one writes SQLite (log::ReaderOptions::decode_thread).
   // The same rows, outcome and errors either way.
   bool decode_thread = false;
+  // How foreign files are read (the behaviour-tree mapping of `--map`).
+  source::SourceOptions source;
 };
 
 struct ImportOutcome {
@@ -54,18 +57,26 @@ struct ImportOutcome {
   std::vector<std::string> warnings;  // one line each: salvage, an occasion end without begin, ...
 };
 
-// Imports one log file. Messages start with the log path.
+// Imports one log file that holds one episode. Messages start with the log path.
 Result<ImportOutcome> import_log(Database& db, const std::string& log_path, const ImportOptions& opts = {});
 
-// The log files named by `path`: the file itself, or every regular `*.cramlog` file directly inside a
-// directory, sorted by name. NotFound when `path` does not exist; an empty list for a directory with
-// no logs.
+// Imports every episode of a file of episodes (source::open_source: a cramq log, a BehaviorTree.CPP
+// .btlog, each session of a .btdb), each in its own transaction, in file order. A file that cannot be
+// read whole is an error before any of its episodes is imported; an error in a later episode leaves
+// the earlier ones imported (outcomes so far are lost with the error).
+Result<std::vector<ImportOutcome>> import_file(Database& db, const std::string& path,
+                                               const ImportOptions& opts = {});
+
+// The log files named by `path`: the file itself, or every regular file directly inside a directory
+// that source::is_episode_file accepts (*.cramlog, *.btlog, *.btdb, *.db3), sorted by name. NotFound when
+// `path` does not exist; an empty list for a directory with no logs.
 Result<std::vector<std::string>> list_logs(const std::string& path);
 
 // For `cramq query LOG...`: a temporary database (Database::create_temporary, deleted on close) with
 // every log in `logs` imported. The first log that cannot be imported at all is the error (its path in
 // the message). Outcomes (warnings for truncated logs) go to `outcomes` when given.
 Result<std::unique_ptr<Database>> import_to_temporary(const std::vector<std::string>& logs,
-                                                      std::vector<ImportOutcome>* outcomes = nullptr);
+                                                      std::vector<ImportOutcome>* outcomes = nullptr,
+                                                      const ImportOptions& opts = {});
 
 }  // namespace cramq::store

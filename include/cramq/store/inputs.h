@@ -1,5 +1,6 @@
 // What a command accepts as the episodes to work on, opened as one database: a cramq database file
-// (opened read-only), a log file, or a directory of logs (`*.cramlog` directly inside it). Logs are
+// (opened read-only), a log file (a cramq log or a behaviour-tree .btlog/.btdb), or a directory of
+// logs (such files directly inside it). Logs are
 // imported into a temporary database (import_to_temporary) deleted when the OpenedInput is destroyed.
 // Used by `query`, `repl`, `check`, `diff` and `timeline`, so that they accept the same inputs and say
 // the same thing about bad ones. Never throws, never prints.
@@ -9,7 +10,8 @@
 // InvalidArgument for a symbolic link loop, a file that cannot be read (permission), and a path that
 // is neither a regular file nor a directory (FIFO, device such as /dev/null, socket) — a FIFO would
 // otherwise block the open. A regular file starting with SQLite's header is a database; one starting
-// with the log magic, or named `*.cramlog`, is a log; any other file is opened as a database, so that
+// with the log magic, or named `*.cramlog`/`*.btlog`/`*.btdb`/`*.db3`, is a log (a .btdb before the SQLite
+// header test: it is SQLite too); any other file is opened as a database, so that
 // `query X.db` on an empty or text file says what `import -d X.db` says ("not a cramq database").
 #pragma once
 
@@ -19,6 +21,7 @@
 
 #include "cramq/core/status.h"
 #include "cramq/store/database.h"
+#include "cramq/store/importer.h"
 
 namespace cramq::store {
 
@@ -37,7 +40,8 @@ struct OpenedInput {
 // One database from `paths`: exactly one database file, or any number of log files and directories
 // (all their logs in one temporary database). A database mixed with other inputs is InvalidArgument;
 // so is a directory without logs. Otherwise the classification's, the database's or the importer's
-// error.
-Result<OpenedInput> open_inputs(const std::vector<std::string>& paths);
+// error. `import_options` are the temporary import's (a behaviour-tree mapping, say).
+Result<OpenedInput> open_inputs(const std::vector<std::string>& paths,
+                                const ImportOptions& import_options = {});
 
 }  // namespace cramq::store
