@@ -1,6 +1,4 @@
 // #17 through the real CLI: import, query, check, diff and timeline on BehaviorTree.CPP's files.
-#include <sys/wait.h>
-
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -8,6 +6,7 @@
 #include <sstream>
 
 #include "btcpp_util.h"
+#include "common/cli_runner.h"
 #include "common/temp_dir.h"
 
 namespace cramq::btcpp {
@@ -16,11 +15,7 @@ namespace {
 using cramq::testing::TempDir;
 using testing::real_logs;
 
-struct CliRun {
-  int exit = -1;
-  std::string out;
-  std::string err;
-};
+using CliRun = cramq::testing::ProcessResult;
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -29,13 +24,8 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-CliRun cramq(const TempDir& dir, const std::string& args) {
-  static int n = 0;
-  const std::string out = dir.file("out" + std::to_string(n)), err = dir.file("err" + std::to_string(n++));
-  const std::string command =
-      std::string("'") + CRAMQ_CLI_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(command.c_str());
-  return CliRun{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+CliRun cramq(const TempDir& /*dir*/, const std::string& args) {
+  return cramq::testing::run_cramq_shell(args);
 }
 
 std::string q(const std::filesystem::path& p) {
@@ -57,13 +47,13 @@ TEST(BtcppCli, ImportsADirectoryOfBothFormatsOnceAndSaysWhatIsTruncated) {
   TempDir dir;
   const std::string db = dir.file("bt.db");
   CliRun run = cramq(dir, "import " + q(real_logs()) + " -d " + q(db) + " --map " + q(map_file()));
-  EXPECT_EQ(run.exit, 0) << run.err;
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("14 imported, 0 already present, 0 failed"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("set-table-7-crashed.btlog: episode"), std::string::npos) << run.out;
   EXPECT_NE(run.err.find("set-table-7-crashed.btlog: truncated: imported the"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("tasks left open: the file ends before they did"), std::string::npos) << run.err;
   CliRun again = cramq(dir, "import " + q(real_logs()) + " -d " + q(db) + " --map " + q(map_file()));
-  EXPECT_EQ(again.exit, 0) << again.err;
+  EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("0 imported, 14 already present, 0 failed"), std::string::npos) << again.out;
 }
 
@@ -75,7 +65,7 @@ TEST(BtcppCli, BadMappingIsALocatedErrorAndImportsNothing) {
   std::ofstream(map) << "{\n  \"nodes\": {\n    \"Place\": {\"goal\": \"Achieve(\"}\n  }\n}\n";
   CliRun run = cramq(dir, "import " + q(real_logs() / "set-table-1.btlog") + " -d " + q(dir.file("x.db")) +
                               " --map " + q(map));
-  EXPECT_EQ(run.exit, 2);
+  EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find(map + ":3:"), std::string::npos) << run.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.db")));
 }
@@ -87,13 +77,13 @@ TEST(BtcppCli, QueryOnAFileWithoutAMapAnswersTasksAndFailures) {
   CliRun run =
       cramq(dir, "query " + q(real_logs() / "set-table-3.btdb") +
                      " --format csv -e 'TaskFailureDescription(t, e), FailureClass(e, c), TaskName(t, n).'");
-  EXPECT_EQ(run.exit, 0) << run.err;
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("ObjectNotFound"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("NavigationFailed"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("ManipulationFailed"), std::string::npos) << run.out;
   CliRun goals =
       cramq(dir, "query " + q(real_logs() / "set-table-3.btdb") + " --format csv -e 'TaskGoal(t, g).'");
-  EXPECT_EQ(goals.exit, 0) << goals.err;
+  EXPECT_EQ(goals.exit_code, 0) << goals.err;
   EXPECT_EQ(occurrences(goals.out, "\n"), 1u) << goals.out;  // the header only: no map, no goals
 }
 
@@ -111,7 +101,7 @@ TEST(BtcppCli, DiffOfACleanAndABugRunShowsTheSecondTransportsObject) {
   CliRun import = cramq(dir, "import " + q(real_logs() / "set-table-1.btdb") + " " +
                                  q(real_logs() / "set-table-4-same-object-twice.btdb") + " -d " + q(db) +
                                  " --map " + q(map_file()));
-  ASSERT_EQ(import.exit, 0) << import.err;
+  ASSERT_EQ(import.exit_code, 0) << import.err;
   CliRun run = cramq(dir, "diff set-table-1.btdb set-table-4-same-object-twice.btdb -d " + q(db));
   EXPECT_NE(run.out.find("only in B: Done"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("added     /Sequence/Transport[Achieve(ObjectPlacedAt(Cup1, Sideboard))]"),
@@ -128,7 +118,7 @@ TEST(BtcppCli, TimelineDrawsARun) {
   TempDir dir;
   const std::string html = dir.file("t.html");
   CliRun run = cramq(dir, "timeline " + q(real_logs() / "set-table-3.btlog") + " -o " + q(html));
-  EXPECT_EQ(run.exit, 0) << run.err;
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("(147 tasks, 8 failures)"), std::string::npos) << run.out;
   const std::string page = slurp(html);
   EXPECT_NE(page.find("<svg"), std::string::npos);
