@@ -317,15 +317,16 @@ TEST(BtcppImport, FailuresAndPortValues) {
   EXPECT_EQ(scalar(*db, classes + e1), 1);  // Failure
   EXPECT_EQ(scalar(*db, classes + e2),
             4);  // README: seed 3 shows all three failure classes; parents: Failure
-  EXPECT_EQ(scalar(*db,
-                   "SELECT count(*) FROM failures f JOIN terms c ON c.term = f.class WHERE c.text = "
-                   "'ObjectNotFound' AND f.episode = " +
-                       e2),
-            scalar(*db,
-                   "SELECT count(*) FROM failures f JOIN failure_attributes a ON a.failure = f.failure "
-                   "JOIN terms n ON n.term = a.name JOIN terms c ON c.term = f.class WHERE n.text = 'object' "
-                   "AND c.text = 'ObjectNotFound' AND f.episode = " +
-                       e2));
+  EXPECT_EQ(
+      scalar(*db,
+             "SELECT count(*) FROM failures f JOIN terms c ON c.term = f.class WHERE c.text = "
+             "'ObjectNotFound' AND f.episode = " +
+                 e2),
+      scalar(*db,
+             "SELECT count(*) FROM failures f JOIN failure_attributes a ON a.failure = f.failure "
+             "JOIN terms n ON n.term = a.name JOIN terms c ON c.term = f.class WHERE n.functor = 'object' "
+             "AND c.text = 'ObjectNotFound' AND f.episode = " +
+                 e2));
   // Both formats see the same failures (.btdb: as far as it goes).
   EXPECT_GE(scalar(*db, "SELECT count(*) FROM failures WHERE episode = " + e1),
             scalar(*db, "SELECT count(*) FROM failures WHERE episode = " + e2));

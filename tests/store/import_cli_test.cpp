@@ -299,7 +299,7 @@ TEST(InputsCli, BadInputPathsGetOneMessageAndExitTwoFromEveryCommand) {
       {loop, "symbolic link loop"},
       {"/dev/null", "not a regular file or directory"},
       {fifo, "not a regular file or directory"},
-      {empty, "directory holds no *.cramlog files"},
+      {empty, "directory holds no *.cramlog, *.btlog or *.btdb files"},
   };
   for (const auto& [path, message] : cases) {
     for (const std::string& command : {"query " + q(path) + " --no-lib -e '?- Task(t).'", "check " + q(path),
