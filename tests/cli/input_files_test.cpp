@@ -27,7 +27,12 @@ class InputFiles : public ::testing::Test {
   // cramq with its address space capped, so that a regression reading /dev/zero fails fast instead of
   // taking the machine's memory; and a short timeout, so that a regression blocking on a FIFO fails.
   ProcessResult capped(const std::vector<std::string>& args, const std::string& input = "") {
+#if defined(__SANITIZE_ADDRESS__)
+    // AddressSanitizer reserves terabytes of address space for its shadow memory: no cap under it.
+    std::string line = "exec " + shell_quote(cramq_path());
+#else
     std::string line = "ulimit -v 2000000; exec " + shell_quote(cramq_path());
+#endif
     for (const std::string& a : args) line += " " + shell_quote(a);
     ProcessOptions options;
     options.timeout = std::chrono::seconds(30);
