@@ -180,7 +180,10 @@ void EpisodeBuilder::begin(std::size_t n, Activation& a, TimeNs t, std::string_v
   if (!extra.empty() && extra.find("\"ports\"") != std::string_view::npos) {
     nlohmann::json json = nlohmann::json::parse(extra, nullptr, /*allow_exceptions=*/false);
     if (!json.is_discarded() && json.is_object() && json.contains("ports") && json["ports"].is_object()) {
-      for (auto& [name, value] : json["ports"].items()) {
+      for (auto& item : json["ports"].items()) {
+        // Not a structured binding: clang before 16 cannot capture one in the lambda below.
+        const std::string name = item.key();
+        const nlohmann::json& value = item.value();
         const std::string text = value.is_string() ? value.get<std::string>() : value.dump();
         auto it =
             std::find_if(a.ports.begin(), a.ports.end(), [&](const PortValue& p) { return p.name == name; });

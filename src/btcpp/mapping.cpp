@@ -162,7 +162,10 @@ Result<std::shared_ptr<const Mapping>> parse_mapping(std::string_view text, cons
   auto mapping = std::make_shared<Mapping>();
   std::size_t cursor = 0;
   if (!json.is_object()) return located(name, text, 0, "a mapping file is a JSON object {\"nodes\": {...}}");
-  for (auto& [key, value] : json.items()) {
+  for (auto& entry : json.items()) {
+    // Not structured bindings: clang before 16 cannot capture them in a lambda.
+    const std::string key = entry.key();
+    auto& value = entry.value();
     const std::size_t key_at = locate(text, nlohmann::json(key).dump(), cursor);
     if (key == "error_key") {
       if (!value.is_string()) return located(name, text, key_at, "\"error_key\" must be a string");
@@ -174,14 +177,20 @@ Result<std::shared_ptr<const Mapping>> parse_mapping(std::string_view text, cons
       return located(name, text, key_at, "unknown key \"" + key + "\" (expected \"nodes\" or \"error_key\")");
     }
     if (!value.is_object()) return located(name, text, key_at, "\"nodes\" must be an object of node IDs");
-    for (auto& [id, spec] : value.items()) {
+    for (auto& node_entry : value.items()) {
+      // Not structured bindings: clang before 16 cannot capture them in a lambda.
+      const std::string id = node_entry.key();
+      auto& spec = node_entry.value();
       const std::size_t id_at = locate(text, nlohmann::json(id).dump(), cursor);
       if (!spec.is_object()) {
         return located(name, text, id_at,
                        "node \"" + id + "\" must map to {\"goal\": ..., \"effects\": [...]}");
       }
       NodeMapping node;
-      for (auto& [field, item] : spec.items()) {
+      for (auto& field_entry : spec.items()) {
+        // Not structured bindings: clang before 16 cannot capture them in a lambda.
+        const std::string field = field_entry.key();
+        auto& item = field_entry.value();
         const std::size_t field_at = locate(text, nlohmann::json(field).dump(), cursor);
         auto parse_one = [&](const nlohmann::ordered_json& v, bool effect, TermTemplate& out,
                              bool& add) -> Status {
