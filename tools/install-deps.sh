@@ -8,7 +8,7 @@ packages=(
   libexpat1-dev  # the tree XML in BehaviorTree.CPP logs (src/btcpp)
   python3 libxml2-utils
   swi-prolog-nox  # the SWI-Prolog peer of tests/prolog and bench/race
-  chromium  # headless browser for the timeline HTML test (tests/report)
+  chromium  # headless browser: tests/report/timeline_browser_test.cpp drives the timeline page (--dump-dom)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -7,6 +7,9 @@ add_library(cramq_report
   diff_format.cpp
   inputs.cpp
   timeline_svg.cpp
+  timeline_model.cpp
+  timeline_map.cpp
+  timeline_page_assets.cpp
   timeline_html.cpp
   check_html.cpp
   check_run.cpp

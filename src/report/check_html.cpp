@@ -31,6 +31,23 @@ constexpr const char* kIndexHead =
 
 }  // namespace
 
+TimelineCheck timeline_check(const CheckCase& c) {
+  TimelineCheck tc{c.rule, {}};
+  for (const Finding& f : c.findings) {
+    TimelineFinding tf;
+    tf.text =
+        (f.accepted ? "(accepted) " : "") + f.answer + (f.t >= 0 ? " at " + format_time(f.t) : std::string());
+    tf.t = f.t;
+    tf.accepted = f.accepted;
+    tf.tasks = f.tasks;
+    tf.failures = f.failures;
+    tf.times = f.times;
+    tf.why = f.why;
+    tc.findings.push_back(std::move(tf));
+  }
+  return tc;
+}
+
 std::string check_page_name(const std::string& episode_name, const std::string& episode_uuid) {
   std::string out;
   for (char c : episode_name) {
@@ -59,13 +76,8 @@ Status write_check_html(const std::string& dir, const std::vector<sqlite3*>& dat
       std::vector<TimelineCheck> checks;
       std::size_t fresh = 0, accepted = 0;
       for (const CheckCase* c : cases[e.uuid]) {
-        TimelineCheck tc{c->rule, {}};
-        for (const Finding& f : c->findings) {
-          tc.findings.push_back((f.accepted ? "(accepted) " : "") + f.answer +
-                                (f.t >= 0 ? " at " + format_time(f.t) : std::string()));
-          (f.accepted ? accepted : fresh) += 1;
-        }
-        checks.push_back(std::move(tc));
+        checks.push_back(timeline_check(*c));
+        for (const Finding& f : c->findings) (f.accepted ? accepted : fresh) += 1;
       }
       const std::string page = check_page_name(e.name, e.uuid);
       CRAMQ_RETURN_IF_ERROR(write_text(dir + "/" + page, render_timeline_html(*data, checks)));

@@ -33,6 +33,23 @@ Finding to_finding(const std::string& rule, const std::vector<datalog::Value>& r
   return f;
 }
 
+// Adds the task, failure and time values of `values` to the finding's evidence, each once.
+void add_evidence(const std::vector<datalog::Value>& values, Finding& f) {
+  auto add_once = [](std::vector<std::int64_t>& list, std::int64_t v) {
+    if (std::find(list.begin(), list.end(), v) == list.end()) list.push_back(v);
+  };
+  for (const datalog::Value& v : values) {
+    if (v.kind == datalog::ValueKind::kTask) add_once(f.tasks, v.id);
+    if (v.kind == datalog::ValueKind::kFailure) add_once(f.failures, v.id);
+    if (v.kind == datalog::ValueKind::kTime && f.times.size() < 32) add_once(f.times, v.id);
+  }
+}
+
+void add_proof_evidence(const datalog::ProofNode& node, Finding& f) {
+  add_evidence(node.args, f);
+  for (const datalog::ProofNode& child : node.children) add_proof_evidence(child, f);
+}
+
 }  // namespace
 
 std::size_t CheckCase::new_findings() const {
@@ -133,7 +150,11 @@ Result<CheckReport> run_check(const std::vector<store::Database*>& databases,
         if (it == first_case.end()) continue;
         CheckCase& c = report.cases[it->second + r];
         Finding f = to_finding(rule, row);
-        if (i < explained.size()) f.why = datalog::render_proof_text(explained[i].proof);
+        add_evidence(row, f);
+        if (i < explained.size()) {
+          f.why = datalog::render_proof_text(explained[i].proof);
+          add_proof_evidence(explained[i].proof, f);
+        }
         f.accepted = baseline.count({c.episode_name, f.answer}) > 0;
         c.findings.push_back(std::move(f));
       }

@@ -12,7 +12,7 @@ namespace {
 
 constexpr std::string_view kEpisodeColumns =
     "SELECT episode, uuid, name, COALESCE(scenario, ''), duration_ns, integrity, wall_start_ns, "
-    "COALESCE(source_file, '') FROM episodes";
+    "COALESCE(source_file, ''), chunks_dropped, bytes_dropped, events_dropped FROM episodes";
 
 EpisodeSummary read_summary(const Statement& s) {
   EpisodeSummary e;
@@ -24,6 +24,9 @@ EpisodeSummary read_summary(const Statement& s) {
   e.integrity = s.column_text(5);
   e.wall_start_ns = s.column_int(6);
   e.source_file = s.column_text(7);
+  e.chunks_dropped = s.column_int(8);
+  e.bytes_dropped = s.column_int(9);
+  e.events_dropped = s.column_int(10);
   return e;
 }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cramq/report/timeline.h"
+#include "timeline_geometry.h"
 #include "xml_text.h"
 
 namespace cramq::report {
@@ -21,16 +22,6 @@ std::string num(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.1f", v);
   return buffer;
-}
-
-// A tick step of 1, 2 or 5 times a power of ten seconds giving about 10 ticks.
-double tick_step_seconds(double span) {
-  const double raw = std::max(span / 10.0, 1e-3);
-  const double power = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (raw <= m * power) return m * power;
-  }
-  return 10 * power;
 }
 
 std::string shorten(const std::string& s, std::size_t max) {
@@ -99,14 +90,6 @@ std::vector<std::size_t> task_rows(const EpisodeData& e) {
     stack.insert(stack.end(), ch.rbegin(), ch.rend());
   }
   return order;
-}
-
-// The robot's position at time t: the last path sample at or before t.
-const PathPoint* position_at(const std::vector<PathPoint>& path, TimeNs t) {
-  auto it =
-      std::upper_bound(path.begin(), path.end(), t, [](TimeNs v, const PathPoint& p) { return v < p.t; });
-  if (it == path.begin()) return path.empty() ? nullptr : &path.front();
-  return &*(it - 1);
 }
 
 }  // namespace

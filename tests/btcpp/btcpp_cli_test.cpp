@@ -121,7 +121,7 @@ TEST(BtcppCli, TimelineDrawsARun) {
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("(147 tasks, 8 failures)"), std::string::npos) << run.out;
   const std::string page = slurp(html);
-  EXPECT_NE(page.find("<svg"), std::string::npos);
+  EXPECT_NE(page.find("<div class=\"row\" data-task="), std::string::npos);  // the timeline page's task rows
   EXPECT_NE(page.find("NavigateTo"), std::string::npos);
 }
 

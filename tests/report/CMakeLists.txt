@@ -3,7 +3,7 @@ target_link_libraries(cramq_report_testing PUBLIC cramq_fixture_db cramq_core SQ
 target_compile_definitions(cramq_report_testing PRIVATE CRAMQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 cramq_add_test(NAME report_tests
-  SOURCES episode_test.cpp diff_test.cpp timeline_test.cpp timeline_browser_test.cpp check_html_test.cpp
+  SOURCES episode_test.cpp diff_test.cpp timeline_test.cpp check_html_test.cpp
   LIBS cramq_report cramq_report_testing nlohmann_json::nlohmann_json SQLite::SQLite3
   LABELS report)
 
@@ -17,3 +17,9 @@ cramq_add_test(NAME report_recorded_tests
   LIBS nlohmann_json::nlohmann_json SQLite::SQLite3
   LABELS report)
 add_dependencies(report_recorded_tests cramq)
+
+# Headless Chromium on the page the real CLI writes (#16 item 6): chromium must be installed.
+cramq_add_test(NAME report_browser_tests
+  SOURCES timeline_browser_test.cpp
+  LIBS nlohmann_json::nlohmann_json SQLite::SQLite3
+  LABELS report browser)

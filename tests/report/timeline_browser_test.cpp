@@ -1,68 +1,320 @@
-// The HTML page of `cramq timeline` opened in headless Chromium: it renders (the page's own script
-// writes the SVG's size into #render-check, read back with --dump-dom), has no script errors, and a
-// screenshot is taken. Skipped only when chromium is not installed (CI installs it).
-#include <cstdio>
+// #16 item 6, #19 item 3: the HTML page of `cramq timeline`, made by the real CLI from a recorded
+// 1,000-task episode, opened in headless Chromium. The page's own self-test (run when the URL ends in
+// #selftest) folds and unfolds rows, zooms with ctrl+wheel, pans by dragging, scrolls, hovers a label,
+// clicks failures and findings through dispatched DOM events and writes what the DOM then was into
+// #selftest as JSON, read back with --dump-dom. The expectations are computed here from the
+// database, independently of the page: which rows start visible, each failure's route, the retry
+// that recovered one, each label's full text. Chromium is required: without it these tests fail
+// (tools/install-deps.sh installs it).
+#include <sqlite3.h>
+
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "common/cli_runner.h"
-#include "cramq/report/timeline.h"
-#include "fetch_episodes.h"
 
 namespace cramq::report {
 namespace {
 
+namespace fs = std::filesystem;
+using cramq::testing::run_cramq;
+using cramq::testing::run_shell;
+using nlohmann::json;
+
 std::string find_chromium() {
   for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"}) {
-    if (std::filesystem::exists(p)) return p;
+    if (fs::exists(p)) return p;
   }
   return "";
 }
 
-TEST(TimelineBrowser, HtmlPageRendersInHeadlessChromiumWithoutErrors) {
+std::string unescape_html(std::string s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '&') {
+      for (const auto& [entity, c] : std::map<std::string, char>{
+               {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&#39;", '\''}}) {
+        if (s.compare(i, entity.size(), entity) == 0) {
+          out += c;
+          i += entity.size() - 1;
+          goto next;
+        }
+      }
+    }
+    out += s[i];
+  next:;
+  }
+  return out;
+}
+
+// Runs chromium on page#selftest; the #selftest JSON, with the browser's stderr in `console`.
+json self_test(const fs::path& dir, const fs::path& page, std::string& console) {
   const std::string chromium = find_chromium();
-  if (chromium.empty()) GTEST_SKIP() << "chromium is not installed";
-
-  testing::FixtureDb db;
-  const auto e = testing::add_fetch_episode(db, "fetch", testing::FetchVariant::kGraspRecovers);
-  for (int i = 0; i < 300; ++i) db.pose(e, "Robot", i * 70 * kNanosPerMilli, 0.01 * i, 0.004 * i);
-  LoadOptions load;
-  load.robot_path = true;
-  EpisodeData data = *load_episode(db.handle(), e, load);
-
-  const auto dir = std::filesystem::temp_directory_path() / ("cramq-browser-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string page = (dir / "timeline.html").string();
-  std::ofstream(page) << render_timeline_html(
-      data, {{"UnachievedGoalError", {}}, {"FailedGraspError", {"FailedGraspError(Task#3) at 7.400s"}}});
+  if (chromium.empty()) {
+    ADD_FAILURE() << "chromium is not installed (tools/install-deps.sh installs it); the timeline page "
+                     "cannot be tested";
+    return json();
+  }
   const std::string flags =
       " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking"
-      " --disable-component-update --disable-sync --window-size=1400,900";
-  const std::string dom =
-      cramq::testing::run_shell(chromium + flags + " --user-data-dir=" + (dir / "profile-dom").string() +
-                                " --enable-logging=stderr --v=0 --dump-dom file://" + page + " 2>" +
-                                (dir / "stderr.txt").string())
-          .out;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom, m, std::regex(R"(id="render-check">svg (\d+)x(\d+) tasks (\d+)<)")))
-      << dom.substr(0, 2000);
-  EXPECT_GT(std::stoi(m[1]), 0);
-  EXPECT_GT(std::stoi(m[2]), 0);
-  EXPECT_EQ(m[3], std::to_string(data.tasks.size()));
-  EXPECT_NE(dom.find("<pre id=\"js-errors\"></pre>"), std::string::npos) << "script errors in the page";
+      " --disable-component-update --disable-sync --hide-scrollbars --window-size=1400,900";
+  cramq::testing::ProcessOptions options;
+  options.timeout = std::chrono::seconds(90);
+  const auto run = run_shell(chromium + flags + " --user-data-dir=" + (dir / "profile").string() +
+                                 " --enable-logging=stderr --v=0 --dump-dom 'file://" + page.string() +
+                                 "#selftest' 2>" + (dir / "stderr.txt").string(),
+                             options);
   std::ifstream log(dir / "stderr.txt");
-  const std::string console((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(console.find("Uncaught"), std::string::npos) << console;
+  console.assign(std::istreambuf_iterator<char>(log), std::istreambuf_iterator<char>());
+  const std::string open = "<pre id=\"selftest\">";
+  const auto at = run.out.find(open);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no #selftest in the dumped page: " << run.describe().substr(0, 2000) << console;
+    return json();
+  }
+  const auto end = run.out.find("</pre>", at);
+  const std::string text = unescape_html(run.out.substr(at + open.size(), end - at - open.size()));
+  json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) ADD_FAILURE() << "the self-test wrote no JSON: " << text;
+  return j;
+}
 
-  const std::string png = (dir / "shot.png").string();
-  cramq::testing::run_shell(chromium + flags + " --user-data-dir=" + (dir / "profile-shot").string() +
-                            " --screenshot=" + png + " file://" + page + " 2>/dev/null");
-  ASSERT_TRUE(std::filesystem::exists(png));
-  EXPECT_GT(std::filesystem::file_size(png), 10000u);
-  std::filesystem::remove_all(dir);
+struct Task {
+  std::int64_t id = 0, parent = 0;
+  std::string label, outcome;
+  bool ended = true;
+  std::vector<std::int64_t> children;
+};
+
+// The episode's tasks read straight from the database (not through cramq's report library).
+std::map<std::int64_t, Task> read_tasks(const std::string& db_path,
+                                        std::map<std::int64_t, std::int64_t>& raised_by) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  std::map<std::int64_t, Task> tasks;
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(
+      db,
+      "SELECT k.task, COALESCE(k.parent, 0), COALESCE(n.functor, n.text) || COALESCE(' ' || g.text, ''), "
+      "COALESCE(o.text, ''), k.t_end IS NOT NULL FROM tasks k JOIN terms n ON n.term = k.name "
+      "LEFT JOIN terms g ON g.term = k.goal LEFT JOIN terms o ON o.term = k.outcome ORDER BY k.t_start, "
+      "k.log_id",
+      -1, &s, nullptr);
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    Task t;
+    t.id = sqlite3_column_int64(s, 0);
+    t.parent = sqlite3_column_int64(s, 1);
+    t.label = reinterpret_cast<const char*>(sqlite3_column_text(s, 2));
+    t.outcome = reinterpret_cast<const char*>(sqlite3_column_text(s, 3));
+    t.ended = sqlite3_column_int(s, 4) != 0;
+    tasks[t.id] = t;
+  }
+  sqlite3_finalize(s);
+  for (auto& entry : tasks) {
+    if (entry.second.parent != 0) tasks[entry.second.parent].children.push_back(entry.first);
+  }
+  sqlite3_prepare_v2(db, "SELECT failure, task FROM failures", -1, &s, nullptr);
+  while (sqlite3_step(s) == SQLITE_ROW) raised_by[sqlite3_column_int64(s, 0)] = sqlite3_column_int64(s, 1);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return tasks;
+}
+
+std::set<std::int64_t> as_set(const json& list) {
+  std::set<std::int64_t> out;
+  for (const json& v : list) out.insert(v.get<std::int64_t>());
+  return out;
+}
+
+class TimelineBrowser : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cramq-browser-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  fs::path dir_;
+};
+
+TEST_F(TimelineBrowser, ThousandTaskEpisodeFoldsZoomsPansAndShowsFailureRoutesAndFindingEvidence) {
+  const std::string log = (dir_ / "big.cramlog").string(), db = (dir_ / "big.db").string();
+  const std::string page = (dir_ / "big.html").string();
+  // clean-table seed 5 with 20 objects and frequent failures: 1,026 tasks, recovered failures (some by
+  // a retry) and a fatal ObjectNotFound that fails the episode.
+  auto recorded = run_cramq({"record", "--scenario", "clean-table", "--objects", "20", "--seed", "5",
+                             "--grasp-failure", "0.5", "--navigation-failure", "0.2", "-o", log});
+  ASSERT_EQ(recorded.exit_code, 0) << recorded.describe();
+  ASSERT_EQ(run_cramq({"import", log, "-d", db}).exit_code, 0);
+  auto drawn = run_cramq({"timeline", "clean-table-5", "-d", db, "--check", "--why", "-o", page});
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.describe();
+
+  std::map<std::int64_t, std::int64_t> raised_by;
+  const std::map<std::int64_t, Task> tasks = read_tasks(db, raised_by);
+  ASSERT_GE(tasks.size(), 1000u);
+
+  // The tasks the findings name or their proofs cite are opened too: read them off the page.
+  std::ifstream in(page);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::set<std::int64_t> evidence;
+  for (std::size_t at = html.find("data-tasks=\""); at != std::string::npos;
+       at = html.find("data-tasks=\"", at + 1)) {
+    std::istringstream ids(html.substr(at + 12, html.find('"', at + 12) - at - 12));
+    for (std::int64_t id; ids >> id;) evidence.insert(id);
+  }
+
+  std::string console;
+  const json r = self_test(dir_, page, console);
+  ASSERT_TRUE(r.is_object());
+  EXPECT_EQ(r["errors"], "") << "script errors in the page";
+  EXPECT_EQ(console.find("Uncaught"), std::string::npos) << console;
+  EXPECT_EQ(r["rows"], tasks.size());
+
+  // Which rows start visible: a task's children show when its subtree holds a failed or unfinished
+  // task, a failure, or a finding's evidence task.
+  std::set<std::int64_t> failed_tasks;
+  for (const auto& entry : raised_by) failed_tasks.insert(entry.second);
+  std::map<std::int64_t, bool> open;
+  std::function<bool(std::int64_t)> interesting_below = [&](std::int64_t id) {
+    bool any = false;
+    for (std::int64_t c : tasks.at(id).children) {
+      const Task& t = tasks.at(c);
+      const bool self = t.outcome == "Failed" || t.outcome.empty() || !t.ended || failed_tasks.count(c) ||
+                        evidence.count(c);
+      any = interesting_below(c) || self || any;
+    }
+    open[id] = any;
+    return any;
+  };
+  std::set<std::int64_t> expected_visible, roots;
+  std::function<void(std::int64_t)> show = [&](std::int64_t id) {
+    expected_visible.insert(id);
+    if (open[id])
+      for (std::int64_t c : tasks.at(id).children) show(c);
+  };
+  for (const auto& entry : tasks) {
+    if (entry.second.parent != 0) continue;
+    roots.insert(entry.first);
+    interesting_below(entry.first);
+    show(entry.first);
+  }
+  EXPECT_EQ(as_set(r["visible0"]), expected_visible);
+  EXPECT_LT(expected_visible.size(), tasks.size() / 2) << "most of a successful episode starts folded";
+
+  // Unfolding a folded row shows exactly its children; folding it again restores the view.
+  ASSERT_TRUE(r.contains("unfolded"));
+  std::set<std::int64_t> unfolded = expected_visible;
+  for (std::int64_t c : tasks.at(r["unfolded"].get<std::int64_t>()).children) unfolded.insert(c);
+  EXPECT_EQ(as_set(r["visibleUnfolded"]), unfolded);
+  EXPECT_EQ(r["visibleRefolded"], expected_visible.size());
+  EXPECT_EQ(r["visibleAll"], tasks.size());
+  EXPECT_EQ(as_set(r["visibleFoldAll"]), roots);
+  EXPECT_EQ(r["visibleDefault"], expected_visible.size());
+
+  // Two ctrl+wheel steps (1.5 each) around a bar's centre: the view is 2.25 times shorter, the bar
+  // 2.25 times wider, its centre stays where it was, and the axis is relabelled.
+  const json& before = r["zoomBefore"];
+  const json& after = r["zoomAfter"];
+  EXPECT_NEAR(before["span"].get<double>() / after["span"].get<double>(), 2.25, 1e-6);
+  EXPECT_NEAR(after["width"].get<double>() / before["width"].get<double>(), 2.25, 0.05);
+  EXPECT_NE(before["first"], after["first"]);
+  // Panning: a 100 px drag to the left moves the view later by 100 px worth of time and the bar 100 px.
+  const json& pan = r["pan"];
+  EXPECT_NEAR(pan["v0After"].get<double>() - pan["v0Before"].get<double>(),
+              100.0 / pan["trackWidth"].get<double>() * pan["span"].get<double>(),
+              0.01 * pan["span"].get<double>());
+  EXPECT_NEAR(pan["barMoved"].get<double>(), -100.0, 1.5);
+  EXPECT_GT(r["fitSpan"].get<double>(), 0);
+
+  // The axis stays on screen when the rows scroll; the page is not wider than the window.
+  EXPECT_GT(r["scrolledBy"].get<double>(), 1000);
+  EXPECT_NEAR(r["axisTop"].get<double>(), 0.0, 1.0);
+  EXPECT_LE(r["scrollWidth"].get<int>(), r["innerWidth"].get<int>());
+
+  // Hovering a label shows its full text (name and goal) and the task's times and outcome.
+  const json& hover = r["hover"];
+  EXPECT_TRUE(hover["shown"].get<bool>());
+  const std::string tip = hover["tip"];
+  EXPECT_EQ(tip.substr(0, tip.find('\n')), tasks.at(hover["task"].get<std::int64_t>()).label);
+
+  // Routes: the fatal failure goes up through every ancestor to the top-level task, all Failed; a
+  // failure recovered by a retry names a later attempt with the same name and goal that ended Done.
+  bool saw_fatal = false, saw_retry = false;
+  for (const json& route : r["routes"]) {
+    const std::int64_t raiser = raised_by.at(route["failure"].get<std::int64_t>());
+    EXPECT_TRUE(route["allVisible"].get<bool>()) << route.dump();
+    if (route["fate"] == "fatal") {
+      saw_fatal = true;
+      std::set<std::int64_t> up;
+      for (std::int64_t t = raiser; t != 0; t = tasks.at(t).parent) {
+        up.insert(t);
+        EXPECT_EQ(tasks.at(t).outcome, "Failed") << tasks.at(t).label;
+      }
+      EXPECT_EQ(as_set(route["rows"]), up);
+      EXPECT_NE(route["detail"].get<std::string>().find("fatal"), std::string::npos);
+    } else if (route["fate"] == "recovered" && !route["retry"].empty()) {
+      saw_retry = true;
+      // The top of the route: the task that failed with it and whose parent did not.
+      const std::set<std::int64_t> on_route = as_set(route["rows"]);
+      std::int64_t failed = 0;
+      for (std::int64_t t : on_route) failed = on_route.count(tasks.at(t).parent) ? failed : t;
+      EXPECT_TRUE(on_route.count(raiser));
+      const Task& retry = tasks.at(route["retry"][0].get<std::int64_t>());
+      EXPECT_EQ(retry.label, tasks.at(failed).label);
+      EXPECT_EQ(retry.parent, tasks.at(failed).parent);
+      EXPECT_GT(retry.id, failed);
+      EXPECT_EQ(retry.outcome, "Done");
+    }
+  }
+  EXPECT_TRUE(saw_fatal);
+  EXPECT_TRUE(saw_retry);
+
+  // Findings (with --why): clicking one highlights the tasks of its answer and of its proof, opening
+  // their branches; an UnachievedGoalError names no task, so its highlighted tasks come from the proof.
+  ASSERT_FALSE(r["findings"].empty());
+  bool saw_unachieved = false;
+  for (const json& f : r["findings"]) {
+    EXPECT_TRUE(f["allVisible"].get<bool>()) << f.dump();
+    std::istringstream listed(f["tasks"].get<std::string>());
+    std::set<std::int64_t> ids;
+    for (std::int64_t id; listed >> id;) ids.insert(id);
+    EXPECT_EQ(as_set(f["evidence"]), ids) << f.dump();
+    if (f["text"].get<std::string>().rfind("UnachievedGoalError", 0) == 0) {
+      saw_unachieved = true;
+      EXPECT_FALSE(ids.empty()) << f.dump();
+    }
+  }
+  EXPECT_TRUE(saw_unachieved);
+  // The path map names the places the robot went to.
+  std::set<std::string> places(r["places"].begin(), r["places"].end());
+  EXPECT_TRUE(places.count("Table")) << r["places"].dump();
+}
+
+TEST_F(TimelineBrowser, TruncatedLogIsShownAsTruncatedWithUnfinishedTasksAndUnresolvedFailures) {
+  const std::string page = (dir_ / "crashed.html").string();
+  auto drawn = run_cramq({"timeline", "sample_logs/set-table-crashed.cramlog", "-o", page});
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.describe();
+  std::ifstream in(page);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("<b>Truncated log.</b>"), std::string::npos);
+  EXPECT_NE(html.find("bar o-unknown open-end"), std::string::npos);
+
+  std::string console;
+  const json r = self_test(dir_, page, console);
+  ASSERT_TRUE(r.is_object());
+  EXPECT_EQ(r["errors"], "");
+  EXPECT_EQ(r["logEnd"], 1) << "the dashed line where the log ends";
+  // The top-level task never ended, so it starts open, and every unfinished task is visible.
+  EXPECT_GT(r["visible0"].size(), 1u);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -93,6 +94,101 @@ TEST(TimelineSvgEscaping, TermsWithMarkupCharactersStayWellFormed) {
   const std::string svg = render_timeline_svg(data);
   EXPECT_NE(svg.find("a&lt;b &amp; &quot;c&quot;"), std::string::npos);
   EXPECT_EQ(svg.find("a<b"), std::string::npos);
+}
+
+// #16 item 6: what the HTML page draws for failures, read from the task tree.
+TEST(TimelineFailureRoutes, AFailedAttemptFollowedByASuccessfulOneIsRecoveredByThatRetry) {
+  FixtureDb db;
+  const auto e = testing::add_fetch_episode(db, "fetch", testing::FetchVariant::kGraspRecovers);
+  EpisodeData data = *load_episode(db.handle(), e);
+  const std::vector<FailureRoute> routes = failure_routes(data);
+  ASSERT_EQ(routes.size(), 1u);
+  const FailureRoute& r = routes[0];
+  EXPECT_EQ(r.fate, FailureFate::kRecovered);
+  ASSERT_EQ(r.route.size(), 1u);
+  EXPECT_EQ(data.tasks[r.route[0]].outcome, "Failed");
+  ASSERT_NE(r.retry, kNoTask);
+  EXPECT_EQ(data.tasks[r.retry].name, "PickUp");
+  EXPECT_EQ(data.tasks[r.retry].outcome, "Done");
+  EXPECT_GT(data.tasks[r.retry].t_start, data.tasks[r.route[0]].t_start);
+  ASSERT_NE(r.handler, kNoTask);
+  EXPECT_EQ(data.tasks[r.handler].name, "Main");
+}
+
+TEST(TimelineFailureRoutes, FailuresThatFailTheTopLevelTaskAreFatalWithTheirWayUp) {
+  FixtureDb db;
+  const auto e = testing::add_fetch_episode(db, "fetch", testing::FetchVariant::kGraspGivesUp);
+  EpisodeData data = *load_episode(db.handle(), e);
+  const std::vector<FailureRoute> routes = failure_routes(data);
+  ASSERT_EQ(routes.size(), 3u);
+  // The first two grasps are retried, but the last attempt fails too: nothing recovers any of them.
+  for (const FailureRoute& r : routes) {
+    EXPECT_EQ(r.fate, FailureFate::kFatal);
+    ASSERT_EQ(r.route.size(), 2u);
+    EXPECT_EQ(data.tasks[r.route[0]].name, "PickUp");
+    EXPECT_EQ(data.tasks[r.route[1]].name, "Main");
+    EXPECT_EQ(r.retry, kNoTask);
+  }
+}
+
+TEST(TimelineFailureRoutes, ATaskThatNeverEndedLeavesItsFailureUnresolved) {
+  FixtureDb db;
+  const auto e = db.episode("crashed", 5 * kNanosPerSecond);
+  const auto main = db.task(e, 0, "Main", 0, 0, kOpenEnd, "");
+  const auto grasp = db.task(e, main, "PickUp", 0, kNanosPerSecond, 2 * kNanosPerSecond, "Failed");
+  db.failure(e, grasp, "ManipulationFailed", 2 * kNanosPerSecond);
+  EpisodeData data = *load_episode(db.handle(), e);
+  const std::vector<FailureRoute> routes = failure_routes(data);
+  ASSERT_EQ(routes.size(), 1u);
+  EXPECT_EQ(routes[0].fate, FailureFate::kUnresolved);
+  EXPECT_EQ(routes[0].route.size(), 2u);
+  // The unfinished top-level task starts open, showing the failed grasp.
+  const std::vector<bool> open = initially_open(data);
+  EXPECT_TRUE(open[0]);
+}
+
+TEST(TimelineFolding, SuccessfulBranchesStartFoldedAndFailedOnesOpen) {
+  FixtureDb db;
+  const auto e = db.episode("fold", 10 * kNanosPerSecond);
+  const auto main = db.task(e, 0, "Main", 0, 0, 10 * kNanosPerSecond, "Done");
+  const auto good = db.task(e, main, "Navigate", 0, 0, 4 * kNanosPerSecond, "Done");
+  db.task(e, good, "MoveBase", 0, 0, 4 * kNanosPerSecond, "Done");
+  const auto bad = db.task(e, main, "Grasp", 0, 5 * kNanosPerSecond, 9 * kNanosPerSecond, "Done");
+  const auto attempt = db.task(e, bad, "CloseGripper", 0, 5 * kNanosPerSecond, 6 * kNanosPerSecond, "Failed");
+  db.failure(e, attempt, "ManipulationFailed", 6 * kNanosPerSecond);
+  EpisodeData data = *load_episode(db.handle(), e);
+  const std::vector<bool> open = initially_open(data);
+  std::map<std::string, bool> by_name;
+  for (std::size_t i = 0; i < data.tasks.size(); ++i) by_name[data.tasks[i].name] = open[i];
+  EXPECT_TRUE(by_name["Main"]);
+  EXPECT_FALSE(by_name["Navigate"]);
+  EXPECT_TRUE(by_name["Grasp"]);
+  // A finding's evidence task opens its branch too.
+  std::int64_t move_base = 0;
+  for (const TaskRow& t : data.tasks) move_base = t.name == "MoveBase" ? t.id : move_base;
+  const std::vector<bool> highlighted = initially_open(data, {move_base});
+  for (std::size_t i = 0; i < data.tasks.size(); ++i) {
+    if (data.tasks[i].name == "Navigate") {
+      EXPECT_TRUE(highlighted[i]);
+    }
+  }
+}
+
+TEST(TimelinePlaces, PlacesAreNamedWhereTheRobotWasWhileItsLocationHeld) {
+  FixtureDb db;
+  const auto e = db.episode("places", 10 * kNanosPerSecond);
+  for (int i = 0; i <= 100; ++i) db.pose(e, "Robot", i * 100 * kNanosPerMilli, i < 50 ? 1.0 : 3.0, 2.0);
+  db.occasion(e, db.term("Loc(Robot, Table)"), 0, 4 * kNanosPerSecond);
+  db.occasion(e, db.term("Loc(Robot, Counter)"), 6 * kNanosPerSecond);
+  LoadOptions load;
+  load.robot_path = true;
+  EpisodeData data = *load_episode(db.handle(), e, load);
+  const std::vector<PathPlace> places = path_places(data);
+  ASSERT_EQ(places.size(), 2u);
+  EXPECT_EQ(places[0].name, "Counter");
+  EXPECT_DOUBLE_EQ(places[0].x, 3.0);
+  EXPECT_EQ(places[1].name, "Table");
+  EXPECT_DOUBLE_EQ(places[1].x, 1.0);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "cramq/core/display_text.h"
 #include "cramq/report/check.h"
+#include "cramq/report/check_html.h"
 #include "cramq/report/episode.h"
 #include "cramq/report/inputs.h"
 #include "cramq/report/timeline.h"
@@ -24,6 +25,10 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }  // namespace
 
 int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream& err) {
+  if (options.why && !options.check) {
+    err << "cramq timeline: --why explains the findings of --check; add --check\n";
+    return kExitBadInput;
+  }
   report::Input input;
   std::optional<report::EpisodeSummary> episode;
   // symlink_status: a symbolic link loop is an input (store::classify_input says so), not an episode
@@ -80,6 +85,7 @@ int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream
     report::CheckOptions check;
     check.rule_files = options.rules;
     check.load_library = !options.no_library;
+    check.explain = options.why;
     auto result = report::run_check({input.db.get()}, {}, check);
     if (!result) {
       err << "cramq timeline: " << result.status().message() << "\n";
@@ -87,11 +93,7 @@ int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream
     }
     for (const report::CheckCase& c : result->cases) {
       if (c.episode_uuid != episode->uuid) continue;
-      report::TimelineCheck tc{c.rule, {}};
-      for (const report::Finding& f : c.findings) {
-        tc.findings.push_back(f.answer + (f.t >= 0 ? " at " + format_time(f.t) : std::string()));
-      }
-      checks.push_back(std::move(tc));
+      checks.push_back(report::timeline_check(c));
     }
   }
   const std::string text =
@@ -123,6 +125,9 @@ Command setup_timeline(CLI::App& app) {
   sub->add_option("--max-path-points", options->max_path_points, "Robot path samples drawn (default: 1000)")
       ->check(CLI::Range(2, 1000000));
   sub->add_flag("--check", options->check, "HTML: run the error rules and show this episode's results");
+  sub->add_flag("--why", options->why,
+                "With --check: explain each finding; clicking it on the page highlights its proof's tasks, "
+                "failures and times");
   sub->add_option("--rules", options->rules, "With --check: extra rule files (.dl)");
   sub->add_flag("--no-lib,--no-library", options->no_library,
                 "With --check: do not load the standard library");

@@ -18,6 +18,7 @@ struct TimelineOptions {
   bool check = false;  // HTML: run the error rules (as `cramq check`) and show this episode's results
   std::vector<std::string> rules;  // extra rule files for check
   bool no_library = false;
+  bool why = false;  // with check: explain each finding (its evidence is highlighted on the page)
 };
 
 int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream& err);

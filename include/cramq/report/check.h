@@ -40,6 +40,11 @@ struct Finding {
   TimeNs t = -1;          // when the problem shows; -1: the answer has no time
   bool accepted = false;  // listed in the baseline
   std::string why;        // CheckOptions::explain: the finding's proof as an indented tree
+  // The evidence the timeline page highlights: tasks.task and failures.failure ids in the answer and,
+  // with CheckOptions::explain, everywhere in its proof; the times the proof cites (at most 32).
+  std::vector<std::int64_t> tasks;
+  std::vector<std::int64_t> failures;
+  std::vector<TimeNs> times;
 };
 
 // One JUnit test case: one rule on one episode.

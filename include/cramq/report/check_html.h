@@ -7,6 +7,7 @@
 
 #include "cramq/core/status.h"
 #include "cramq/report/check.h"
+#include "cramq/report/timeline.h"
 
 struct sqlite3;
 
@@ -15,6 +16,10 @@ namespace cramq::report {
 // The file name of an episode's page in the directory: the name with every character other than
 // [A-Za-z0-9_-] replaced by '_' ("episode" when empty), '-', the UUID's first 8 characters, ".html".
 std::string check_page_name(const std::string& episode_name, const std::string& episode_uuid);
+
+// One check case as the timeline page shows it: each finding's answer with its time ("(accepted) "
+// before an accepted one), its evidence and its proof.
+TimelineCheck timeline_check(const CheckCase& c);
 
 // Writes, into `dir` (created with its parents when missing; existing pages are overwritten), one page
 // per episode of every database in `databases` (the databases `report` was run on, in the same order)

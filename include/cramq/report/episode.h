@@ -30,6 +30,10 @@ struct EpisodeSummary {
   std::string integrity;  // complete | truncated | damaged
   std::int64_t wall_start_ns = 0;
   std::string source_file;
+  // What the reader could not use (damage mid-file; a torn tail drops nothing counted here).
+  std::int64_t chunks_dropped = 0;
+  std::int64_t bytes_dropped = 0;
+  std::int64_t events_dropped = 0;
 };
 
 struct FailureRow {
