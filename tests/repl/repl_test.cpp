@@ -184,8 +184,57 @@ TEST_F(Repl, CtrlCDropsTheUnfinishedStatement) {
   repl->type("TaskGoal(t,\r");
   ASSERT_TRUE(repl->expect("...> ")) << repl->output();
   repl->type("\x03");  // Ctrl-C
+  // #16 item 4: back at the main prompt, not the continuation one.
+  ASSERT_TRUE(repl->expect("cramq> ")) << repl->output();
+  EXPECT_EQ(repl->rest().find("...> "), std::string::npos) << repl->output();
   repl->type("TopLevel(t).\r");
   EXPECT_TRUE(repl->expect("(1 row)")) << repl->output();
+  repl->type(":quit\r");
+  EXPECT_EQ(repl->wait_exit(), 0);
+}
+
+// #16 item 4: Tab completes predicates (with their parenthesis), the database's atoms and :commands.
+TEST_F(Repl, TabCompletesPredicatesAtomsAndCommands) {
+  auto repl = start();
+  repl->type("TaskGo\t");
+  ASSERT_TRUE(repl->expect("TaskGoal(")) << repl->output();
+  repl->type("t, Achieve(Loc(Robot, Si\t");
+  ASSERT_TRUE(repl->expect("Sink")) << repl->output();
+  repl->type("))).\r");
+  const long long grasps = sql_count(
+      "SELECT count(*) FROM tasks k JOIN terms g ON g.term = k.goal WHERE g.text = "
+      "'Achieve(Loc(Robot, Sink))'");
+  ASSERT_GT(grasps, 0);
+  EXPECT_TRUE(repl->expect("(" + std::to_string(grasps) + (grasps == 1 ? " row)" : " rows)")))
+      << repl->output();
+  // Two candidates (the atoms Cup and Cup1): the second Tab lists them.
+  repl->type("Cup\t\t");
+  EXPECT_TRUE(repl->expect("Cup1")) << repl->output();
+  repl->type("\x03");
+  ASSERT_TRUE(repl->expect("cramq> ")) << repl->output();
+  repl->type(":he\t\r");
+  EXPECT_TRUE(repl->expect("Commands:")) << repl->output();
+  EXPECT_TRUE(repl->expect(":all")) << repl->output();
+  repl->type(":quit\r");
+  EXPECT_EQ(repl->wait_exit(), 0);
+}
+
+// #16 item 4: a long result prints its first 100 rows and how many more; :all prints them all.
+TEST_F(Repl, LongResultsShowTheFirstHundredRowsAndAllOnRequest) {
+  const long long tasks = sql_count("SELECT count(*) FROM tasks");
+  ASSERT_GT(tasks, 100);
+  auto repl = start();
+  repl->type("Task(t).\r");
+  ASSERT_TRUE(repl->expect("\xE2\x80\xA6 " + std::to_string(tasks - 100) + " more (:all)")) << repl->output();
+  ASSERT_TRUE(repl->expect("(" + std::to_string(tasks) + " rows)")) << repl->output();
+  const std::size_t before = repl->output().size();
+  repl->type(":all\r");
+  ASSERT_TRUE(repl->expect("(" + std::to_string(tasks) + " rows)")) << repl->output();
+  const std::string all = repl->output().substr(before);
+  long long rows = 0;
+  for (std::size_t at = all.find("Task#"); at != std::string::npos; at = all.find("Task#", at + 1)) ++rows;
+  EXPECT_EQ(rows, tasks);
+  EXPECT_EQ(all.find("more (:all)"), std::string::npos);
   repl->type(":quit\r");
   EXPECT_EQ(repl->wait_exit(), 0);
 }

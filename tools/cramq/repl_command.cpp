@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <istream>
@@ -16,6 +17,7 @@
 #include "commands.h"
 #include "cramq/datalog/provenance.h"
 #include "cramq/store/inputs.h"
+#include "cramq/store/statement.h"
 #include "exit_codes.h"
 
 namespace cramq::cli {
@@ -33,8 +35,14 @@ constexpr const char* kHelp =
     "  :predicates [P]   every predicate with its arity and one line of documentation (names containing P)\n"
     "  :time [on|off]    how long the last query took; `on` prints it after every query\n"
     "  :why [N]          why the N-th row of the last result holds (default: every row), with its evidence\n"
+    "  :all              every row of the last result (results print their first 100 rows)\n"
     "  :help             this text\n"
-    "  :quit             leave (also Ctrl-D)\n";
+    "  :quit             leave (also Ctrl-D)\n"
+    "Keys: Tab completes predicates, built-ins, the database's atoms and :commands; Up/Down the\n"
+    "history; Ctrl-C drops the input (also an unfinished multi-line statement); Ctrl-D leaves.\n";
+
+constexpr const char* kCommands[] = {":all",  ":help", ":load", ":plan", ":predicates",
+                                     ":quit", ":sql",  ":time", ":why"};
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
@@ -120,6 +128,15 @@ Result<std::unique_ptr<ReplSession>> ReplSession::open(const ReplOptions& option
       datalog::QueryEngine::open(*session->database_, engine_options);
   if (!engine) return engine.status();
   session->engine_ = std::move(*engine);
+  session->refresh_predicates();
+  // The atoms for tab completion, read once: a database's atoms do not change under a session.
+  // A database that cannot be read here fails every query too; completion then offers no atoms.
+  auto atoms =
+      store::Statement::make(session->database_->handle(),
+                             "SELECT DISTINCT functor FROM terms WHERE kind = 1 AND functor IS NOT NULL");
+  if (atoms) {
+    while (atoms->next()) session->atom_words_.push_back(atoms->column_text(0));
+  }
   return session;
 }
 
@@ -155,6 +172,7 @@ void ReplSession::run_statement(const std::string& text, std::ostream& out, std:
       print_diagnostics(status, diagnostics, err);
       return;
     }
+    refresh_predicates();
     out << "ok: rules added to the session\n";
     return;
   }
@@ -170,17 +188,19 @@ void ReplSession::run_statement(const std::string& text, std::ostream& out, std:
   last_ms_ = ms;
   last_rows_ = result->rows.size();
   if (!result->warnings.empty()) err << datalog::render_diagnostics(result->warnings);
-  print_result(*result, out);
+  print_result(*result, kPageRows, out);
   out << "(" << result->rows.size() << (result->rows.size() == 1 ? " row" : " rows");
   if (timing_) out << ", " << format_ms(ms);
   out << ")\n";
 }
 
 // The layout of `cramq query --format table`: columns two spaces apart, a dashed rule under the names.
-void ReplSession::print_result(const datalog::QueryResult& result, std::ostream& out) {
+void ReplSession::print_result(const datalog::QueryResult& result, std::size_t max_rows, std::ostream& out) {
+  const std::size_t shown = std::min(max_rows, result.rows.size());
   std::vector<std::size_t> width(result.columns.size(), 0);
   for (std::size_t c = 0; c < result.columns.size(); ++c) width[c] = result.columns[c].size();
-  for (const auto& row : result.rows) {
+  for (std::size_t r = 0; r < shown; ++r) {
+    const auto& row = result.rows[r];
     for (std::size_t c = 0; c < row.size() && c < width.size(); ++c)
       width[c] = std::max(width[c], row[c].text.size());
   }
@@ -195,8 +215,37 @@ void ReplSession::print_result(const datalog::QueryResult& result, std::ostream&
   print_row([&](std::size_t c) { return result.columns[c]; });
   for (std::size_t c = 0; c < width.size(); ++c) out << (c ? "  " : "") << std::string(width[c], '-');
   out << "\n";
-  for (const auto& row : result.rows)
+  for (std::size_t r = 0; r < shown; ++r) {
+    const auto& row = result.rows[r];
     print_row([&](std::size_t c) { return c < row.size() ? row[c].text : ""; });
+  }
+  if (shown < result.rows.size()) out << "\xE2\x80\xA6 " << result.rows.size() - shown << " more (:all)\n";
+}
+
+void ReplSession::refresh_predicates() {
+  Result<std::vector<datalog::PredicateInfo>> predicates = engine_->predicates();
+  if (!predicates) return;  // completion then offers what it had
+  predicate_words_.clear();
+  for (const datalog::PredicateInfo& p : *predicates) predicate_words_.push_back(p.name + "(");
+  std::sort(predicate_words_.begin(), predicate_words_.end());
+  predicate_words_.erase(std::unique(predicate_words_.begin(), predicate_words_.end()),
+                         predicate_words_.end());
+}
+
+std::vector<std::string> ReplSession::completions(const std::string& prefix, bool command) const {
+  std::vector<std::string> out;
+  auto add = [&](const std::string& word) {
+    if (word.compare(0, prefix.size(), prefix) == 0) out.push_back(word);
+  };
+  if (command) {
+    for (const char* c : kCommands) add(c + 1);  // the word after `:`
+  } else {
+    for (const std::string& w : predicate_words_) add(w);
+    for (const std::string& w : atom_words_) add(w);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 bool ReplSession::run_command(const std::string& line, std::ostream& out, std::ostream& err) {
@@ -207,6 +256,15 @@ bool ReplSession::run_command(const std::string& line, std::ostream& out, std::o
   if (name == "quit" || name == "q" || name == "exit") return false;
   if (name == "help" || name == "h" || name == "?") {
     out << kHelp;
+    return true;
+  }
+  if (name == "all") {
+    if (!last_result_) {
+      err << ":all: no query yet\n";
+      return true;
+    }
+    print_result(*last_result_, last_result_->rows.size(), out);
+    out << "(" << last_result_->rows.size() << (last_result_->rows.size() == 1 ? " row" : " rows") << ")\n";
     return true;
   }
   if (name == "sql" || name == "plan") {
@@ -235,6 +293,7 @@ bool ReplSession::run_command(const std::string& line, std::ostream& out, std::o
       print_diagnostics(status, diagnostics, err);
       return true;
     }
+    refresh_predicates();
     out << "ok: loaded " << arg << "\n";
     return true;
   }
@@ -313,8 +372,37 @@ void on_sigint(int) {
   const char newline = '\n';
   (void)!write(STDOUT_FILENO, &newline, 1);
   rl_replace_line("", 0);
+  // The pending statement is dropped when readline returns (run_repl); the prompt says so now.
+  rl_set_prompt(ReplSession::kPrompt);
   rl_on_new_line();
   rl_redisplay();
+}
+
+// Tab completion: readline asks for one match at a time (state 0 first); the session is the one
+// run_repl is serving.
+const ReplSession* g_session = nullptr;
+std::vector<std::string> g_matches;
+bool g_command = false;  // the word being completed is the `:command` at the start of the line
+
+char* next_match(const char* text, int state) {
+  static std::size_t next = 0;
+  if (state == 0) {
+    g_matches = g_session ? g_session->completions(text, g_command) : std::vector<std::string>{};
+    next = 0;
+  }
+  if (next >= g_matches.size()) return nullptr;
+  return strdup(g_matches[next++].c_str());
+}
+
+char** complete(const char* text, int start, int) {
+  rl_attempted_completion_over = 1;  // never fall back to file names
+  g_command = start == 1 && rl_line_buffer[0] == ':';
+  // A predicate's match ends in `(`: no space after it. Atoms and commands get one.
+  char** matches = rl_completion_matches(text, next_match);
+  rl_completion_append_character = ' ';
+  if (matches && matches[1] == nullptr && matches[0][0] && matches[0][std::strlen(matches[0]) - 1] == '(')
+    rl_completion_append_character = '\0';
+  return matches;
 }
 
 constexpr int kHistoryLines = 1000;
@@ -343,6 +431,10 @@ int run_repl(const ReplOptions& options, std::istream& in, std::ostream& out, st
   stifle_history(kHistoryLines);
   if (!history.empty()) read_history(history.c_str());
   rl_catch_signals = 0;  // our SIGINT handler, not readline's (which would end the process)
+  g_session = &repl;
+  rl_attempted_completion_function = complete;
+  // Words break at Datalog punctuation, so `TaskGoal(t, Cu<Tab>` completes `Cu`.
+  rl_basic_word_break_characters = const_cast<char*>(" \t\n(),.:;=<>!+-*/\"'");
   struct sigaction action {};
   action.sa_handler = on_sigint;
   sigemptyset(&action.sa_mask);
@@ -374,6 +466,7 @@ int run_repl(const ReplOptions& options, std::istream& in, std::ostream& out, st
     if (!go_on) break;
   }
   sigaction(SIGINT, &previous, nullptr);
+  g_session = nullptr;
   if (!history.empty()) {
     write_history(history.c_str());
     history_truncate_file(history.c_str(), kHistoryLines);

@@ -43,14 +43,21 @@ class ReplSession {
   // The last complete statement, for the history.
   const std::string& last_statement() const { return last_statement_; }
 
+  // Words that complete `prefix` (tab completion): predicates (with their `(`), built-ins, the
+  // database's atoms, and `:commands` when `command` (the word starts the line after `:`). Sorted.
+  std::vector<std::string> completions(const std::string& prefix, bool command) const;
+
   static constexpr const char* kPrompt = "cramq> ";
   static constexpr const char* kContinuation = "   ...> ";
+  // A result prints at most this many rows, then `... N more (:all)`; `:all` prints the last one whole.
+  static constexpr std::size_t kPageRows = 100;
 
  private:
   ReplSession() = default;
   void run_statement(const std::string& text, std::ostream& out, std::ostream& err);
   bool run_command(const std::string& line, std::ostream& out, std::ostream& err);
-  void print_result(const datalog::QueryResult& result, std::ostream& out);
+  void print_result(const datalog::QueryResult& result, std::size_t max_rows, std::ostream& out);
+  void refresh_predicates();
 
   std::unique_ptr<store::Database> database_;  // before engine_: the engine borrows it
   std::unique_ptr<datalog::QueryEngine> engine_;
@@ -60,7 +67,9 @@ class ReplSession {
   std::optional<datalog::QueryResult> last_result_;  // for :why
   double last_ms_ = -1.0;
   std::size_t last_rows_ = 0;
-  bool timing_ = false;  // `:time on`: print the time after every query
+  bool timing_ = false;                       // `:time on`: print the time after every query
+  std::vector<std::string> predicate_words_;  // `Name(` of every predicate visible at open (and added since)
+  std::vector<std::string> atom_words_;       // the database's atoms (terms of kind 1)
 };
 
 int run_repl(const ReplOptions& options, std::istream& in, std::ostream& out, std::ostream& err);
