@@ -12,6 +12,9 @@ add_library(cramq_report
   timeline_page_assets.cpp
   timeline_html.cpp
   check_html.cpp
+  stats.cpp
+  stats_format.cpp
+  stats_html.cpp
   check_run.cpp
   check_format.cpp)
 add_library(cramq::report ALIAS cramq_report)

@@ -8,8 +8,8 @@ cramq_add_test(NAME report_tests
   LABELS report)
 
 cramq_add_test(NAME report_cli_tests
-  SOURCES diff_cli_test.cpp check_cli_test.cpp
-  LIBS cramq_cli cramq_report_testing nlohmann_json::nlohmann_json
+  SOURCES diff_cli_test.cpp check_cli_test.cpp stats_cli_test.cpp
+  LIBS cramq_cli cramq_report_testing nlohmann_json::nlohmann_json SQLite::SQLite3
   LABELS report)
 
 cramq_add_test(NAME report_recorded_tests

@@ -8,6 +8,7 @@ add_library(cramq_cli STATIC
   repl_command.cpp
   query_command.cpp
   timeline_command.cpp
+  stats_command.cpp
   record_command.cpp
   info_command.cpp
   verify_command.cpp

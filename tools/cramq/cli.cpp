@@ -28,6 +28,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   commands.push_back(setup_check(app));
   commands.push_back(setup_diff(app));
   commands.push_back(setup_timeline(app));
+  commands.push_back(setup_stats(app));
   commands.push_back(setup_version_info(app));
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());

@@ -18,6 +18,7 @@ Command setup_export(CLI::App& app);
 Command setup_check(CLI::App& app);
 Command setup_diff(CLI::App& app);
 Command setup_timeline(CLI::App& app);
+Command setup_stats(CLI::App& app);
 Command setup_version_info(CLI::App& app);
 
 }  // namespace cramq::cli
