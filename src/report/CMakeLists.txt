@@ -11,6 +11,7 @@ add_library(cramq_report
   timeline_map.cpp
   timeline_page_assets.cpp
   timeline_html.cpp
+  timeline_compare.cpp
   check_html.cpp
   stats.cpp
   stats_format.cpp

@@ -317,5 +317,58 @@ TEST_F(TimelineBrowser, TruncatedLogIsShownAsTruncatedWithUnfinishedTasksAndUnre
   EXPECT_GT(r["visible0"].size(), 1u);
 }
 
+// #16 item 6: `cramq timeline --compare A B` on the recordings of docs/reports.md's diff example (the
+// same seed with and without the same-object-twice bug): every task difference `cramq diff --json`
+// reports has its row, marked with its category and visible when the page opens; the page folds and
+// zooms like the timeline and has no script errors.
+TEST_F(TimelineBrowser, CompareAlignsTwoEpisodesAndMarksEveryDifferenceOfCramqDiff) {
+  const std::string a = (dir_ / "a.cramlog").string(), b = (dir_ / "b.cramlog").string();
+  const std::string page = (dir_ / "compare.html").string();
+  ASSERT_EQ(run_cramq({"record", "--scenario", "set-table", "--seed", "3", "-o", a}).exit_code, 0);
+  ASSERT_EQ(
+      run_cramq({"record", "--scenario", "set-table", "--seed", "3", "--bug", "same-object-twice", "-o", b})
+          .exit_code,
+      0);
+  auto drawn = run_cramq({"timeline", "--compare", a, b, "-o", page});
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.describe();
+  auto diff = run_cramq({"diff", a, b, "--json"});
+  ASSERT_EQ(diff.exit_code, 1) << diff.describe();
+  const json differences = json::parse(diff.out)["pairs"][0]["differences"];
+
+  std::ifstream in(page);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::map<std::string, std::int64_t> row_of_path;
+  for (std::size_t at = html.find("<div class=\"row"); at != std::string::npos;
+       at = html.find("<div class=\"row", at + 1)) {
+    const std::string tag = html.substr(at, html.find('>', at) - at);
+    const auto id = tag.find("data-task=\""), path = tag.find("data-path=\"");
+    if (id == std::string::npos || path == std::string::npos) continue;
+    row_of_path[unescape_html(tag.substr(path + 11, tag.find('"', path + 11) - path - 11))] =
+        std::stoll(tag.substr(id + 11));
+  }
+  std::string console;
+  const json r = self_test(dir_, page, console);
+  ASSERT_TRUE(r.is_object());
+  EXPECT_EQ(r["errors"], "");
+  EXPECT_EQ(console.find("Uncaught"), std::string::npos) << console;
+  const std::set<std::int64_t> visible = as_set(r["visible0"]);
+  std::size_t task_differences = 0;
+  for (const json& d : differences) {
+    const std::string subject = d["subject"];
+    if (subject.empty() || subject[0] != '/') continue;  // goals and occasions name terms, not tasks
+    ++task_differences;
+    ASSERT_TRUE(row_of_path.count(subject)) << subject;
+    EXPECT_TRUE(visible.count(row_of_path[subject])) << subject << " is folded away";
+    const std::string badge = "<span class=\"badge " + d["category"].get<std::string>() + "\">";
+    // The row's own markup (up to the next row) carries the category's badge.
+    const auto own = html.find("data-task=\"" + std::to_string(row_of_path[subject]) + "\"");
+    const auto next = html.find("<div class=\"row", own);
+    EXPECT_NE(html.substr(own, next - own).find(badge), std::string::npos) << subject;
+  }
+  EXPECT_GE(task_differences, 1u);
+  EXPECT_NEAR(r["zoomBefore"]["span"].get<double>() / r["zoomAfter"]["span"].get<double>(), 2.25, 1e-6);
+  EXPECT_LE(r["scrollWidth"].get<int>(), r["innerWidth"].get<int>());
+}
+
 }  // namespace
 }  // namespace cramq::report

@@ -8,9 +8,11 @@
 #include "cramq/core/display_text.h"
 #include "cramq/report/check.h"
 #include "cramq/report/check_html.h"
+#include "cramq/report/diff.h"
 #include "cramq/report/episode.h"
 #include "cramq/report/inputs.h"
 #include "cramq/report/timeline.h"
+#include "cramq/report/timeline_compare.h"
 #include "cramq/store/database.h"
 #include "exit_codes.h"
 #include "output.h"
@@ -18,63 +20,122 @@
 namespace cramq::cli {
 namespace {
 
+constexpr const char* kPrefix = "cramq timeline: ";
+
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// One episode, opened: a log file or a database of one episode (`selector` is a path), or a UUID,
+// UUID prefix or name in `db`. Returns the exit code of the error it printed, or -1.
+int open_episode(const std::string& selector, const std::string& db, report::Input& input,
+                 report::EpisodeSummary& episode, std::ostream& err) {
+  // symlink_status: a symbolic link loop is an input (store::classify_input says so), not an episode
+  // name, and the non-throwing overload, so that no std::filesystem exception escapes (#14 item 18).
+  std::error_code ec;
+  if (std::filesystem::exists(std::filesystem::symlink_status(selector, ec))) {
+    auto opened = report::open_input(selector);
+    if (!opened) {
+      err << kPrefix << opened.status().message() << "\n";
+      return exit_code_for(opened.status());
+    }
+    input = std::move(*opened);
+    for (const std::string& w : input.warnings) err << kPrefix << "warning: " << w << "\n";
+    auto episodes = report::list_episodes(input.db->handle());
+    if (!episodes) {
+      err << kPrefix << episodes.status().message() << "\n";
+      return exit_code_for(episodes.status());
+    }
+    if (episodes->size() != 1) {
+      err << kPrefix << selector << " holds " << episodes->size()
+          << " episodes; give one episode (UUID or name) and -d " << selector << "\n";
+      return kExitBadInput;
+    }
+    episode = episodes->front();
+    return -1;
+  }
+  const std::string db_path = db.empty() ? store::kDefaultDatabaseName : db;
+  auto opened = store::Database::open(db_path, store::OpenMode::kReadOnly);
+  if (!opened) {
+    err << kPrefix << opened.status().message() << "\n";
+    return exit_code_for(opened.status());
+  }
+  input.db = std::move(*opened);
+  auto found = report::find_episode(input.db->handle(), selector);
+  if (!found) {
+    err << kPrefix << db_path << ": " << found.status().message() << "\n";
+    return exit_code_for(found.status());
+  }
+  episode = *found;
+  return -1;
+}
+
+int write_page(const TimelineOptions& options, const std::string& text, std::size_t tasks,
+               std::size_t failures, std::ostream& out, std::ostream& err) {
+  if (options.output.empty()) {
+    out << valid_utf8(text);
+    return kExitOk;
+  }
+  if (Status written = write_output_file(options.output, valid_utf8(text)); !written) {
+    err << kPrefix << written.message() << "\n";
+    return kExitFailure;
+  }
+  out << "wrote " << options.output << " (" << tasks << " tasks, " << failures << " failures)\n";
+  return kExitOk;
+}
+
+int run_compare(const TimelineOptions& options, std::ostream& out, std::ostream& err) {
+  if (!ends_with(options.output, ".html") && !ends_with(options.output, ".htm")) {
+    err << kPrefix << "--compare writes an HTML page: give -o out.html\n";
+    return kExitBadInput;
+  }
+  report::Input inputs[2];
+  report::EpisodeData data[2];
+  for (int k = 0; k < 2; ++k) {
+    report::EpisodeSummary episode;
+    const std::string& db = k == 1 && !options.db_b.empty() ? options.db_b : options.db;
+    if (int code = open_episode(options.compare[k], db, inputs[k], episode, err); code >= 0) return code;
+    auto loaded = report::load_episode(inputs[k].db->handle(), episode.id);
+    if (!loaded) {
+      err << kPrefix << loaded.status().message() << "\n";
+      return exit_code_for(loaded.status());
+    }
+    data[k] = std::move(*loaded);
+  }
+  const report::EpisodeDiff diff = report::diff_episodes(data[0], data[1]);
+  return write_page(options, report::render_compare_html(data[0], data[1], diff),
+                    data[0].tasks.size() + data[1].tasks.size(),
+                    data[0].failures.size() + data[1].failures.size(), out, err);
 }
 
 }  // namespace
 
 int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream& err) {
   if (options.why && !options.check) {
-    err << "cramq timeline: --why explains the findings of --check; add --check\n";
+    err << kPrefix << "--why explains the findings of --check; add --check\n";
+    return kExitBadInput;
+  }
+  if (!options.compare.empty()) {
+    if (!options.episode.empty() || options.compare.size() != 2) {
+      err << kPrefix << "--compare takes the two episodes: cramq timeline --compare A B -o out.html\n";
+      return kExitBadInput;
+    }
+    return run_compare(options, out, err);
+  }
+  if (options.episode.empty()) {
+    err << kPrefix << "give an EPISODE (or --compare A B)\n";
     return kExitBadInput;
   }
   report::Input input;
-  std::optional<report::EpisodeSummary> episode;
-  // symlink_status: a symbolic link loop is an input (store::classify_input says so), not an episode
-  // name, and the non-throwing overload, so that no std::filesystem exception escapes (#14 item 18).
-  std::error_code ec;
-  if (std::filesystem::exists(std::filesystem::symlink_status(options.episode, ec))) {
-    auto opened = report::open_input(options.episode);
-    if (!opened) {
-      err << "cramq timeline: " << opened.status().message() << "\n";
-      return exit_code_for(opened.status());
-    }
-    input = std::move(*opened);
-    for (const std::string& w : input.warnings) err << "cramq timeline: warning: " << w << "\n";
-    auto episodes = report::list_episodes(input.db->handle());
-    if (!episodes) {
-      err << "cramq timeline: " << episodes.status().message() << "\n";
-      return exit_code_for(episodes.status());
-    }
-    if (episodes->size() != 1) {
-      err << "cramq timeline: " << options.episode << " holds " << episodes->size()
-          << " episodes; give one episode (UUID or name) and -d " << options.episode << "\n";
-      return kExitBadInput;
-    }
-    episode = episodes->front();
-  } else {
-    const std::string db_path = options.db.empty() ? store::kDefaultDatabaseName : options.db;
-    auto db = store::Database::open(db_path, store::OpenMode::kReadOnly);
-    if (!db) {
-      err << "cramq timeline: " << db.status().message() << "\n";
-      return exit_code_for(db.status());
-    }
-    input.db = std::move(*db);
-    auto found = report::find_episode(input.db->handle(), options.episode);
-    if (!found) {
-      err << "cramq timeline: " << db_path << ": " << found.status().message() << "\n";
-      return exit_code_for(found.status());
-    }
-    episode = *found;
-  }
+  report::EpisodeSummary episode;
+  if (int code = open_episode(options.episode, options.db, input, episode, err); code >= 0) return code;
 
   report::LoadOptions load;
   load.robot_path = true;
   load.max_path_points = options.max_path_points;
-  auto data = report::load_episode(input.db->handle(), episode->id, load);
+  auto data = report::load_episode(input.db->handle(), episode.id, load);
   if (!data) {
-    err << "cramq timeline: " << data.status().message() << "\n";
+    err << kPrefix << data.status().message() << "\n";
     return exit_code_for(data.status());
   }
   report::TimelineOptions render;
@@ -88,27 +149,16 @@ int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream
     check.explain = options.why;
     auto result = report::run_check({input.db.get()}, {}, check);
     if (!result) {
-      err << "cramq timeline: " << result.status().message() << "\n";
+      err << kPrefix << result.status().message() << "\n";
       return exit_code_for(result.status());
     }
     for (const report::CheckCase& c : result->cases) {
-      if (c.episode_uuid != episode->uuid) continue;
-      checks.push_back(report::timeline_check(c));
+      if (c.episode_uuid == episode.uuid) checks.push_back(report::timeline_check(c));
     }
   }
   const std::string text =
       html ? report::render_timeline_html(*data, checks, render) : report::render_timeline_svg(*data, render);
-  if (options.output.empty()) {
-    out << valid_utf8(text);
-    return kExitOk;
-  }
-  if (Status written = write_output_file(options.output, valid_utf8(text)); !written) {
-    err << "cramq timeline: " << written.message() << "\n";
-    return kExitFailure;
-  }
-  out << "wrote " << options.output << " (" << data->tasks.size() << " tasks, " << data->failures.size()
-      << " failures)\n";
-  return kExitOk;
+  return write_page(options, text, data->tasks.size(), data->failures.size(), out, err);
 }
 
 Command setup_timeline(CLI::App& app) {
@@ -116,8 +166,12 @@ Command setup_timeline(CLI::App& app) {
   Command command;
   CLI::App* sub =
       app.add_subcommand("timeline", "Draw one episode: task bars over time, occasions, robot path");
-  sub->add_option("EPISODE", options->episode, "UUID, UUID prefix or name (in -d DB), or a log file")
-      ->required();
+  sub->add_option("EPISODE", options->episode, "UUID, UUID prefix or name (in -d DB), or a log file");
+  sub->add_option(
+         "--compare", options->compare,
+         "A B: two episodes (as EPISODE) aligned as cramq diff aligns them, on one page (-o out.html)")
+      ->expected(2);
+  sub->add_option("--db-b", options->db_b, "With --compare: the database of B (default: -d)");
   sub->add_option("-d,--db", options->db, "Database (default: episodes.db)");
   sub->add_option("-o,--output", options->output, "out.svg or out.html (default: SVG on standard output)");
   sub->add_option("--width", options->width, "Width of the picture in px (default: 1400)")

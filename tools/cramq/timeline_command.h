@@ -1,4 +1,5 @@
-// `cramq timeline EPISODE [-d DB] [-o out.svg|out.html]`: a picture of one episode.
+// `cramq timeline EPISODE [-d DB] [-o out.svg|out.html]`: a picture of one episode;
+// `cramq timeline --compare A B -o out.html`: two episodes aligned.
 #pragma once
 
 #include <ostream>
@@ -18,6 +19,8 @@ struct TimelineOptions {
   bool check = false;  // HTML: run the error rules (as `cramq check`) and show this episode's results
   std::vector<std::string> rules;  // extra rule files for check
   bool no_library = false;
+  std::vector<std::string> compare;  // --compare A B: the two episodes, each as `episode`
+  std::string db_b;                  // with compare: B's database (default: db)
   bool why = false;  // with check: explain each finding (its evidence is highlighted on the page)
 };
 
