@@ -151,7 +151,7 @@ class ComparePage {
           "all</button><button id=\"fold-all\">fold all</button> <span id=\"view-range\"></span><span "
           "class=\"hint\">ctrl+wheel or wheel on the axis: zoom; drag: pan; double-click a bar: zoom to "
           "it</span></div>\n<div class=\"legend\">each row: <span class=\"sidekey\"><span "
-          "style=\"top:0\"></span>"
+          "style=\"top:0\"></span><span style=\"top:8px\"></span>"
           "</span>A above, B below; <span class=\"sw o-Done\"></span>Done<span class=\"sw "
           "o-Failed\"></span>Failed"
           "<span class=\"sw o-Evaporated\"></span>Evaporated<span class=\"sw o-unknown\"></span>never ended "

@@ -34,21 +34,22 @@ std::string find_chromium() {
   return "";
 }
 
-std::string unescape_html(std::string s) {
+std::string unescape_html(const std::string& s) {
+  static const std::pair<const char*, char> kEntities[] = {
+      {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&#39;", '\''}};
   std::string out;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '&') {
-      for (const auto& [entity, c] : std::map<std::string, char>{
-               {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&#39;", '\''}}) {
-        if (s.compare(i, entity.size(), entity) == 0) {
-          out += c;
-          i += entity.size() - 1;
-          goto next;
-        }
+    bool replaced = false;
+    for (const auto& entity : kEntities) {
+      const std::size_t n = std::char_traits<char>::length(entity.first);
+      if (s[i] == '&' && s.compare(i, n, entity.first) == 0) {
+        out += entity.second;
+        i += n - 1;
+        replaced = true;
+        break;
       }
     }
-    out += s[i];
-  next:;
+    if (!replaced) out += s[i];
   }
   return out;
 }
@@ -299,22 +300,34 @@ TEST_F(TimelineBrowser, ThousandTaskEpisodeFoldsZoomsPansAndShowsFailureRoutesAn
   EXPECT_TRUE(places.count("Table")) << r["places"].dump();
 }
 
-TEST_F(TimelineBrowser, TruncatedLogIsShownAsTruncatedWithUnfinishedTasksAndUnresolvedFailures) {
-  const std::string page = (dir_ / "crashed.html").string();
+TEST_F(TimelineBrowser, TruncatedLogIsShownAsTruncatedWithItsUnfinishedTasksHatchedAndOpen) {
+  const std::string page = (dir_ / "crashed.html").string(), db = (dir_ / "crashed.db").string();
   auto drawn = run_cramq({"timeline", "sample_logs/set-table-crashed.cramlog", "-o", page});
   ASSERT_EQ(drawn.exit_code, 0) << drawn.describe();
+  ASSERT_EQ(run_cramq({"import", "sample_logs/set-table-crashed.cramlog", "-d", db}).exit_code, 0);
+  std::map<std::int64_t, std::int64_t> raised_by;
+  const std::map<std::int64_t, Task> tasks = read_tasks(db, raised_by);
+  std::set<std::int64_t> unfinished;
+  for (const auto& entry : tasks) {
+    if (!entry.second.ended) unfinished.insert(entry.first);
+  }
+  ASSERT_FALSE(unfinished.empty());
   std::ifstream in(page);
   const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(html.find("<b>Truncated log.</b>"), std::string::npos);
-  EXPECT_NE(html.find("bar o-unknown open-end"), std::string::npos);
+  std::size_t hatched = 0;
+  for (auto at = html.find(" open-end\""); at != std::string::npos; at = html.find(" open-end\"", at + 1))
+    ++hatched;
+  EXPECT_EQ(hatched, unfinished.size());
 
   std::string console;
   const json r = self_test(dir_, page, console);
   ASSERT_TRUE(r.is_object());
   EXPECT_EQ(r["errors"], "");
   EXPECT_EQ(r["logEnd"], 1) << "the dashed line where the log ends";
-  // The top-level task never ended, so it starts open, and every unfinished task is visible.
-  EXPECT_GT(r["visible0"].size(), 1u);
+  // Every task that never ended is on screen when the page opens (their ancestors never ended either).
+  const std::set<std::int64_t> visible = as_set(r["visible0"]);
+  for (std::int64_t t : unfinished) EXPECT_TRUE(visible.count(t)) << tasks.at(t).label;
 }
 
 // #16 item 6: `cramq timeline --compare A B` on the recordings of docs/reports.md's diff example (the
@@ -368,6 +381,38 @@ TEST_F(TimelineBrowser, CompareAlignsTwoEpisodesAndMarksEveryDifferenceOfCramqDi
   EXPECT_GE(task_differences, 1u);
   EXPECT_NEAR(r["zoomBefore"]["span"].get<double>() / r["zoomAfter"]["span"].get<double>(), 2.25, 1e-6);
   EXPECT_LE(r["scrollWidth"].get<int>(), r["innerWidth"].get<int>());
+}
+
+// A behaviour-tree log written by BehaviorTree.CPP's own logger (data the page was not designed on):
+// a crashed run, imported by the btcpp reader, renders without script errors, unfolds to every task
+// and zooms.
+TEST_F(TimelineBrowser, BehaviourTreeLogOfACrashedRunRendersFoldsAndZooms) {
+  const fs::path source(CRAMQ_SOURCE_DIR);
+  fs::path log;
+  for (const fs::path& base : {source / "..", source / ".." / ".."}) {
+    if (fs::exists(base / "shared/real-logs/btcpp/set-table-7-crashed.btlog"))
+      log = base / "shared/real-logs/btcpp/set-table-7-crashed.btlog";
+  }
+  if (log.empty())
+    GTEST_SKIP() << "no BehaviorTree.CPP sample files beside the source tree (shared/real-logs)";
+  const std::string page = (dir_ / "bt.html").string();
+  auto drawn = run_cramq({"timeline", log.string(), "-o", page});
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.describe();
+  std::ifstream in(page);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("<b>Truncated log.</b>"), std::string::npos);
+  std::size_t rows = 0;
+  for (auto at = html.find("<div class=\"row\" data-task="); at != std::string::npos;
+       at = html.find("<div class=\"row\" data-task=", at + 1))
+    ++rows;
+  std::string console;
+  const json r = self_test(dir_, page, console);
+  ASSERT_TRUE(r.is_object());
+  EXPECT_EQ(r["errors"], "");
+  EXPECT_EQ(r["rows"], rows);
+  EXPECT_EQ(r["visibleAll"], rows);
+  EXPECT_NEAR(r["zoomBefore"]["span"].get<double>() / r["zoomAfter"]["span"].get<double>(), 2.25, 1e-6);
+  EXPECT_EQ(r["logEnd"], 1);
 }
 
 }  // namespace
