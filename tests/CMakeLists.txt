@@ -24,7 +24,7 @@ endfunction()
 
 add_subdirectory(common)
 
-foreach(component core log btcpp exec store datalog prolog report cli repl stdlib)
+foreach(component core log btcpp exec store datalog prolog report cli repl stdlib postgres)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt")
     add_subdirectory(${component})
   endif()

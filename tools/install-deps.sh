@@ -9,6 +9,9 @@ packages=(
   python3 libxml2-utils
   swi-prolog-nox  # the SWI-Prolog peer of tests/prolog and bench/race
   chromium  # headless browser: tests/report/timeline_browser_test.cpp drives the timeline page (--dump-dom)
+  # The PostgreSQL backend (#18): libpq to build against; the server (initdb, pg_ctl) for the
+  # throwaway clusters of tests/postgres; contrib for postgres_fdw.
+  libpq-dev postgresql postgresql-contrib
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,9 @@
 #include "cramq/store/database.h"
 
 #include "cramq/store/statement.h"
+#include "postgres/connection.h"
+#include "postgres/schema.h"
+#include "postgres/url.h"
 
 #include <sqlite3.h>
 #include <stdlib.h>  // mkstemps
@@ -182,7 +185,29 @@ Status check_tables(sqlite3* db, const std::string& path) {
 
 }  // namespace
 
+bool is_postgres_url(std::string_view name) {
+  return name.starts_with("postgresql://") || name.starts_with("postgres://");
+}
+
+Result<std::unique_ptr<Database>> Database::open_postgres(const std::string& url, OpenMode mode) {
+  CRAMQ_RETURN_IF_ERROR(postgres::check_url(url));
+  if (mode == OpenMode::kReadOnly) {
+    // Refused before connecting: the commands that read (query, check, diff, timeline, export, repl)
+    // run their SQL through SQLite's C API, which a PostgreSQL database does not have.
+    return Status::not_supported(url +
+                                 ": reading a PostgreSQL database is not supported yet; `cramq import` "
+                                 "writes to one (docs/postgresql.md)");
+  }
+  auto connection = postgres::Connection::connect(url, url);
+  if (!connection) return connection.status();
+  CRAMQ_RETURN_IF_ERROR(postgres::ensure_schema(**connection, mode == OpenMode::kCreate, schema_tables()));
+  std::unique_ptr<Database> db(new Database(nullptr, url, false, false));
+  db->pg_ = std::move(*connection);
+  return db;
+}
+
 Result<std::unique_ptr<Database>> Database::open(const std::string& path, OpenMode mode) {
+  if (is_postgres_url(path)) return open_postgres(path, mode);
   std::error_code ec;
   const bool exists = std::filesystem::exists(path, ec);
   if (mode != OpenMode::kCreate && !exists) {
@@ -253,7 +278,7 @@ Database::Database(sqlite3* db, std::string path, bool read_only, bool delete_on
     : db_(db), path_(std::move(path)), read_only_(read_only), delete_on_close_(delete_on_close) {}
 
 Database::~Database() {
-  sqlite3_close_v2(db_);
+  if (db_ != nullptr) sqlite3_close_v2(db_);
   if (delete_on_close_) {
     std::error_code ec;
     for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(path_ + suffix, ec);
@@ -261,6 +286,7 @@ Database::~Database() {
 }
 
 Status Database::exec(const std::string& sql) {
+  if (pg_) return pg_->exec(sql);
   return exec_sql(db_, sql, path_);
 }
 

@@ -15,6 +15,7 @@
 
 #include "cramq/store/statement.h"
 #include "derived.h"
+#include "postgres/import.h"
 #include "term_interner.h"
 
 namespace cramq::store {
@@ -1038,6 +1039,15 @@ source::SourceOptions source_options(const ImportOptions& opts) {
 }  // namespace
 
 Result<ImportOutcome> import_log(Database& db, const std::string& log_path, const ImportOptions& opts) {
+  if (db.backend() == Backend::kPostgres) {
+    Result<std::vector<ImportOutcome>> outcomes = postgres::import_file(db, log_path, opts);
+    if (!outcomes) return outcomes.status();
+    if (outcomes->size() != 1) {
+      return Status::invalid_argument(log_path + ": holds " + std::to_string(outcomes->size()) +
+                                      " episodes; import it with import_file");
+    }
+    return std::move(outcomes->front());
+  }
   Result<std::unique_ptr<source::EpisodeSource>> source = source::open_source(log_path, source_options(opts));
   if (!source) return in_file(source.status(), log_path);
   if ((*source)->episodes() != 1) {
@@ -1050,6 +1060,7 @@ Result<ImportOutcome> import_log(Database& db, const std::string& log_path, cons
 
 Result<std::vector<ImportOutcome>> import_file(Database& db, const std::string& path,
                                                const ImportOptions& opts) {
+  if (db.backend() == Backend::kPostgres) return postgres::import_file(db, path, opts);
   Result<std::unique_ptr<source::EpisodeSource>> source = source::open_source(path, source_options(opts));
   if (!source) return in_file(source.status(), path);
   std::vector<ImportOutcome> outcomes;

@@ -124,6 +124,18 @@ Status record_term_shapes(Database& database) {
 }  // namespace
 
 Status Database::update_planner_statistics() {
+  if (backend() == Backend::kPostgres) {
+    // The server's own statistics (pg_stats: row counts, distinct values, most common values and
+    // their frequencies) take the place of sqlite_stat1 and column_values. term_shapes has no
+    // counterpart there and is rewritten as on SQLite, in one transaction under a lock, so that
+    // concurrent importers finishing at once do not insert the same rows.
+    CRAMQ_RETURN_IF_ERROR(exec("ANALYZE"));
+    CRAMQ_RETURN_IF_ERROR(exec("BEGIN; SELECT pg_advisory_xact_lock(7301851)"));
+    Status status = record_term_shapes(*this);
+    if (status) status = exec("COMMIT");
+    if (!status) (void)exec("ROLLBACK");
+    return status;
+  }
   // Exact counts everywhere but the pose samples: sampled statistics read a prefix of each index, and
   // a prefix is not a sample (the NULL parents of the top-level tasks sort first in tasks_by_parent,
   // and made every task look like it had 500 children). Reading the other tables takes about a second
@@ -141,6 +153,7 @@ Status Database::update_planner_statistics() {
 }
 
 Status Database::compact() {
+  if (backend() == Backend::kPostgres) return exec("VACUUM ANALYZE");
   return exec("VACUUM");
 }
 

@@ -1,5 +1,6 @@
-// cramq::store::Database — one open SQLite episode database (schema: src/store/schema.sql,
-// documented in docs/schema.md).
+// cramq::store::Database — one open episode database: an SQLite file (schema: src/store/schema.sql,
+// documented in docs/schema.md) or a PostgreSQL database named by a URL (schema:
+// src/store/postgres/schema.sql, docs/postgresql.md). Every command opens its database here.
 //
 // The database is a rebuildable index of the logs, which stay the source of truth. Every connection is
 // put in WAL mode (readers run while an import writes) with a busy timeout, so that two importer
@@ -11,11 +12,22 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "cramq/core/status.h"
 #include "cramq/store/statement.h"
 
 namespace cramq::store {
+
+namespace postgres {
+class Connection;
+}
+
+enum class Backend { kSqlite, kPostgres };
+
+// True when `name` is a PostgreSQL URL (`postgresql://...` or `postgres://...`, libpq's connection
+// URI) rather than a file path.
+bool is_postgres_url(std::string_view name);
 
 // The schema version this cramq writes and reads (PRAGMA user_version).
 inline constexpr int kSchemaVersion = 3;
@@ -33,7 +45,18 @@ enum class OpenMode {
 
 class Database {
  public:
-  // Opens `path`. Errors:
+  // Opens `path`: an SQLite file, or a PostgreSQL database when is_postgres_url(path).
+  // PostgreSQL: the URL is handed to libpq, so user, host (a socket directory for a Unix socket),
+  // port, database and libpq's parameters work as documented there, and credentials come from libpq's
+  // usual places (PGPASSFILE / ~/.pgpass, PGSERVICE, PG* environment variables). Errors:
+  //  - InvalidArgument: the URL holds a password ("the command line is visible in `ps`"; the message
+  //    does not repeat the URL), or libpq cannot parse it;
+  //  - IOError: the server cannot be reached or refuses the connection;
+  //  - NotSupported: kReadOnly (the query engine does not run on PostgreSQL yet: only `cramq import`
+  //    writes to it), or a schema version other than kSchemaVersion;
+  //  - InvalidArgument: a database with tables that are not cramq's, or empty without kCreate.
+  // kCreate creates the schema in an empty database (one transaction under an advisory lock, so that
+  // concurrent importers creating it at once do not collide). SQLite errors:
   //  - NotFound: the file does not exist (kReadOnly, kReadWrite);
   //  - NotSupported: user_version is newer than kSchemaVersion ("database schema version 7 is newer
   //    than this cramq (1); use a newer cramq or re-import the logs into a new file");
@@ -54,16 +77,25 @@ class Database {
 
   // The SQLite connection, for code that must use the C API itself (the query engine registers
   // functions and an authorizer on it). Prefer prepare() and exec().
+  // nullptr for a PostgreSQL database.
   sqlite3* handle() const { return db_; }
+  Backend backend() const { return pg_ ? Backend::kPostgres : Backend::kSqlite; }
+  // The PostgreSQL connection (nullptr for SQLite); valid while the Database lives.
+  postgres::Connection* postgres() const { return pg_.get(); }
   // The file's schema version (kSchemaVersion: open() refuses every other).
   int schema_version() const { return kSchemaVersion; }
 
   // A prepared statement on this connection; valid while the Database lives.
-  Result<Statement> prepare(std::string_view sql) { return Statement::make(db_, sql); }
+  // NotSupported on PostgreSQL (statements there go through postgres()).
+  Result<Statement> prepare(std::string_view sql) {
+    if (db_ == nullptr) return Status::not_supported(path_ + ": SQLite statement on a PostgreSQL database");
+    return Statement::make(db_, sql);
+  }
   const std::string& path() const { return path_; }
   bool read_only() const { return read_only_; }
 
-  // Runs one or more SQL statements that return no rows we need (DDL, PRAGMA, BEGIN/COMMIT). Only for
+  // Runs one or more SQL statements that return no rows we need (DDL, PRAGMA, BEGIN/COMMIT), on
+  // either backend (so in that backend's dialect). Only for
   // SQL written in cramq's code: never for text built from input.
   // Error messages carry SQLite's message and the path.
   Status exec(const std::string& sql);
@@ -74,7 +106,7 @@ class Database {
   // 1,000 episodes. Without them the
   // planner cannot tell that tasks_by_goal matches thousands of rows per goal and task_closure's
   // primary key one, and picks quadratic join orders for the compiled queries. The importers call it
-  // after each batch.
+  // after each batch. PostgreSQL: ANALYZE (the server's own statistics, pg_stats).
   Status update_planner_statistics();
 
   // Rewrites the file (VACUUM) so that each table's and index's pages are contiguous. An import writes
@@ -82,12 +114,14 @@ class Database {
   // scattered over the file: race Q1 (1,000 episodes) took 35.3 ms in-process and 81 ms as a process
   // before, 32.8 and 75 ms after (medians, alternating runs). Takes about the time of writing the file
   // once (7 s for 1.3 GB) and needs that much free space; worth it after a bulk import, not after each
-  // episode.
+  // episode. PostgreSQL: VACUUM ANALYZE.
   Status compact();
 
  private:
   Database(sqlite3* db, std::string path, bool read_only, bool delete_on_close);
+  static Result<std::unique_ptr<Database>> open_postgres(const std::string& url, OpenMode mode);
   sqlite3* db_ = nullptr;
+  std::unique_ptr<postgres::Connection> pg_;
   std::string path_;
   bool read_only_ = false;
   bool delete_on_close_ = false;

@@ -1,9 +1,9 @@
 // What a command accepts as the episodes to work on, opened as one database: a cramq database file
-// (opened read-only), a log file (a cramq log or a behaviour-tree .btlog/.btdb), or a directory of
-// logs (such files directly inside it). Logs are
-// imported into a temporary database (import_to_temporary) deleted when the OpenedInput is destroyed.
-// Used by `query`, `repl`, `check`, `diff` and `timeline`, so that they accept the same inputs and say
-// the same thing about bad ones. Never throws, never prints.
+// or a PostgreSQL URL (is_postgres_url; opened read-only), a log file (a cramq log or a behaviour-tree
+// .btlog/.btdb), or a directory of logs (such files directly inside it). Logs are imported into a temporary
+// database (import_to_temporary) deleted when the OpenedInput is destroyed. Used by `query`, `repl`, `check`,
+// `diff` and `timeline`, so that they accept the same inputs and say the same thing about bad ones. Never
+// throws, never prints.
 //
 // Every path is classified before anything is opened, with one message and one status each (all of
 // them bad input, exit 2 in the CLI): NotFound for a missing path or a dangling symbolic link,
