@@ -215,6 +215,33 @@ TEST(PostgresImport, SecondImportIsAlreadyPresentAndReplaceKeepsTheEpisode) {
   expect_same(before, postgres_dump(url));
 }
 
+// #18 item 2: an episode the server refuses part-way (here a constraint on poses, checked after the
+// tasks, failures and designators were copied) leaves none of its rows; the import says why, once.
+TEST(PostgresImport, EpisodeRefusedPartWayLeavesNoneOfItsRows) {
+  const std::string url = pg::fresh_database("cramq_atomic");
+  ProcessResult first =
+      run_cramq({"import", CRAMQ_SOURCE_DIR "/sample_logs/set-table-clean.cramlog", "-d", url});
+  ASSERT_EQ(first.exit_code, 0) << first.describe();
+  PGconn* conn = pg::connect(url);
+  const pg::Dump before = pg::dump(conn);
+  PQclear(PQexec(conn, "ALTER TABLE poses ADD CONSTRAINT refuse_new CHECK (episode = 1)"));
+  const std::string log = CRAMQ_SOURCE_DIR "/sample_logs/set-table-bug.cramlog";
+  ProcessResult r = run_cramq({"import", log, "-d", url});
+  EXPECT_EQ(r.exit_code, 3) << r.describe();
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.describe();
+  EXPECT_NE(r.err.find(log + ": "), std::string::npos) << r.describe();
+  EXPECT_NE(r.err.find("refuse_new"), std::string::npos) << r.describe();
+  EXPECT_EQ(pg::scalar(conn, "SELECT count(*) FROM episodes"), "1");
+  EXPECT_EQ(pg::scalar(conn, "SELECT count(DISTINCT episode) FROM tasks"), "1");
+  // Terms the refused episode interned may stay (shared, never deleted); no table of rows changed.
+  pg::Dump after = pg::dump(conn);
+  PQfinish(conn);
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    if (before[i].first.rfind("term", 0) == 0) continue;
+    EXPECT_EQ(after[i].second, before[i].second) << before[i].first;
+  }
+}
+
 // #18 item 2: 8 importers at once, overlapping logs, no error and no lost episode, and a reader that
 // never sees an episode without all its tasks and events.
 TEST(PostgresImport, EightConcurrentImportersLoseNothingAndReadersSeeWholeEpisodes) {

@@ -67,7 +67,9 @@ Status Connection::error(const PGresult* result, const std::string& sql) const {
       code.rfind("53", 0) == 0 || code == "55P03" || code == "57014") {
     return code == "57014" ? Status::timeout(text) : Status::io_error(text);
   }
-  if (code.rfind("22", 0) == 0 || code.rfind("23", 0) == 0) return Status::invalid_argument(text);
+  // A data exception is the log's bytes (a name that is not UTF-8, say): bad input. A constraint the
+  // server enforces beyond cramq's schema is the server refusing, not the log being bad.
+  if (code.rfind("22", 0) == 0) return Status::invalid_argument(text);
   return Status::internal(text);
 }
 

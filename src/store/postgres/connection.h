@@ -46,8 +46,9 @@ class Connection {
   PGconn* get() const { return conn_; }
   const std::string& display() const { return display_; }
   // A Status for a failed libpq call or result: IOError for a lost connection or a serialization or
-  // lock failure, InvalidArgument for data errors, Internal otherwise; the message names the server's
-  // SQLSTATE reason and the statement's first characters.
+  // lock failure, Timeout for a cancelled statement, InvalidArgument for data exceptions (SQLSTATE
+  // class 22, e.g. text that is not UTF-8), Internal otherwise (a constraint the server adds); the message
+  // names the server's SQLSTATE reason and the statement's first characters.
   Status error(const PGresult* result, const std::string& sql) const;
 
  private:
