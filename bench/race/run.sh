@@ -11,7 +11,7 @@
 # Defaults: 300 set-table episodes (and 30) with 6 objects; 30 deep episodes (and 3) of at least 10,000
 # tasks; 5 runs; 20 s timeout per compiled run, per process and per naive Prolog query; build dir
 # build-race, work dir /tmp/cramq-race. Writes the logs (`cramq record`, corpus_gen), imports them with
-# `cramq import --compact`, exports them with `cramq export --prolog`, then measures (medians of R runs,
+# `cramq import --compact`, exports them with `cramq export`, then measures (medians of R runs,
 # answer counts, peak memory):
 #   hand      bench/race/sql/CORPUS/qN.sql (else bench/race/sql/qN.sql) on the database: the hand-written
 #             SQL tuned for that corpus (race_sql, in-process SQLite)
@@ -89,7 +89,7 @@ prepare_corpus() {  # $1 = label (record-* or deep-*), $2 = episodes
     t0=$SECONDS
     "$cramq" import --compact -d "$dir/episodes.db" "$dir/logs" >/dev/null
     echo "[$label] imported in $((SECONDS - t0)) s; exporting Prolog facts" >&2
-    "$cramq" export --prolog "$dir/episodes.db" -o "$dir/facts.pl" -q
+    "$cramq" export "$dir/episodes.db" -o "$dir/facts.pl" -q
     # 1,000 query times spread over the episodes: episode i mod n, at a fixed fraction of its duration.
     sqlite3 -csv "$dir/episodes.db" "
       WITH RECURSIVE k(i) AS (SELECT 0 UNION ALL SELECT i + 1 FROM k WHERE i < 999),

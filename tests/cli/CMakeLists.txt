@@ -9,3 +9,11 @@ cramq_add_test(NAME cli_input_tests SOURCES input_files_test.cpp LABELS cli)
 # #14 items 13 and 9: escapes and invalid UTF-8 from logs in the CLI's output.
 cramq_add_test(NAME cli_display_tests SOURCES display_text_test.cpp
   LIBS cramq_fixture_db nlohmann_json::nlohmann_json LABELS cli)
+
+# #16 item 1: the conventions of docs/cli.md in every subcommand, through the real binary.
+cramq_add_test(NAME cli_conventions_tests SOURCES conventions_test.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS cli)
+
+# #16 item 5: bash completion driven in a real bash, man pages rendered by man.
+cramq_add_test(NAME cli_completion_tests SOURCES completion_test.cpp LABELS cli)
+add_dependencies(cli_completion_tests cramq_man)

@@ -26,4 +26,9 @@ if [[ "$answer" != *"-,Yes,Too"* ]]; then
   echo "install test: the installed cramq did not load its installed library and -L: $answer" >&2
   exit 1
 fi
+# #16 item 5: the man pages and the bash completion are installed where man and bash-completion look.
+for page in cramq.1 cramq-query.1 cramq-import.1; do
+  [[ -s "$work/prefix/share/man/man1/$page" ]] || { echo "install test: $page not installed" >&2; exit 1; }
+done
+[[ -s "$work/prefix/share/bash-completion/completions/cramq" ]] || { echo "install test: no bash completion" >&2; exit 1; }
 echo "install test: ok"

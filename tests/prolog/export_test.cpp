@@ -214,12 +214,13 @@ TEST_F(PrologExport, MissingDatabaseIsBadInputWithThePath) {
   EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1);
 }
 
-TEST_F(PrologExport, FormatFlagIsRequired) {
+// #16 item 1: Prolog is the only format, so --prolog may be left out.
+TEST_F(PrologExport, WithoutTheFormatFlagPrologIsWritten) {
   std::ostringstream out, err;
   cli::ExportOptions options;
   options.database = db_path_;
-  EXPECT_EQ(cli::run_export(options, out, err), cli::kExitBadInput);
-  EXPECT_NE(err.str().find("--prolog"), std::string::npos);
+  EXPECT_EQ(cli::run_export(options, out, err), cli::kExitOk) << err.str();
+  EXPECT_NE(out.str().find("task(1, "), std::string::npos) << out.str().substr(0, 400);
 }
 
 TEST_F(PrologExport, NewerSchemaIsRefusedAndLeavesNoOutputFile) {

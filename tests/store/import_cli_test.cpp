@@ -44,9 +44,48 @@ TEST(ImportCli, ImportsALogIntoANewDatabaseQuietly) {
   testing::write_pose_log(log, 1, 3, 100);
   ProcessResult run = run_cramq_shell("import " + q(log) + " -d " + q(db));
   EXPECT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_NE(run.out.find("imported " + log + ": episode 1 ("), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find("1 imported, 0 already present, 0 failed"), std::string::npos) << run.out;
+  // #16 item 3: one summary line by default, the per-episode lines only with -v.
+  EXPECT_EQ(run.out, "1 imported, 0 already present, 0 failed; database " + db + "\n");
   EXPECT_EQ(run.err, "");  // stderr is not a terminal: no progress bar
+  EXPECT_EQ(episodes_in(db), 1);
+  ProcessResult verbose = run_cramq_shell("import -v --replace " + q(log) + " -d " + q(db));
+  EXPECT_NE(verbose.out.find("replaced " + log + ": episode 1 ("), std::string::npos) << verbose.out;
+  EXPECT_EQ(run_cramq_shell("import -q " + q(log) + " -d " + q(db)).out, "");
+}
+
+// #16 item 3: a re-run over many logs says "already present" once, as a count.
+TEST(ImportCli, ReimportOfManyLogsIsOneLine) {
+  TempDir dir;
+  const std::string db = dir.file("x.db");
+  std::filesystem::create_directories(dir.file("logs"));
+  for (std::uint8_t i = 0; i < 12; ++i)
+    testing::write_pose_log(dir.file("logs/" + std::to_string(i) + ".cramlog"),
+                            static_cast<std::uint8_t>(i + 1), 1, 10);
+  ASSERT_EQ(run_cramq_shell("import " + q(dir.file("logs")) + " -d " + q(db)).exit_code, 0);
+  ProcessResult again = run_cramq_shell("import " + q(dir.file("logs")) + " -d " + q(db));
+  EXPECT_EQ(again.exit_code, 0);
+  EXPECT_EQ(again.out,
+            "0 imported, 12 already present (--replace imports them again), 0 failed; database " + db + "\n");
+  ProcessResult records = run_cramq_shell("import --format jsonl " + q(dir.file("logs")) + " -d " + q(db));
+  EXPECT_EQ(std::count(records.out.begin(), records.out.end(), '\n'), 12) << records.out;
+  EXPECT_NE(records.out.find("\"status\":\"already present\""), std::string::npos) << records.out;
+}
+
+// #16 item 3: an import that stores nothing leaves no database file it created (it left an empty
+// x.db); one that was there before stays.
+TEST(ImportCli, FailedImportLeavesNoFileItCreated) {
+  TempDir dir;
+  const std::string junk = dir.file("junk.cramlog"), db = dir.file("x.db");
+  testing::write_file(junk, std::vector<char>(500, 'j'));
+  ProcessResult run = run_cramq_shell("import " + q(junk) + " -d " + q(db));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("cramq import: error: " + junk + ": not a cramq log"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(db));
+  EXPECT_FALSE(std::filesystem::exists(db + "-wal"));
+  const std::string log = dir.file("a.cramlog");
+  testing::write_pose_log(log, 1, 1, 10);
+  ASSERT_EQ(run_cramq_shell("import " + q(log) + " -d " + q(db)).exit_code, 0);
+  EXPECT_EQ(run_cramq_shell("import " + q(junk) + " -d " + q(db)).exit_code, 2);
   EXPECT_EQ(episodes_in(db), 1);
 }
 
@@ -66,11 +105,11 @@ TEST(ImportCli, ReimportIsANoOpAndReplaceImportsAgain) {
   const std::string log = dir.file("a.cramlog"), db = dir.file("x.db");
   testing::write_pose_log(log, 1, 3, 100);
   ASSERT_EQ(run_cramq_shell("import " + q(log) + " -d " + q(db)).exit_code, 0);
-  ProcessResult again = run_cramq_shell("import " + q(log) + " -d " + q(db));
+  ProcessResult again = run_cramq_shell("import -v " + q(log) + " -d " + q(db));
   EXPECT_EQ(again.exit_code, 0);
   EXPECT_NE(again.out.find("already present " + log), std::string::npos) << again.out;
-  EXPECT_NE(again.out.find("use --replace"), std::string::npos);
-  ProcessResult replaced = run_cramq_shell("import --replace " + q(log) + " -d " + q(db));
+  EXPECT_NE(again.out.find("--replace imports them again"), std::string::npos);
+  ProcessResult replaced = run_cramq_shell("import -v --replace " + q(log) + " -d " + q(db));
   EXPECT_EQ(replaced.exit_code, 0) << replaced.err;
   EXPECT_NE(replaced.out.find("replaced " + log + ": episode 1"), std::string::npos) << replaced.out;
   EXPECT_EQ(episodes_in(db), 1);
@@ -93,7 +132,7 @@ TEST(ImportCli, CompactLeavesTheSameRowsInAFileWithoutFreePages) {
     before = testing::table_counts((*opened)->handle());
     ASSERT_GT(count((*opened)->handle(), "PRAGMA freelist_count"), 0);
   }
-  ProcessResult run = run_cramq_shell("import --compact " + q(a) + " -d " + q(db));
+  ProcessResult run = run_cramq_shell("import -v --compact " + q(a) + " -d " + q(db));
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("compacted " + db), std::string::npos) << run.out;
   auto opened = Database::open(db, OpenMode::kReadOnly);
@@ -153,7 +192,7 @@ TEST(ImportCli, BadLogGetsOneErrorLineAndTheOthersStillImport) {
   const std::string good = dir.file("good.cramlog"), junk = dir.file("junk.cramlog"), db = dir.file("x.db");
   testing::write_pose_log(good, 1, 2, 50);
   testing::write_file(junk, std::vector<char>(500, 'j'));
-  ProcessResult run = run_cramq_shell("import " + q(junk) + " " + q(good) + " " +
+  ProcessResult run = run_cramq_shell("import -v " + q(junk) + " " + q(good) + " " +
                                       q(dir.file("missing.cramlog")) + " -d " + q(db));
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("cramq import: error: " + junk + ": not a cramq log"), std::string::npos) << run.err;
@@ -171,7 +210,7 @@ TEST(ImportCli, TruncatedLogIsImportedWithAWarningAndExitZero) {
   std::vector<char> bytes = testing::read_file(full);
   bytes.resize(bytes.size() / 2);
   testing::write_file(torn, bytes);
-  ProcessResult run = run_cramq_shell("import " + q(torn) + " -d " + q(db));
+  ProcessResult run = run_cramq_shell("import -v " + q(torn) + " -d " + q(db));
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find(", truncated"), std::string::npos) << run.out;
   EXPECT_NE(run.err.find("cramq import: warning: " + torn + ": truncated: imported the "), std::string::npos)
@@ -186,7 +225,7 @@ TEST(ImportCli, DamagedLogIsImportedButReportedAsAnErrorWithExitTwo) {
   for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 32; ++i)
     bytes[i] = static_cast<char>(bytes[i] ^ 0x5a);
   testing::write_file(bad, bytes);
-  ProcessResult run = run_cramq_shell("import " + q(bad) + " -d " + q(db));
+  ProcessResult run = run_cramq_shell("import -v " + q(bad) + " -d " + q(db));
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("cramq import: error: " + bad + ": damaged: "), std::string::npos) << run.err;
   EXPECT_NE(run.out.find(", damaged"), std::string::npos) << run.out;

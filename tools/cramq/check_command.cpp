@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdint>
 #include <fstream>
 #include <memory>
 
@@ -10,17 +11,27 @@
 #include "cramq/report/check.h"
 #include "cramq/report/check_html.h"
 #include "cramq/report/inputs.h"
+#include "cramq/store/database.h"
 #include "exit_codes.h"
 #include "output.h"
+#include "records.h"
 
 namespace cramq::cli {
 namespace {}  // namespace
 
 int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err) {
+  auto format = resolve_record_format(options.records);
+  if (!format) {
+    err << "cramq check: " << format.status().message() << "\n";
+    return kExitBadInput;
+  }
+  std::vector<std::string> paths = options.inputs;
+  if (!options.db.empty()) paths.insert(paths.begin(), options.db);
+  if (paths.empty()) paths.push_back(store::kDefaultDatabaseName);
   std::vector<report::Input> inputs;
   std::vector<store::Database*> databases;
   std::vector<std::string> sources;
-  for (const std::string& path : options.inputs) {
+  for (const std::string& path : paths) {
     auto input = report::open_input(path);
     if (!input) {
       err << "cramq check: " << input.status().message() << "\n";
@@ -45,7 +56,7 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
   check.library_dirs = options.library_dirs;
   check.load_library = !options.no_library;
   check.explain = options.why;
-  const bool bar = options.progress && ::isatty(STDERR_FILENO);
+  const bool bar = options.progress && !options.verbosity.quiet && ::isatty(STDERR_FILENO);
   if (bar) {
     check.progress = [&err](std::size_t done, std::size_t total) {
       const std::size_t width = 30;
@@ -84,18 +95,53 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
     }
   }
 
-  std::size_t shown = 0;
-  for (const report::CheckCase& c : report.cases) {
-    for (const report::Finding& f : c.findings) {
-      if (f.accepted) continue;
-      if (++shown > 50) continue;
-      out << display_text(c.episode_name) << ": " << display_text(f.answer)
-          << (f.t >= 0 ? " at " + format_time(f.t) : std::string()) << "\n";
+  Status written = write_output(options.records.output, out, [&](std::ostream& sink) {
+    if (*format == RecordFormat::kJson) {
+      sink << report::format_check_json(report);
+      return Status::ok();
     }
+    if (*format != RecordFormat::kTable) {
+      std::vector<Record> records;
+      for (const report::CheckCase& c : report.cases) {
+        for (const report::Finding& f : c.findings) {
+          Record r;
+          r["episode"] = valid_utf8(c.episode_name);
+          r["uuid"] = c.episode_uuid;
+          r["rule"] = c.rule;
+          r["answer"] = valid_utf8(f.answer);
+          r["t_ns"] = f.t >= 0 ? Record(f.t) : Record(nullptr);
+          r["accepted"] = f.accepted;
+          records.push_back(std::move(r));
+        }
+      }
+      write_records(*format, records, sink);
+      return Status::ok();
+    }
+    const bool colour = options.colour && options.records.output.empty();
+    std::size_t shown = 0;
+    const std::size_t cap = options.verbosity.verbose ? SIZE_MAX : 50;
+    for (const report::CheckCase& c : report.cases) {
+      for (const report::Finding& f : c.findings) {
+        if (f.accepted) continue;
+        if (++shown > cap) continue;
+        sink << paint(colour, Colour::kBold, display_text(c.episode_name)) << ": "
+             << paint(colour, Colour::kRed, display_text(f.answer))
+             << (f.t >= 0 ? " at " + format_time(f.t) : std::string()) << "\n";
+      }
+    }
+    if (shown > cap) sink << "... " << shown - cap << " more findings (-v shows all)\n";
+    if (!options.verbosity.quiet) {
+      sink << report.episodes << " episodes, " << report.rules.size() << " error rules: "
+           << paint(colour && report.new_findings() > 0, Colour::kRed,
+                    std::to_string(report.new_findings()) + " new findings")
+           << ", " << report.accepted_findings() << " accepted by the baseline\n";
+    }
+    return Status::ok();
+  });
+  if (!written) {
+    err << "cramq check: " << written.message() << "\n";
+    return kExitFailure;
   }
-  if (shown > 50) out << "... " << shown - 50 << " more findings\n";
-  out << report.episodes << " episodes, " << report.rules.size() << " error rules: " << report.new_findings()
-      << " new findings, " << report.accepted_findings() << " accepted by the baseline\n";
   if (!options.write_baseline.empty()) return kExitOk;  // every finding is now accepted
   return report.new_findings() > 0 ? kExitFindings : kExitOk;
 }
@@ -105,21 +151,28 @@ Command setup_check(CLI::App& app) {
   Command command;
   CLI::App* sub =
       app.add_subcommand("check", "Run every error rule (name ending in Error) over every episode");
-  sub->add_option("INPUT", options->inputs, "Databases, log files or directories of logs")->required();
+  sub->add_option("INPUT", options->inputs,
+                  "Databases, log files or directories of logs (default: episodes.db)");
+  add_database_option(*sub, options->db, "An episode database (one more input)");
+  add_record_output(*sub, options->records);
   sub->add_option("--rules", options->rules, "Extra rule files (.dl)");
   sub->add_option("-L,--lib,--library-dir", options->library_dirs,
                   "add a rule directory before the standard library (repeatable, in order)");
   sub->add_flag("--no-lib,--no-library", options->no_library, "Do not load the standard library of rules");
   sub->add_flag("--why", options->why, "Explain each finding (its rule, facts and intervals) in the reports");
   sub->add_option("--junit", options->junit, "Write JUnit XML here");
-  sub->add_option("--json", options->json, "Write JSON here");
+  sub->add_option("--json", options->json, "Write the JSON report here (as -o FILE.json)")->type_name("FILE");
   sub->add_option("--markdown", options->markdown, "Write a Markdown summary here (a CI job summary)");
   sub->add_option("--baseline", options->baseline, "Accepted findings: they do not fail the run");
   sub->add_option("--write-baseline", options->write_baseline,
                   "Write every current finding as a baseline file");
   sub->add_option("--html", options->html_dir, "Write a timeline page per episode and an index.html here");
+  add_verbosity(*sub, options->verbosity);
   command.app = sub;
-  command.run = [options](std::ostream& out, std::ostream& err) { return run_check(*options, out, err); };
+  command.run = [options](std::ostream& out, std::ostream& err) {
+    options->colour = detect_terminal().colour_out;
+    return run_check(*options, out, err);
+  };
   return command;
 }
 

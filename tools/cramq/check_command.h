@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command.h"
+#include "conventions.h"
 
 namespace cramq::cli {
 
@@ -20,6 +21,10 @@ struct CheckOptions {
   std::string write_baseline;         // write every current finding as the new baseline
   std::string html_dir;               // one timeline page per episode, and index.html
   bool progress = true;               // a progress bar when stderr is a terminal
+  std::string db;                     // -d: one more input, the database
+  RecordOutput records;  // the findings: table (text), csv/jsonl (one per finding), json (report)
+  Verbosity verbosity;   // -q: findings only, no summary; -v: every finding, not the first 50
+  bool colour = false;   // colour the findings on `out`
 };
 
 int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err);

@@ -4,13 +4,15 @@
 #include <vector>
 
 #include "commands.h"
+#include "conventions.h"
 #include "exit_codes.h"
 #include "output.h"
 
 namespace cramq::cli {
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CLI::App app{"cramq: record, import and query robot plan execution logs"};
+  CLI::App app{"cramq: record, import and query robot plan execution logs", "cramq"};
+  app.formatter(make_formatter());  // before the subcommands: they copy it
   app.require_subcommand(0, 1);
   app.set_version_flag("--version", std::string("cramq ") + CRAMQ_VERSION);
 
@@ -30,6 +32,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   commands.push_back(setup_timeline(app));
   commands.push_back(setup_stats(app));
   commands.push_back(setup_version_info(app));
+  commands.push_back(setup_completion(app));
+  commands.push_back(setup_man(app));
+  commands.push_back(setup_help(app));
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   if (!reversed.empty()) reversed.pop_back();  // the program name

@@ -20,5 +20,8 @@ Command setup_diff(CLI::App& app);
 Command setup_timeline(CLI::App& app);
 Command setup_stats(CLI::App& app);
 Command setup_version_info(CLI::App& app);
+Command setup_completion(CLI::App& app);  // `cramq completion bash|zsh|fish`
+Command setup_man(CLI::App& app);         // `cramq man` (hidden): man pages for the build
+Command setup_help(CLI::App& app);        // `cramq help [COMMAND]`, over every command set up before it
 
 }  // namespace cramq::cli

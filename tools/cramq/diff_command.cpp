@@ -10,6 +10,7 @@
 #include "cramq/report/inputs.h"
 #include "cramq/store/database.h"
 #include "exit_codes.h"
+#include "records.h"
 
 namespace cramq::cli {
 namespace {
@@ -95,9 +96,43 @@ Status pick_single(Side& side) {
   return Status::ok();
 }
 
+// The category word of each difference line in colour: what B lacks red, what B adds green, the rest
+// yellow.
+std::string colour_diff(bool on, const std::string& text) {
+  if (!on) return text;
+  std::string result;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    if (line.rfind("  ", 0) == 0 && line.size() > 2 && line[2] != ' ') {
+      const std::size_t word_end = line.find(' ', 2);
+      const std::string word =
+          line.substr(2, word_end == std::string::npos ? std::string::npos : word_end - 2);
+      const Colour colour = word == "missing" ? Colour::kRed
+                            : word == "added" ? Colour::kGreen
+                                              : Colour::kYellow;
+      line = "  " + paint(true, colour, word) + (word_end == std::string::npos ? "" : line.substr(word_end));
+    } else if (!line.empty()) {
+      line = paint(true, Colour::kBold, line);
+    }
+    result += line;
+    if (end < text.size()) result += '\n';
+    pos = end + 1;
+  }
+  return result;
+}
+
 }  // namespace
 
 int run_diff(const DiffOptions& options, std::ostream& out, std::ostream& err) {
+  auto format = resolve_record_format(options.records);
+  if (!format) {
+    err << "cramq diff: " << format.status().message() << "\n";
+    return kExitBadInput;
+  }
+  if (options.json) format = RecordFormat::kJson;
   report::DiffOptions diff_options;
   if (Status s = parse_threshold(options.duration_threshold, diff_options); !s) {
     err << "cramq diff: " << s.message() << "\n";
@@ -151,9 +186,44 @@ int run_diff(const DiffOptions& options, std::ostream& out, std::ostream& err) {
   }
   // Names and goals come from logs: valid UTF-8 in JSON, and no terminal escapes in the text (#14 items 9,
   // 13).
-  out << (options.json ? valid_utf8(report::format_diff_json(*diff))
-                       : display_text(report::format_diff_text(*diff), Newlines::kKeep));
-  return report::has_differences(*diff, *fail_on) ? kExitFindings : kExitOk;
+  const int code = report::has_differences(*diff, *fail_on) ? kExitFindings : kExitOk;
+  if (options.verbosity.quiet) return code;
+  Status written = write_output(options.records.output, out, [&](std::ostream& sink) {
+    switch (*format) {
+      case RecordFormat::kJson:
+        sink << valid_utf8(report::format_diff_json(*diff));
+        break;
+      case RecordFormat::kTable:
+        sink << colour_diff(options.colour && options.records.output.empty(),
+                            display_text(report::format_diff_text(*diff), Newlines::kKeep));
+        break;
+      case RecordFormat::kCsv:
+      case RecordFormat::kJsonl: {
+        std::vector<Record> records;
+        for (const report::EpisodeDiff& pair : diff->pairs) {
+          for (const report::Difference& d : pair.differences) {
+            Record r;
+            r["a"] = valid_utf8(pair.a.name);
+            r["b"] = valid_utf8(pair.b.name);
+            r["category"] = report::diff_category_name(d.category);
+            r["subject"] = valid_utf8(d.subject);
+            r["a_value"] = valid_utf8(d.a);
+            r["b_value"] = valid_utf8(d.b);
+            r["detail"] = valid_utf8(d.detail);
+            records.push_back(std::move(r));
+          }
+        }
+        write_records(*format, records, sink);
+        break;
+      }
+    }
+    return Status::ok();
+  });
+  if (!written) {
+    err << "cramq diff: " << written.message() << "\n";
+    return kExitFailure;
+  }
+  return code;
 }
 
 Command setup_diff(CLI::App& app) {
@@ -163,16 +233,21 @@ Command setup_diff(CLI::App& app) {
   sub->add_option("A", options->a, "Episode (UUID, UUID prefix, name), log file, database or log directory")
       ->required();
   sub->add_option("B", options->b, "The same for the other side")->required();
-  sub->add_option("-d,--db", options->db, "Database the episodes are looked up in (default: episodes.db)");
+  add_database_option(*sub, options->db, "Database the episodes are looked up in (default: episodes.db)");
   sub->add_option("--db-b", options->db_b, "Database for B when it differs from A's");
   sub->add_option("--duration-threshold", options->duration_threshold,
                   "Report duration changes above both a ratio and a time (default: 50%,0.5s)");
   sub->add_option("--fail-on", options->fail_on,
                   "Categories that make the exit status 1: added,missing,outcome,failures,retries,goals,"
                   "duration,occasions,episodes, all (default) or none");
-  sub->add_flag("--json", options->json, "Print JSON instead of text");
+  sub->add_flag("--json", options->json, "")->group("");  // the old spelling of --format json
+  add_record_output(*sub, options->records);
+  add_verbosity(*sub, options->verbosity);
   command.app = sub;
-  command.run = [options](std::ostream& out, std::ostream& err) { return run_diff(*options, out, err); };
+  command.run = [options](std::ostream& out, std::ostream& err) {
+    options->colour = detect_terminal().colour_out;
+    return run_diff(*options, out, err);
+  };
   return command;
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "command.h"
+#include "conventions.h"
 
 namespace cramq::cli {
 
@@ -15,7 +16,10 @@ struct DiffOptions {
   std::string db_b;  // B's database when it is another one; default: db
   std::string duration_threshold = "50%,0.5s";
   std::string fail_on = "all";  // categories that make the exit status 1
-  bool json = false;
+  bool json = false;            // --json, the old spelling of --format json
+  RecordOutput records;         // table: text; json: the report; csv/jsonl: one record per difference
+  Verbosity verbosity;          // -q: nothing on `out`, the exit status says it (as `diff -q`)
+  bool colour = false;          // colour the text's categories
 };
 
 int run_diff(const DiffOptions& options, std::ostream& out, std::ostream& err);

@@ -1,16 +1,22 @@
-// `cramq dump LOG [-o FILE]`: the log as JSON Lines (schema: docs/log-format.md, "JSON Lines").
+// `cramq dump LOG [-o FILE]`: the log as JSON Lines (schema: docs/log-format.md, "JSON Lines"); LOG `-`
+// reads standard input.
 #pragma once
 
 #include <ostream>
 #include <string>
 
+#include <istream>
+
 #include "command.h"
+#include "conventions.h"
 
 namespace cramq::cli {
 
 struct DumpOptions {
   std::string log;
-  std::string output;  // "" or "-": `out`
+  std::string output;          // "" or "-": `out`
+  Verbosity verbosity;         // -q: no damage warnings
+  std::istream* in = nullptr;  // for "-"; null: std::cin
 };
 
 // Damage in the log is reported on `err` as warnings ("LOG: byte N: ..."); what is intact is dumped.

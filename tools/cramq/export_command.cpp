@@ -11,14 +11,15 @@
 namespace cramq::cli {
 
 int run_export(const ExportOptions& options, std::ostream& out, std::ostream& err) {
-  if (!options.prolog) {
-    err << "cramq export: choose a format: --prolog\n";
+  if (Status s = refuse_terminal(options.stdout_tty, options.output, "Prolog facts"); !s) {
+    err << "cramq export: " << s.message() << "\n";
     return kExitBadInput;
   }
   prolog::ExportOptions export_options;
   export_options.include_poses = options.include_poses;
   const bool to_stream = options.output.empty() || options.output == "-";
-  auto db = store::Database::open(options.database, store::OpenMode::kReadOnly);
+  const std::string database = options.db.empty() ? options.database : options.db;
+  auto db = store::Database::open(database, store::OpenMode::kReadOnly);
   if (!db) {
     err << "cramq export: " << db.status().message() << "\n";
     return exit_code_for(db.status());
@@ -36,7 +37,7 @@ int run_export(const ExportOptions& options, std::ostream& out, std::ostream& er
   Result<prolog::ExportStats> stats = prolog::export_facts(**db, sink, export_options);
   // A write error names the output (commit() for a file, run_cli for standard output), not the database.
   if (!stats && sink.good()) {
-    err << "cramq export: " << stats.status().with_context(options.database).message() << "\n";
+    err << "cramq export: " << stats.status().with_context(database).message() << "\n";
     return exit_code_for(stats.status());
   }
   if (file) {
@@ -46,7 +47,7 @@ int run_export(const ExportOptions& options, std::ostream& out, std::ostream& er
     }
   }
   if (!stats) return kExitFailure;
-  if (!options.quiet && !to_stream) {
+  if (!options.verbosity.quiet && !to_stream) {
     err << "cramq export: wrote " << stats->facts << " facts (" << stats->bytes << " bytes) to "
         << options.output << "\n";
   }
@@ -57,14 +58,22 @@ Command setup_export(CLI::App& app) {
   auto options = std::make_shared<ExportOptions>();
   Command command;
   command.app = app.add_subcommand("export", "Write a database's facts in another system's format (Prolog)");
-  command.app->add_option("database", options->database, "The episode database")->capture_default_str();
+  command.app->add_option("database", options->database, "The episode database (default: episodes.db)");
+  add_database_option(*command.app, options->db, "The episode database (instead of the positional one)");
   command.app->add_flag("--prolog", options->prolog,
-                        "Prolog facts that SWI-Prolog consults (docs/prolog-export.md)");
-  command.app->add_option("-o,--output", options->output, "Output file (default: standard output)");
-  command.app->add_flag("!--no-poses", options->include_poses,
-                        "Leave out pose/10 (one fact per pose sample)");
-  command.app->add_flag("-q,--quiet", options->quiet, "No summary line");
-  command.run = [options](std::ostream& out, std::ostream& err) { return run_export(*options, out, err); };
+                        "Prolog facts that SWI-Prolog consults, the only format (docs/prolog-export.md)");
+  command.app
+      ->add_option("-o,--output", options->output,
+                   "Output file; - for standard output (refused on a terminal unless -o -)")
+      ->type_name("FILE");
+  auto no_poses = std::make_shared<bool>(false);
+  command.app->add_flag("--no-poses", *no_poses, "Leave out pose/10 (one fact per pose sample)");
+  add_verbosity(*command.app, options->verbosity);
+  command.run = [options, no_poses](std::ostream& out, std::ostream& err) {
+    options->include_poses = !*no_poses;
+    options->stdout_tty = detect_terminal().stdout_tty;
+    return run_export(*options, out, err);
+  };
   return command;
 }
 

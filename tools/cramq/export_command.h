@@ -1,18 +1,22 @@
-// `cramq export --prolog [DB] [-o FILE] [--no-poses]`: the database's facts as Prolog clauses
-// (docs/prolog-export.md).
+// `cramq export [DB | -d DB] [-o FILE] [--no-poses]`: the database's facts as Prolog clauses
+// (docs/prolog-export.md). Prolog is the only format; `--prolog` names it and may be left out.
 #pragma once
 
 #include <ostream>
 #include <string>
 
+#include "conventions.h"
+
 namespace cramq::cli {
 
 struct ExportOptions {
   std::string database = "episodes.db";
-  bool prolog = false;  // the only format so far; required, so that more can be added later
-  std::string output;   // empty or "-": write to `out`
+  std::string db;       // -d: wins over the positional database
+  bool prolog = false;  // the only format so far: accepted, not needed
+  std::string output;   // "-": write to `out`; empty: `out` unless it is a terminal (refused)
   bool include_poses = true;
-  bool quiet = false;  // no summary line on `err`
+  Verbosity verbosity;  // -q: no summary line on `err`
+  bool stdout_tty = false;
 };
 
 int run_export(const ExportOptions& options, std::ostream& out, std::ostream& err);

@@ -12,6 +12,7 @@
 #include "cramq/store/database.h"
 #include "cramq/store/importer.h"
 #include "exit_codes.h"
+#include "records.h"
 
 namespace cramq::cli {
 
@@ -120,6 +121,16 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
     return exit;
   }
 
+  auto format = resolve_record_format(options.records);
+  if (!format) {
+    err << "cramq import: error: " << format.status().message() << "\n";
+    return kExitBadInput;
+  }
+  const bool table = *format == RecordFormat::kTable;
+  const bool lines = table && options.verbosity.verbose && !options.verbosity.quiet;
+  std::vector<Record> records;
+  std::error_code exists_ec;
+  const bool existed = std::filesystem::exists(std::filesystem::symlink_status(options.database, exists_ec));
   Result<std::unique_ptr<store::Database>> db =
       store::Database::open(options.database, store::OpenMode::kCreate);
   if (!db) {
@@ -146,20 +157,40 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
       ++failed;
       err << "cramq import: error: " << outcomes.status().message() << "\n";
       worse(exit_code_for(outcomes.status()));
+      if (!table) {
+        Record r;
+        r["file"] = logs[i];
+        r["status"] = "failed";
+        r["error"] = outcomes.status().message();
+        records.push_back(std::move(r));
+      }
       continue;
     }
     for (const store::ImportOutcome& o : *outcomes) {
+      if (!table) {
+        Record r;
+        r["file"] = logs[i];
+        r["status"] = o.already_present ? "already present" : o.replaced ? "replaced" : "imported";
+        r["episode"] = o.episode;
+        r["uuid"] = o.uuid;
+        r["events"] = o.already_present ? Record(nullptr) : Record(o.events);
+        r["integrity"] = o.already_present ? Record(nullptr) : Record(log::integrity_name(o.integrity));
+        records.push_back(std::move(r));
+      }
       if (o.already_present) {
         ++present;
-        out << "already present " << logs[i] << ": episode " << o.episode << " (" << o.uuid
-            << "); use --replace to import it again\n";
+        if (lines) {
+          out << "already present " << logs[i] << ": episode " << o.episode << " (" << o.uuid << ")\n";
+        }
         continue;
       }
       ++imported;
-      out << (o.replaced ? "replaced " : "imported ") << logs[i] << ": episode " << o.episode << " ("
-          << o.uuid << "), " << o.events << " events";
-      if (o.integrity != log::Integrity::kComplete) out << ", " << log::integrity_name(o.integrity);
-      out << "\n";
+      if (lines) {
+        out << (o.replaced ? "replaced " : "imported ") << logs[i] << ": episode " << o.episode << " ("
+            << o.uuid << "), " << o.events << " events";
+        if (o.integrity != log::Integrity::kComplete) out << ", " << log::integrity_name(o.integrity);
+        out << "\n";
+      }
       // A damaged log (chunks lost in the middle) is imported as far as it could be read, but it is an
       // error: data the user has is missing. A torn tail is the normal result of a crash: a warning.
       const bool damaged = o.integrity == log::Integrity::kDamaged;
@@ -183,12 +214,25 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
     if (!compacted) {
       err << "cramq import: error: " << compacted.message() << "\n";
       worse(exit_code_for(compacted));
-    } else {
+    } else if (lines) {
       out << "compacted " << options.database << "\n";
     }
   }
-  out << imported << " imported, " << present << " already present, " << failed << " failed; database "
-      << options.database << "\n";
+  if (!table) {
+    write_records(*format, records, out);
+  } else if (!options.verbosity.quiet) {
+    out << imported << " imported, " << present << " already present";
+    if (present > 0 && !options.replace) out << " (--replace imports them again)";
+    out << ", " << failed << " failed; database " << options.database << "\n";
+  }
+  if (!existed && imported == 0 && present == 0) {
+    // Nothing went in: the file this run created is no database anyone asked for.
+    db->reset();
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+      std::error_code ec;
+      std::filesystem::remove(options.database + suffix, ec);
+    }
+  }
   return exit;
 }
 
@@ -199,8 +243,8 @@ Command setup_import(CLI::App& app) {
   command.app
       ->add_option("logs", options->inputs, "Log files (.cramlog, .btlog, .btdb) or directories of logs")
       ->required();
-  command.app->add_option("-d,--database", options->database, "Database file (created if missing)")
-      ->capture_default_str();
+  add_database_option(*command.app, options->database,
+                      "Database file (created if missing; default: episodes.db)");
   command.app->add_flag("--replace", options->replace, "Re-import episodes already in the database");
   command.app->add_option(
       "--map", options->map,
@@ -210,9 +254,11 @@ Command setup_import(CLI::App& app) {
                         "(VACUUM; for a bulk import: queries then read pages that lie together)");
   command.app->add_flag("--decode-thread", options->decode_thread,
                         "Decode each log on a second thread while this one writes SQLite");
+  add_record_output(*command.app, options->records, false);
+  add_verbosity(*command.app, options->verbosity);
   command.run = [options](std::ostream& out, std::ostream& err) {
     ImportOptions run_options = *options;
-    run_options.progress = isatty(STDERR_FILENO) != 0;
+    run_options.progress = detect_terminal().stderr_tty && !run_options.verbosity.quiet;
     return run_import(run_options, out, err);
   };
   return command;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command.h"
+#include "conventions.h"
 
 namespace cramq::cli {
 
@@ -19,13 +20,16 @@ struct ImportOptions {
   // Off by default: decoding is a few percent of an import, and on this 2-core machine the hand-over
   // costs about as much as it saves (docs/performance.md, "Many logs in one process").
   bool decode_thread = false;
-  std::string map;  // behaviour-tree goals and effects (docs/btcpp.md); "" = none
+  std::string map;       // behaviour-tree goals and effects (docs/btcpp.md); "" = none
+  Verbosity verbosity;   // -q: errors only; -v: a line per episode
+  RecordOutput records;  // csv/json/jsonl: one record per log or episode on `out`, instead of the lines
 };
 
-// One line per log on `out` ("imported", "already present", "replaced"), warnings and errors on `err`,
-// and a summary line. Exit: 0 when every log is in the database (truncated ones included, with a
-// warning); 2 when any input was missing, unreadable or damaged (the others are still imported); 3
-// when the database failed (I/O, lock timeout).
+// One summary line on `out` ("3 imported, 100 already present, 0 failed; database episodes.db"), with
+// -v one line per episode before it ("imported", "already present", "replaced"); warnings and errors
+// on `err`. A database this run created and left empty (every log failed) is removed again. Exit: 0 when
+// every log is in the database (truncated ones included, with a warning); 2 when any input was missing,
+// unreadable or damaged (the others are still imported); 3 when the database failed (I/O, lock timeout).
 int run_import(const ImportOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace cramq::cli

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -18,19 +19,11 @@
 #include "cramq/store/database.h"
 #include "cramq/store/inputs.h"
 #include "exit_codes.h"
+#include "records.h"
 
 namespace cramq::cli {
 
 namespace {
-
-// Valid UTF-8 (#14 item 9); quoted when it holds a separator, a quote or a line break.
-std::string csv_field(const std::string& text) {
-  const std::string s = valid_utf8(text);
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 
 // Code points, not bytes: a cell's width on a terminal for the scripts in robot logs (no wide glyphs).
 std::size_t display_width(const std::string& text) {
@@ -89,12 +82,13 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
     err << kPrefix << "give exactly one of -e QUERY or -f FILE.dl\n";
     return kExitBadInput;
   }
-  if (options.format != "table" && options.format != "csv" && options.format != "json" &&
-      options.format != "jsonl") {
-    err << kPrefix << "unknown --format `" << options.format << "` (table, csv, json, jsonl)\n";
+  auto resolved = resolve_record_format(options.records);
+  if (!resolved) {
+    err << kPrefix << resolved.status().message() << "\n";
     return kExitBadInput;
   }
-  if (options.why && options.format != "table" && options.format != "json") {
+  const RecordFormat format = *resolved;
+  if (options.why && format != RecordFormat::kTable && format != RecordFormat::kJson) {
     err << kPrefix << "--why prints a table with its explanations, or JSON (--format table or json)\n";
     return kExitBadInput;
   }
@@ -115,6 +109,7 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
   }
   // The database: one database file, or logs imported into a temporary one (store::open_inputs).
   std::vector<std::string> inputs = options.inputs;
+  if (!options.db.empty()) inputs.insert(inputs.begin(), options.db);
   if (inputs.empty()) inputs.push_back(store::kDefaultDatabaseName);
   store::ImportOptions import_options;
   if (!options.map.empty()) {
@@ -130,7 +125,10 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
     err << kPrefix << opened.status().message() << "\n";
     return exit_code_for(opened.status());
   }
-  for (const std::string& w : opened->warnings) err << "warning: " << w << "\n";
+  if (!options.verbosity.quiet) {
+    for (const std::string& w : opened->warnings)
+      err << paint_diagnostics(options.colour_err, "warning: " + w) << "\n";
+  }
   datalog::EngineOptions engine_options;
   engine_options.library_dirs = options.library_dirs;
   engine_options.load_library = !options.no_library;
@@ -152,10 +150,15 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
   run_options.limit = options.limit;
   run_options.warn_unknown = !options.no_warn_unknown;
   if (!options.predicate.empty()) run_options.predicate = options.predicate;
+  auto written = [&](const Status& s) {
+    if (s) return static_cast<int>(kExitOk);
+    err << kPrefix << s.message() << "\n";
+    return static_cast<int>(kExitFailure);
+  };
   auto fail = [&](const Status& s) {
     // Diagnostics are already rendered, one per error; other errors get the prefix.
     if (s.code() == StatusCode::kInvalidArgument && s.message().find("error[E") != std::string::npos) {
-      err << s.message() << "\n";
+      err << paint_diagnostics(options.colour_err, s.message()) << "\n";
     } else {
       err << kPrefix << s.message() << "\n";
     }
@@ -167,47 +170,69 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
                                : options.sql ? (*engine)->compile_sql(program, source, run_options)
                                              : (*engine)->explain(program, source, run_options);
     if (!text.is_ok()) return fail(text.status());
-    out << *text;
-    return kExitOk;
+    return written(write_output(options.records.output, out, [&](std::ostream& sink) {
+      sink << *text;
+      return Status::ok();
+    }));
   }
   auto result = (*engine)->run(program, source, run_options);
   if (!result.is_ok()) return fail(result.status());
-  for (const auto& w : result->warnings) err << w.rendered;
+  if (!options.verbosity.quiet) {
+    for (const auto& w : result->warnings) err << paint_diagnostics(options.colour_err, w.rendered);
+  }
   const datalog::QueryResult& r = *result;
+  if (options.verbosity.verbose) {
+    err << "cramq query: " << r.rows.size() << (r.rows.size() == 1 ? " row" : " rows") << ", " << r.vm_steps
+        << " SQLite VM steps\n";
+  }
+  std::optional<std::vector<datalog::Explanation>> explained;
   if (options.why) {
     datalog::WhyOptions why;
     why.depth = options.why_depth;
     if (!options.why_pattern.empty()) why.pattern = options.why_pattern;
-    auto explained = datalog::explain(**engine, *opened->db, program, source, run_options, r, why);
-    if (!explained.is_ok()) return fail(explained.status());
-    if (options.format == "json") {
-      out << datalog::render_why_json(r, *explained);
-    } else {
-      print_table(r, out);
-      out << "\n" << datalog::render_why_text(*explained);
-    }
-    return kExitOk;
+    auto found = datalog::explain(**engine, *opened->db, program, source, run_options, r, why);
+    if (!found.is_ok()) return fail(found.status());
+    explained = std::move(*found);
   }
-  if (options.format == "table") {
-    print_table(r, out);
-  } else if (options.format == "csv") {
-    for (std::size_t i = 0; i < r.columns.size(); ++i) out << (i ? "," : "") << csv_field(r.columns[i]);
-    out << "\n";
-    for (const auto& row : r.rows) {
-      for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << csv_field(row[i].text);
-      out << "\n";
+  return written(write_output(options.records.output, out, [&](std::ostream& sink) {
+    if (explained) {
+      if (format == RecordFormat::kJson) {
+        sink << datalog::render_why_json(r, *explained);
+      } else {
+        print_table(r, sink);
+        sink << "\n" << datalog::render_why_text(*explained);
+      }
+      return Status::ok();
     }
-  } else if (options.format == "json") {
-    nlohmann::json doc;
-    doc["columns"] = r.columns;
-    doc["rows"] = nlohmann::json::array();
-    for (const auto& row : r.rows) doc["rows"].push_back(row_object(r, row));
-    doc["truncated"] = r.truncated;
-    out << doc.dump(2) << "\n";
-  } else {
-    for (const auto& row : r.rows) out << row_object(r, row).dump() << "\n";
-  }
-  return kExitOk;
+    switch (format) {
+      case RecordFormat::kTable:
+        print_table(r, sink);
+        break;
+      case RecordFormat::kCsv:
+        for (std::size_t i = 0; i < r.columns.size(); ++i)
+          sink << (i ? "," : "") << csv_field(valid_utf8(r.columns[i]));
+        sink << "\n";
+        for (const auto& row : r.rows) {
+          for (std::size_t i = 0; i < row.size(); ++i)
+            sink << (i ? "," : "") << csv_field(valid_utf8(row[i].text));
+          sink << "\n";
+        }
+        break;
+      case RecordFormat::kJson: {
+        nlohmann::json doc;
+        doc["columns"] = r.columns;
+        doc["rows"] = nlohmann::json::array();
+        for (const auto& row : r.rows) doc["rows"].push_back(row_object(r, row));
+        doc["truncated"] = r.truncated;
+        sink << doc.dump(2) << "\n";
+        break;
+      }
+      case RecordFormat::kJsonl:
+        for (const auto& row : r.rows) sink << row_object(r, row).dump() << "\n";
+        break;
+    }
+    return Status::ok();
+  }));
 }
 
 Command setup_query(CLI::App& app) {
@@ -219,7 +244,8 @@ Command setup_query(CLI::App& app) {
   sub->add_option("-e,--expression", options->expression, "the program or query text");
   sub->add_option("-f,--file", options->file, "a .dl program file");
   sub->add_option("--print", options->predicate, "print every row of this predicate");
-  sub->add_option("--format", options->format, "table (default), csv, json, jsonl");
+  add_database_option(*sub, options->db, "The episode database (as the first input; default: episodes.db)");
+  add_record_output(*sub, options->records);
   sub->add_option("--limit", options->limit, "print at most N rows");
   sub->add_option("--timeout", options->timeout_seconds, "stop a query running longer than S seconds");
   sub->add_flag("--sql", options->sql, "print the generated SQL instead of answers");
@@ -238,9 +264,11 @@ Command setup_query(CLI::App& app) {
   sub->add_option("--why-depth", options->why_depth, "rules deep below each answer to explain (default 4)");
   sub->add_flag("--no-warn-unknown", options->no_warn_unknown,
                 "do not warn about constants that occur in no episode");
+  add_verbosity(*sub, options->verbosity);
   command.app = sub;
   command.run = [options, why](std::ostream& out, std::ostream& err) {
     options->why = why->count() > 0;
+    options->colour_err = detect_terminal().colour_err;
     return run_query(*options, out, err);
   };
   return command;

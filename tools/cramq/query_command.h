@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "command.h"
+#include "conventions.h"
 
 namespace cramq::cli {
 
@@ -17,7 +18,8 @@ struct QueryOptions {
   std::vector<std::string> inputs;  // one database, or log files / directories; empty: episodes.db
   std::string expression;           // -e
   std::string file;                 // -f
-  std::string format = "table";     // table, csv, json, jsonl
+  std::string db;                   // -d: the database (with logs as inputs: an error, as two databases)
+  RecordOutput records;             // --format table|csv|json|jsonl (default: -o's extension, else table)
   std::size_t limit = 0;            // 0 = every row
   double timeout_seconds = 0.0;
   bool sql = false;
@@ -32,6 +34,8 @@ struct QueryOptions {
   std::string why_pattern;       // only the answers matching this atom; empty: all
   int why_depth = 4;             // --why-depth N: rules deep below each answer
   std::string map;               // --map: behaviour-tree goals and effects for .btlog/.btdb inputs
+  Verbosity verbosity;           // -q: no warnings; -v: rows, time and SQLite VM steps on `err`
+  bool colour_err = false;       // colour the diagnostics on `err`
 };
 
 // Answers on `out` in the chosen format; diagnostics and errors on `err`. Exit: 0 answered (also with

@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "exit_codes.h"
+#include "records.h"
 
 namespace cramq::cli {
 namespace {
@@ -52,6 +53,13 @@ int run_record(const RecordOptions& options, std::ostream& out, std::ostream& er
     err << "cramq record: --episodes must be at least 1\n";
     return kExitBadInput;
   }
+  auto format = resolve_record_format(options.records);
+  if (!format) {
+    err << "cramq record: " << format.status().message() << "\n";
+    return kExitBadInput;
+  }
+  const bool table = *format == RecordFormat::kTable;
+  std::vector<Record> records;
   namespace fs = std::filesystem;
   std::error_code ec;
   const bool to_directory = options.episodes > 1 || fs::is_directory(options.output, ec);
@@ -81,7 +89,21 @@ int run_record(const RecordOptions& options, std::ostream& out, std::ostream& er
     failures += summary->failures;
     bytes += summary->writer.bytes_written;
     failed_episodes += summary->succeeded ? 0 : 1;
-    if (options.episodes == 1) {
+    if (!table) {
+      Record r;
+      r["name"] = exec::episode_name(episode);
+      r["seed"] = episode.seed;
+      r["file"] = path;
+      r["tasks"] = summary->tasks;
+      r["failures"] = summary->failures;
+      r["duration_ns"] = summary->duration;
+      r["events"] = summary->writer.events;
+      r["bytes"] = summary->writer.bytes_written;
+      r["succeeded"] = summary->succeeded;
+      r["failure_class"] = summary->succeeded ? Record(nullptr) : Record(summary->failure_class);
+      records.push_back(std::move(r));
+    } else if (!options.verbosity.quiet && (options.episodes == 1 || options.verbosity.verbose)) {
+      if (options.progress) err << "\r" << std::string(60, ' ') << "\r" << std::flush;
       out << "recorded " << exec::episode_name(episode) << " -> " << path << ": " << summary->tasks
           << " tasks, " << summary->failures << " failures, " << format_time(summary->duration)
           << " simulated, " << summary->writer.events << " events, "
@@ -91,7 +113,9 @@ int run_record(const RecordOptions& options, std::ostream& out, std::ostream& er
     if (options.progress) draw_progress(err, i + 1, options.episodes);
   }
   if (options.progress) err << "\n";
-  if (options.episodes > 1) {
+  if (!table) {
+    write_records(*format, records, out);
+  } else if (options.episodes > 1 && !options.verbosity.quiet) {
     out << "recorded " << options.episodes << " episodes -> " << options.output << ": " << tasks << " tasks, "
         << failures << " failures, " << failed_episodes << " episodes failed, " << kilobytes(bytes) << "\n";
   }
@@ -124,9 +148,11 @@ Command setup_record(CLI::App& app) {
   sub->add_option("--chunk-bytes", options->chunk_bytes, "Close log chunks at this uncompressed size");
   sub->add_option("-o,--output", options->output, "Log file (one episode) or directory (several)")
       ->required();
+  add_record_output(*sub, options->records, false);
+  add_verbosity(*sub, options->verbosity);
   command.app = sub;
   command.run = [options](std::ostream& out, std::ostream& err) {
-    options->progress = isatty(STDERR_FILENO) != 0;
+    options->progress = detect_terminal().stderr_tty && !options->verbosity.quiet;
     return run_record(*options, out, err);
   };
   return command;

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "conventions.h"
 #include "cramq/datalog/provenance.h"
 #include "cramq/store/inputs.h"
 #include "cramq/store/statement.h"
@@ -478,9 +479,12 @@ Command setup_repl(CLI::App& app) {
   auto options = std::make_shared<ReplOptions>();
   Command command;
   command.app = app.add_subcommand("repl", "Interactive Datalog queries over a database or logs");
-  command.app
-      ->add_option("inputs", options->inputs, "An episode database, or log files / directories of logs")
-      ->required();
+  auto db = std::make_shared<std::string>();
+  auto verbosity = std::make_shared<Verbosity>();
+  command.app->add_option("inputs", options->inputs,
+                          "An episode database, or log files / directories of logs");
+  add_database_option(*command.app, *db, "The episode database (as the first input)");
+  add_verbosity(*command.app, *verbosity);
   command.app->add_option("--facts", options->facts, "A user relation from CSV: Name=file.csv (repeatable)");
   command.app->add_option("-L,--lib,--library-dir", options->library_dirs,
                           "add a rule directory before the standard library (repeatable, in order)");
@@ -489,7 +493,12 @@ Command setup_repl(CLI::App& app) {
   command.app->add_option("--timeout", options->timeout_seconds, "Stop a query after this many seconds");
   command.app->add_option("--history", options->history_file,
                           "History file (default: $CRAMQ_HISTORY, else ~/.cramq_history)");
-  command.run = [options](std::ostream& out, std::ostream& err) {
+  command.run = [options, db](std::ostream& out, std::ostream& err) {
+    if (!db->empty()) options->inputs.insert(options->inputs.begin(), *db);
+    if (options->inputs.empty()) {
+      err << "cramq repl: give a database (-d DB) or logs\n";
+      return static_cast<int>(kExitBadInput);
+    }
     return run_repl(*options, std::cin, out, err);
   };
   return command;

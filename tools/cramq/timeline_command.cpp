@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "conventions.h"
 #include "cramq/core/display_text.h"
 #include "cramq/report/check.h"
 #include "cramq/report/check_html.h"
@@ -80,7 +81,8 @@ int write_page(const TimelineOptions& options, const std::string& text, std::siz
     err << kPrefix << written.message() << "\n";
     return kExitFailure;
   }
-  out << "wrote " << options.output << " (" << tasks << " tasks, " << failures << " failures)\n";
+  if (!options.quiet)
+    out << "wrote " << options.output << " (" << tasks << " tasks, " << failures << " failures)\n";
   return kExitOk;
 }
 
@@ -172,8 +174,10 @@ Command setup_timeline(CLI::App& app) {
          "A B: two episodes (as EPISODE) aligned as cramq diff aligns them, on one page (-o out.html)")
       ->expected(2);
   sub->add_option("--db-b", options->db_b, "With --compare: the database of B (default: -d)");
-  sub->add_option("-d,--db", options->db, "Database (default: episodes.db)");
-  sub->add_option("-o,--output", options->output, "out.svg or out.html (default: SVG on standard output)");
+  add_database_option(*sub, options->db, "Database (default: episodes.db)");
+  sub->add_option("-o,--output", options->output,
+                  "out.svg or out.html; - for SVG on standard output (refused on a terminal unless -o -)")
+      ->type_name("FILE");
   sub->add_option("--width", options->width, "Width of the picture in px (default: 1400)")
       ->check(CLI::Range(600, 20000));
   sub->add_option("--max-path-points", options->max_path_points, "Robot path samples drawn (default: 1000)")
@@ -185,8 +189,27 @@ Command setup_timeline(CLI::App& app) {
   sub->add_option("--rules", options->rules, "With --check: extra rule files (.dl)");
   sub->add_flag("--no-lib,--no-library", options->no_library,
                 "With --check: do not load the standard library");
+  auto verbosity = std::make_shared<Verbosity>();
+  add_verbosity(*sub, *verbosity);
   command.app = sub;
-  command.run = [options](std::ostream& out, std::ostream& err) { return run_timeline(*options, out, err); };
+  command.run = [options, verbosity](std::ostream& out, std::ostream& err) {
+    // The shared output conventions (docs/cli.md), before the picture is drawn.
+    const std::string extension = std::filesystem::path(options->output).extension().string();
+    if (!options->output.empty() && options->output != "-" && extension != ".svg" && extension != ".html" &&
+        extension != ".htm") {
+      err << "cramq timeline: " << options->output << ": unknown extension `" << extension
+          << "` (.svg or .html; -o - writes SVG to standard output)\n";
+      return static_cast<int>(kExitBadInput);
+    }
+    if (Status s = refuse_terminal(detect_terminal().stdout_tty, options->output, "SVG"); !s) {
+      err << "cramq timeline: " << s.message() << "\n";
+      return static_cast<int>(kExitBadInput);
+    }
+    TimelineOptions run = *options;
+    if (run.output == "-") run.output.clear();
+    run.quiet = verbosity->quiet;
+    return run_timeline(run, out, err);
+  };
   return command;
 }
 

@@ -21,7 +21,8 @@ struct TimelineOptions {
   bool no_library = false;
   std::vector<std::string> compare;  // --compare A B: the two episodes, each as `episode`
   std::string db_b;                  // with compare: B's database (default: db)
-  bool why = false;  // with check: explain each finding (its evidence is highlighted on the page)
+  bool why = false;    // with check: explain each finding (its evidence is highlighted on the page)
+  bool quiet = false;  // -q: no "wrote" line
 };
 
 int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream& err);

@@ -5,13 +5,18 @@
 #include <string>
 #include <vector>
 
+#include <istream>
+
 #include "command.h"
+#include "conventions.h"
 
 namespace cramq::cli {
 
 struct VerifyOptions {
-  std::vector<std::string> logs;
-  bool quiet = false;  // only the exit code and damage lines
+  std::vector<std::string> logs;  // "-": standard input
+  Verbosity verbosity;            // -q: nothing for intact logs, only damage lines
+  RecordOutput records;           // csv/json/jsonl: one record per log instead of the lines below
+  std::istream* in = nullptr;     // for "-"; null: std::cin
 };
 
 // One line per log: "LOG: intact (...)" or "LOG: damaged|truncated" followed by one indented line per
