@@ -46,7 +46,7 @@ TEST(BtcppCli, ImportsADirectoryOfBothFormatsOnceAndSaysWhatIsTruncated) {
   CRAMQ_REQUIRE_BT_LOGS();
   TempDir dir;
   const std::string db = dir.file("bt.db");
-  CliRun run = cramq(dir, "import " + q(real_logs()) + " -d " + q(db) + " --map " + q(map_file()));
+  CliRun run = cramq(dir, "import -v " + q(real_logs()) + " -d " + q(db) + " --map " + q(map_file()));
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("14 imported, 0 already present, 0 failed"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("set-table-7-crashed.btlog: episode"), std::string::npos) << run.out;
@@ -54,7 +54,9 @@ TEST(BtcppCli, ImportsADirectoryOfBothFormatsOnceAndSaysWhatIsTruncated) {
   EXPECT_NE(run.err.find("tasks left open: the file ends before they did"), std::string::npos) << run.err;
   CliRun again = cramq(dir, "import " + q(real_logs()) + " -d " + q(db) + " --map " + q(map_file()));
   EXPECT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_NE(again.out.find("0 imported, 14 already present, 0 failed"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("0 imported, 14 already present (--replace imports them again), 0 failed"),
+            std::string::npos)
+      << again.out;
 }
 
 // #17 item 3: a bad mapping file stops the import with a located error (exit 2), nothing imported.

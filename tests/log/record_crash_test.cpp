@@ -112,7 +112,7 @@ TEST(RecordCli, KilledMidEpisodeLeavesThePrefixUpToTheLastChunkWritten) {  // #2
   ASSERT_LT(part_lines.size(), whole_lines.size());
   for (std::size_t i = 0; i < part_lines.size(); ++i) ASSERT_EQ(part_lines[i], whole_lines[i]) << i;
 
-  ProcessResult imp = run_cramq({"import", "-d", dir.file("db.sqlite"), killed});
+  ProcessResult imp = run_cramq({"import", "-v", "-d", dir.file("db.sqlite"), killed});
   EXPECT_EQ(imp.exit_code, 0) << imp.describe();
   EXPECT_NE(imp.out.find(", truncated\n"), std::string::npos) << imp.out;
   EXPECT_NE(imp.err.find("cramq import: warning: " + killed + ": "), std::string::npos) << imp.err;

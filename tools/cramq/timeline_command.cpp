@@ -195,8 +195,8 @@ Command setup_timeline(CLI::App& app) {
   command.run = [options, verbosity](std::ostream& out, std::ostream& err) {
     // The shared output conventions (docs/cli.md), before the picture is drawn.
     const std::string extension = std::filesystem::path(options->output).extension().string();
-    if (!options->output.empty() && options->output != "-" && extension != ".svg" && extension != ".html" &&
-        extension != ".htm") {
+    // No extension (a device, a plain name) stays SVG; a picture format cramq does not write is an error.
+    if (!extension.empty() && extension != ".svg" && extension != ".html" && extension != ".htm") {
       err << "cramq timeline: " << options->output << ": unknown extension `" << extension
           << "` (.svg or .html; -o - writes SVG to standard output)\n";
       return static_cast<int>(kExitBadInput);
