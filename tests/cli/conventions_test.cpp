@@ -58,7 +58,8 @@ TEST(Conventions, EverySubcommandsHelpHasTheSharedOptions) {
   const std::vector<std::string> names = subcommands();
   ASSERT_GE(names.size(), 13u);
   // The commands that read or write a database, and those that print records (docs/cli.md).
-  const std::set<std::string> with_db = {"import", "query", "repl", "export", "check", "diff", "timeline"};
+  const std::set<std::string> with_db = {"import", "query", "repl",     "export",
+                                         "check",  "diff",  "timeline", "stats"};
   const std::set<std::string> with_format = {"record", "info", "verify", "import", "query", "check", "diff"};
   const std::set<std::string> with_output_file = {"info", "verify", "query", "check", "diff"};
   for (const std::string& name : names) {

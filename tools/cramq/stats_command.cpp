@@ -3,9 +3,11 @@
 #include <memory>
 
 #include "commands.h"
+#include "conventions.h"
 #include "cramq/core/display_text.h"
 #include "cramq/report/inputs.h"
 #include "cramq/report/stats.h"
+#include "cramq/store/database.h"
 #include "exit_codes.h"
 #include "output.h"
 
@@ -59,12 +61,20 @@ Command setup_stats(CLI::App& app) {
   Command command;
   CLI::App* sub =
       app.add_subcommand("stats", "Task durations across episodes (box plots) and failures per class");
-  sub->add_option("INPUT", options->inputs, "Databases, log files or directories of logs")->required();
+  sub->add_option("INPUT", options->inputs, "Databases, log files or directories of logs");
+  auto db = std::make_shared<std::string>();
+  auto verbosity = std::make_shared<Verbosity>();
+  add_database_option(*sub, *db, "An episode database (one more input)");
   sub->add_option(
       "-o,--output", options->output,
       "durations.html (box plots, failure table) or stats.json (default: a table on standard output)");
+  add_verbosity(*sub, *verbosity);
   command.app = sub;
-  command.run = [options](std::ostream& out, std::ostream& err) { return run_stats(*options, out, err); };
+  command.run = [options, db](std::ostream& out, std::ostream& err) {
+    if (!db->empty()) options->inputs.insert(options->inputs.begin(), *db);
+    if (options->inputs.empty()) options->inputs.push_back(store::kDefaultDatabaseName);
+    return run_stats(*options, out, err);
+  };
   return command;
 }
 
