@@ -225,7 +225,8 @@ int run_import(const ImportOptions& options, std::ostream& out, std::ostream& er
     if (present > 0 && !options.replace) out << " (--replace imports them again)";
     out << ", " << failed << " failed; database " << options.database << "\n";
   }
-  if (!existed && imported == 0 && present == 0) {
+  // A URL (postgresql://) names no file of ours.
+  if (!existed && imported == 0 && present == 0 && options.database.find("://") == std::string::npos) {
     // Nothing went in: the file this run created is no database anyone asked for.
     db->reset();
     for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
