@@ -207,7 +207,7 @@ TEST(PostgresImport, SecondImportIsAlreadyPresentAndReplaceKeepsTheEpisode) {
 
   PGconn* conn = pg::connect(url);
   const std::string episode = pg::scalar(conn, "SELECT episode FROM episodes");
-  ProcessResult replaced = run_cramq({"import", log, "-d", url, "--replace"});
+  ProcessResult replaced = run_cramq({"import", "-v", log, "-d", url, "--replace"});
   EXPECT_EQ(replaced.exit_code, 0) << replaced.describe();
   EXPECT_NE(replaced.out.find("replaced"), std::string::npos) << replaced.describe();
   EXPECT_EQ(pg::scalar(conn, "SELECT episode FROM episodes"), episode);
@@ -293,7 +293,7 @@ TEST(PostgresImport, EightConcurrentImportersLoseNothingAndReadersSeeWholeEpisod
   std::vector<std::thread> importers;
   for (int i = 0; i < 8; ++i) {
     importers.emplace_back([&, i] {
-      std::vector<std::string> args = {"import"};
+      std::vector<std::string> args = {"import", "-v"};  // a line per episode (docs/cli.md)
       for (int k = 0; k < 8; ++k) args.push_back(files[static_cast<std::size_t>((4 * i + k) % 32)]);
       args.insert(args.end(), {"-d", url});
       results[static_cast<std::size_t>(i)] = run_cramq(args);
