@@ -61,6 +61,37 @@ std::string standard_library_dir() {
   return {};
 }
 
+// What a held answer row costs in memory: its cells and the texts that do not fit in a string's
+// own buffer.
+std::int64_t held_bytes(const std::vector<Value>& row) {
+  std::size_t bytes = sizeof row + row.capacity() * sizeof(Value);
+  for (const Value& v : row)
+    if (v.text.capacity() > std::string().capacity()) bytes += v.text.capacity() + 1;
+  return static_cast<std::int64_t>(bytes);
+}
+
+// SQLite's heap limits (process-wide) set to a run's ceiling for the run's lifetime, and restored
+// after, so that one engine's ceiling does not outlive its run.
+class HeapCeiling {
+ public:
+  explicit HeapCeiling(std::int64_t bytes)
+      : hard_(sqlite3_hard_heap_limit64(-1)), soft_(sqlite3_soft_heap_limit64(-1)), set_(bytes > 0) {
+    if (set_) sqlite3_hard_heap_limit64(bytes);
+  }
+  ~HeapCeiling() {
+    if (!set_) return;
+    sqlite3_hard_heap_limit64(hard_);
+    sqlite3_soft_heap_limit64(soft_);
+  }
+  HeapCeiling(const HeapCeiling&) = delete;
+  HeapCeiling& operator=(const HeapCeiling&) = delete;
+
+ private:
+  sqlite3_int64 hard_;
+  sqlite3_int64 soft_;
+  bool set_;
+};
+
 }  // namespace
 
 struct QueryEngine::Impl {
@@ -84,13 +115,21 @@ struct QueryEngine::Impl {
     if (prepared) release_connection(db);
   }
 
-  // A statement failed: a timeout when the deadline interrupted it, else the error as it is.
+  // A statement failed: a timeout when the deadline interrupted it, the memory ceiling when SQLite's
+  // heap reached it, else the error as it is.
   Status checked(Status status) const {
     if (!status && deadline.fired) {
       return Status::timeout("query timed out after " + format_float(options.timeout_seconds) +
                              " s (raise it with --timeout)");
     }
+    if (!status && options.memory_limit_bytes > 0 && sqlite3_errcode(db) == SQLITE_NOMEM)
+      return memory_exhausted();
     return status;
+  }
+  Status memory_exhausted() const {
+    return Status::resource_exhausted(
+        "query stopped at the memory ceiling of " + std::to_string(options.memory_limit_bytes >> 20) +
+        " MiB (raise it with --memory-limit, or print fewer rows with --limit)");
   }
   Status exec(const std::string& sql) { return checked(run_statement(db, sql)); }
   Status sql_error(const std::string& context = {}) const {
@@ -471,6 +510,7 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
   if (!status) return status;
   std::vector<std::string> cleanup;
   impl_->deadline.stop();
+  std::optional<HeapCeiling> ceiling(std::in_place, impl_->options.memory_limit_bytes);
   Status s = impl_->setup(catalog, comp->lowered, cleanup);
   std::string out;
   // The iteration driver's statements first (they ran in setup, so their temp tables exist to plan
@@ -498,6 +538,7 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
     else
       out += *plan;
   }
+  ceiling.reset();
   for (const std::string& c : cleanup) (void)impl_->exec(c);
   if (!s) return s;
   return out;
@@ -524,6 +565,7 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
   if (!status) return status;
   Impl& im = *impl_;
   im.deadline.start(im.options.timeout_seconds);
+  std::optional<HeapCeiling> ceiling(std::in_place, im.options.memory_limit_bytes);
   std::vector<std::string> cleanup;
   QueryResult result;
   for (const Diagnostic& d : comp->diagnostics)
@@ -541,27 +583,39 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
       bind_params(st, lw.params);
       result.columns.push_back("episode");
       for (const std::string& c : lw.columns) result.columns.push_back(c);
+      // Rows are taken as SQLite produces them; with a limit the statement stops after one more row
+      // than is printed (which says that rows were cut off), so the work and the memory are those of
+      // the printed rows, not of the whole answer.
+      std::int64_t held = 0;  // bytes of the rows held, counted against the memory ceiling
+      const std::int64_t max_bytes = im.options.memory_limit_bytes;
       while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+        if (options.limit > 0 && result.rows.size() == options.limit) {
+          result.truncated = true;
+          rc = SQLITE_DONE;
+          break;
+        }
         std::vector<Value> row;
         row.reserve(1 + lw.column_types.size());
         row.push_back(im.renderer->render(st, 0, Type::kEpisode, catalog));
         for (std::size_t c = 0; c < lw.column_types.size(); ++c)
           row.push_back(im.renderer->render(st, static_cast<int>(c + 1), lw.column_types[c], catalog));
+        held += held_bytes(row);
         result.rows.push_back(std::move(row));
+        if (max_bytes > 0 && result.rows.size() % 64 == 0 && held + sqlite3_memory_used() > max_bytes) {
+          s = im.memory_exhausted();
+          break;
+        }
       }
-      if (rc != SQLITE_DONE) s = im.sql_error();
+      if (s && rc != SQLITE_DONE) s = im.sql_error();
       result.vm_steps += sqlite3_stmt_status(st, SQLITE_STMTSTATUS_VM_STEP, 0);
       sqlite3_finalize(st);
     }
   }
   im.deadline.stop();
+  ceiling.reset();
   for (const std::string& c : cleanup) (void)im.exec(c);
   if (!s) return s;
   std::sort(result.rows.begin(), result.rows.end(), row_less);
-  if (options.limit > 0 && result.rows.size() > options.limit) {
-    result.rows.resize(options.limit);
-    result.truncated = true;
-  }
   return result;
 }
 

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <set>
 
 #include "parser.h"
@@ -93,7 +94,7 @@ class Resolver {
         out_.clauses.push_back(&c);
       }
     }
-    for (auto& [key, def] : out_.preds) (void)key, check_arities(def);
+    check_arities();
     // Bodies.
     for (const Clause* c : std::vector<const Clause*>(out_.clauses)) {
       if (c->kind == ClauseKind::kRule) {
@@ -142,14 +143,23 @@ class Resolver {
     return it->second;
   }
 
-  void check_arities(const PredicateDef& def) {
-    for (const auto& [key, other] : out_.preds) {
-      if (other.name == def.name && other.arity < def.arity && !other.closure && !def.closure) {
-        Span at = def.clauses.empty() ? def.span : def.clauses.front()->head.name_span;
-        sink_.warning("W001", at,
-                      "`" + def.name + "` is defined with " + std::to_string(def.arity) + " and with " +
-                          std::to_string(other.arity) + " arguments",
-                      {"the other definition is at " + sink_.location(other.span)});
+  // W001 for each name defined with several arities. Grouped by name first: comparing every pair of
+  // predicates made resolving a program of many predicates quadratic in their number.
+  void check_arities() {
+    std::map<std::string, std::vector<const PredicateDef*>> by_name;
+    for (const auto& [key, def] : out_.preds)
+      if (!def.closure) by_name[def.name].push_back(&def);
+    for (const auto& [name, defs] : by_name) {
+      if (defs.size() < 2) continue;
+      for (const PredicateDef* def : defs) {
+        for (const PredicateDef* other : defs) {
+          if (other->arity >= def->arity) continue;
+          Span at = def->clauses.empty() ? def->span : def->clauses.front()->head.name_span;
+          sink_.warning("W001", at,
+                        "`" + def->name + "` is defined with " + std::to_string(def->arity) + " and with " +
+                            std::to_string(other->arity) + " arguments",
+                        {"the other definition is at " + sink_.location(other->span)});
+        }
       }
     }
   }

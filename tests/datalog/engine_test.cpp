@@ -13,6 +13,21 @@
 namespace cramq::datalog::testing {
 namespace {
 
+// True when two neighbouring rows are out of the printed order.
+bool row_order_broken(const std::vector<std::vector<Value>>& rows) {
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    for (std::size_t c = 0; c < rows[i].size(); ++c) {
+      const Value& a = rows[i - 1][c];
+      const Value& b = rows[i][c];
+      bool numeric = (a.kind == ValueKind::kTime || a.kind == ValueKind::kNumber) && a.kind == b.kind;
+      if (numeric ? a.number == b.number : a.text == b.text) continue;
+      if (numeric ? a.number > b.number : a.text > b.text) return true;
+      break;
+    }
+  }
+  return false;
+}
+
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
@@ -341,10 +356,66 @@ TEST_F(EngineTest, LimitTruncatesSortedRows) {
   ASSERT_TRUE(r.is_ok());
   EXPECT_EQ(r->rows.size(), 2u);
   EXPECT_TRUE(r->truncated);
-  EXPECT_EQ(r->rows[0][2].text, "0.000s");
+  EXPECT_FALSE(row_order_broken(r->rows));
   EXPECT_EQ(r->columns, (std::vector<std::string>{"episode", "t", "s"}));
   EXPECT_EQ(r->rows[0][1].kind, ValueKind::kTask);
   EXPECT_EQ(r->rows[0][2].kind, ValueKind::kTime);
+  // Exactly as many rows as the limit is not truncated.
+  auto all = engine->run("?- TaskStart(t, s).", "<q>", RunOptions{});
+  ASSERT_TRUE(all.is_ok());
+  options.limit = all->rows.size();
+  auto exact = engine->run("?- TaskStart(t, s).", "<q>", options);
+  ASSERT_TRUE(exact.is_ok());
+  EXPECT_FALSE(exact->truncated);
+  EXPECT_EQ(exact->rows.size(), all->rows.size());
+}
+
+// #13 item 4: a limit stops the statement after the rows it prints. A cross product of every task with
+// every task of its episode does far more work to the end than to its first three rows; the limited run
+// is also the same on every run (the first rows SQLite produces, sorted).
+TEST_F(EngineTest, LimitStopsTheQueryAfterThePrintedRows) {
+  auto engine = open_engine(path());
+  const std::string q = "?- Task(a), Task(b), Task(c).";
+  auto all = engine->run(q, "<q>", RunOptions{});
+  ASSERT_TRUE(all.is_ok()) << all.status().message();
+  ASSERT_GT(all->rows.size(), 100u);
+  RunOptions options;
+  options.limit = 3;
+  auto limited = engine->run(q, "<q>", options);
+  ASSERT_TRUE(limited.is_ok());
+  ASSERT_EQ(limited->rows.size(), 3u);
+  EXPECT_TRUE(limited->truncated);
+  EXPECT_LT(limited->vm_steps * 20, all->vm_steps);
+  auto again = engine->run(q, "<q>", options);
+  ASSERT_TRUE(again.is_ok());
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t c = 0; c < 4; ++c) EXPECT_EQ(again->rows[i][c].text, limited->rows[i][c].text);
+  // Each printed row is an answer of the unlimited run.
+  for (const auto& row : limited->rows) {
+    bool found = false;
+    for (const auto& other : all->rows)
+      found = found || (other[1].id == row[1].id && other[2].id == row[2].id && other[3].id == row[3].id);
+    EXPECT_TRUE(found);
+  }
+}
+
+// #13 item 4: a program that never ends reaches the memory ceiling and stops with kResourceExhausted;
+// the engine is usable afterwards, and the ceiling does not outlive the run.
+TEST_F(EngineTest, AProgramThatNeverEndsStopsAtTheMemoryCeiling) {
+  EngineOptions eo;
+  eo.memory_limit_bytes = std::int64_t{16} << 20;
+  auto engine = open_engine(path(), eo);
+  const sqlite3_int64 before = sqlite3_hard_heap_limit64(-1);
+  auto r = engine->run("N(0). N(x) :- N(y), x = y + 1. ?- N(x).", "<q>", RunOptions{});
+  ASSERT_FALSE(r.is_ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_EQ(r.status().message(),
+            "query stopped at the memory ceiling of 16 MiB (raise it with --memory-limit, or print fewer "
+            "rows with --limit)");
+  EXPECT_EQ(sqlite3_hard_heap_limit64(-1), before);
+  auto next = engine->run("?- TaskName(t, Navigate).", "<q>", RunOptions{});
+  ASSERT_TRUE(next.is_ok()) << next.status().message();
+  EXPECT_EQ(next->rows.size(), 1u);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -86,6 +87,34 @@ TEST_F(QueryCliTest, QueryFileAndLimit) {
   ProcessResult r = run_cramq_shell("query " + db() + " --no-lib -f " + file + " --limit 3");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_THAT(r.out, HasSubstr("(3 rows, more not shown (--limit))"));
+}
+
+// #13 item 4: --limit prints N rows, sorted, and says that more were cut off; a program that never ends
+// stops at the memory ceiling with one line and exit code 3 (could not finish).
+TEST_F(QueryCliTest, LimitPrintsSortedRowsOfACrossProduct) {
+  ProcessResult r =
+      run_cramq_shell("query " + db() + " --no-lib --format csv --limit 4 -e '?- Task(a), Task(b).'");
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  std::istringstream lines(r.out);
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(lines, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 5u) << r.out;
+  EXPECT_EQ(rows[0], "episode,a,b");
+  EXPECT_TRUE(std::is_sorted(rows.begin() + 1, rows.end())) << r.out;
+  ProcessResult table = run_cramq_shell("query " + db() + " --no-lib --limit 4 -e '?- Task(a), Task(b).'");
+  EXPECT_THAT(table.out, HasSubstr("(4 rows, more not shown (--limit))"));
+}
+
+TEST_F(QueryCliTest, AProgramThatNeverEndsStopsAtTheMemoryCeiling) {
+  ProcessResult r = run_cramq_shell(
+      "query " + db() + " --no-lib --memory-limit 16 -e 'N(0). N(x) :- N(y), x = y + 1. ?- N(x).'");
+  EXPECT_EQ(r.exit_code, 3) << r.describe();
+  EXPECT_EQ(r.err,
+            "cramq query: query stopped at the memory ceiling of 16 MiB (raise it with --memory-limit, or "
+            "print fewer rows with --limit)\n");
+  EXPECT_EQ(r.out, "");
+  ProcessResult bad = run_cramq_shell("query " + db() + " --no-lib --memory-limit -3 -e '?- Task(t).'");
+  EXPECT_EQ(bad.exit_code, 2) << bad.describe();
 }
 
 TEST_F(QueryCliTest, MissingDatabaseAndBothOrNeitherQuery) {

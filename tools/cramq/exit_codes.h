@@ -12,7 +12,8 @@ enum ExitCode : int {
   kExitFindings = 1,
   // Bad input: usage errors, a malformed query, a wrong path, an unreadable or corrupted file.
   kExitBadInput = 2,
-  // The command could not finish: an I/O error while writing, a query timeout, an internal error.
+  // The command could not finish: an I/O error while writing, a query timeout or memory ceiling,
+  // an internal error.
   kExitFailure = 3,
 };
 
@@ -27,6 +28,7 @@ inline int exit_code_for(const Status& status) {
       return kExitBadInput;
     case StatusCode::kIOError:
     case StatusCode::kTimeout:
+    case StatusCode::kResourceExhausted:
     case StatusCode::kInternal:
       return kExitFailure;
   }

@@ -133,6 +133,7 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
   engine_options.library_dirs = options.library_dirs;
   engine_options.load_library = !options.no_library;
   engine_options.timeout_seconds = options.timeout_seconds;
+  if (options.memory_limit_mib >= 0) engine_options.memory_limit_bytes = options.memory_limit_mib << 20;
   for (const std::string& f : options.facts) {
     std::size_t eq = f.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -248,6 +249,9 @@ Command setup_query(CLI::App& app) {
   add_record_output(*sub, options->records);
   sub->add_option("--limit", options->limit, "print at most N rows");
   sub->add_option("--timeout", options->timeout_seconds, "stop a query running longer than S seconds");
+  sub->add_option("--memory-limit", options->memory_limit_mib,
+                  "stop a query whose memory passes MIB mebibytes (default 1024; 0: no ceiling)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
   sub->add_flag("--sql", options->sql, "print the generated SQL instead of answers");
   sub->add_flag("--explain", options->explain, "print SQLite's query plan instead of answers");
   sub->add_option("--dump-after", options->dump_after,

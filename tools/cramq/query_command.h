@@ -1,10 +1,11 @@
 // `cramq query DB|LOG... (-e QUERY | -f FILE.dl) [--format table|csv|json|jsonl] [--limit N]
-// [--timeout S] [--sql] [--explain] [--dump-after PASS] [--facts Name=file.csv] [-L libdir]
-// [--why [PATTERN]] [--why-depth N]`:
+// [--timeout S] [--memory-limit MIB] [--sql] [--explain] [--dump-after PASS] [--facts Name=file.csv]
+// [-L libdir] [--why [PATTERN]] [--why-depth N]`:
 // runs a Datalog program (docs/query-language.md) on a database, or on logs imported into a
 // temporary database first.
 #pragma once
 
+#include <cstdint>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@ struct QueryOptions {
   RecordOutput records;             // --format table|csv|json|jsonl (default: -o's extension, else table)
   std::size_t limit = 0;            // 0 = every row
   double timeout_seconds = 0.0;
+  std::int64_t memory_limit_mib = -1;  // -1: the engine's default ceiling; 0: none
   bool sql = false;
   bool explain = false;
   std::string dump_after;
@@ -40,7 +42,7 @@ struct QueryOptions {
 
 // Answers on `out` in the chosen format; diagnostics and errors on `err`. Exit: 0 answered (also with
 // no rows); 2 bad input (a query that does not compile, a missing file, an unknown option value);
-// 3 the query timed out or SQLite failed.
+// 3 the query timed out, reached the memory ceiling, or SQLite failed.
 int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace cramq::cli

@@ -15,13 +15,14 @@ namespace cramq {
 
 enum class StatusCode {
   kOk = 0,
-  kInvalidArgument,  // bad input from a user: a malformed query, a bad option, a bad JSONL line
-  kNotFound,         // a file, episode or name that does not exist
-  kCorruption,       // bytes that fail a checksum or do not parse as the format says
-  kIOError,          // the operating system refused a read or write
-  kNotSupported,     // a newer format or schema version, a feature not built in
-  kTimeout,          // a deadline given by the caller passed
-  kInternal,         // a bug in cramq or an unexpected error from a library it uses
+  kInvalidArgument,    // bad input from a user: a malformed query, a bad option, a bad JSONL line
+  kNotFound,           // a file, episode or name that does not exist
+  kCorruption,         // bytes that fail a checksum or do not parse as the format says
+  kIOError,            // the operating system refused a read or write
+  kNotSupported,       // a newer format or schema version, a feature not built in
+  kTimeout,            // a deadline given by the caller passed
+  kResourceExhausted,  // a ceiling on memory or temporary disk was reached
+  kInternal,           // a bug in cramq or an unexpected error from a library it uses
 };
 
 const char* status_code_name(StatusCode code);
@@ -38,6 +39,7 @@ class [[nodiscard]] Status {
   static Status io_error(std::string m) { return {StatusCode::kIOError, std::move(m)}; }
   static Status not_supported(std::string m) { return {StatusCode::kNotSupported, std::move(m)}; }
   static Status timeout(std::string m) { return {StatusCode::kTimeout, std::move(m)}; }
+  static Status resource_exhausted(std::string m) { return {StatusCode::kResourceExhausted, std::move(m)}; }
   static Status internal(std::string m) { return {StatusCode::kInternal, std::move(m)}; }
 
   bool is_ok() const { return code_ == StatusCode::kOk; }
@@ -58,7 +60,7 @@ class [[nodiscard]] Status {
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : data_(std::move(value)) {}        // NOLINT(google-explicit-constructor)
+  Result(T value) : data_(std::move(value)) {}         // NOLINT(google-explicit-constructor)
   Result(Status status) : data_(std::move(status)) {}  // NOLINT(google-explicit-constructor)
 
   bool is_ok() const { return data_.index() == 0; }

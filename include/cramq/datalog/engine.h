@@ -69,8 +69,12 @@ struct QueryResult {
   // The first column is always "episode" (every answer row names its episode); then the query's
   // variables in order of first appearance, or the printed predicate's columns.
   std::vector<std::string> columns;
-  std::vector<std::vector<Value>> rows;  // sorted by the rendered text, column by column
-  bool truncated = false;                // true when RunOptions::limit cut rows off
+  // Sorted by the rendered text, column by column (numbers and times by value). With
+  // RunOptions::limit, the first `limit` answers SQLite produced, sorted: the run stops there, so they
+  // are not necessarily the first rows of the unlimited answer's order, but the same database and
+  // program give the same rows.
+  std::vector<std::vector<Value>> rows;
+  bool truncated = false;  // true when RunOptions::limit cut rows off
   std::vector<Diagnostic> warnings;
   // SQLite virtual-machine steps of the run's statements (the query and any iteration driver): a
   // measure of the work done that, unlike time, the machine's load does not change.
@@ -102,6 +106,11 @@ struct FactsFile {
 // took 110 ms as a process mapped and 35 ms read.
 inline constexpr const char* kReadConnectionSettings = "PRAGMA mmap_size = 0; PRAGMA cache_size = -65536";
 
+// A run's default memory ceiling (EngineOptions::memory_limit_bytes): far above what the paper's
+// queries need on thousands of episodes (tens of MB), low enough that a program that never ends
+// (`N(0). N(x) :- N(y), x = y + 1.`) stops within seconds instead of filling the machine.
+inline constexpr std::int64_t kDefaultMemoryLimit = std::int64_t{1} << 30;
+
 struct EngineOptions {
   // Directories added to the library path, in order, before the standard library: `include "name"`
   // searches them, then the standard library, and every *.dl in them is loaded at open. The standard
@@ -112,6 +121,11 @@ struct EngineOptions {
   bool load_library = true;
   std::vector<FactsFile> facts;  // user relations loaded from CSV
   double timeout_seconds = 0.0;  // per run(); 0 = no limit. Exceeding it is StatusCode::kTimeout.
+  // The memory ceiling of a run (run(), explain()), in bytes; 0 = none. It bounds SQLite's heap
+  // (sqlite3_hard_heap_limit64, a process-wide setting: the engine sets it for the run and restores
+  // the one before) and, together with it, the answers the engine holds. Reaching it stops the run
+  // with StatusCode::kResourceExhausted.
+  std::int64_t memory_limit_bytes = kDefaultMemoryLimit;
 };
 
 struct RunOptions {
