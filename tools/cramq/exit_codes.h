@@ -19,18 +19,15 @@ enum ExitCode : int {
 
 inline int exit_code_for(const Status& status) {
   switch (status.code()) {
-    case StatusCode::kOk:
-      return kExitOk;
+    case StatusCode::kOk: return kExitOk;
     case StatusCode::kInvalidArgument:
     case StatusCode::kNotFound:
     case StatusCode::kCorruption:
-    case StatusCode::kNotSupported:
-      return kExitBadInput;
+    case StatusCode::kNotSupported: return kExitBadInput;
     case StatusCode::kIOError:
     case StatusCode::kTimeout:
     case StatusCode::kResourceExhausted:
-    case StatusCode::kInternal:
-      return kExitFailure;
+    case StatusCode::kInternal: return kExitFailure;
   }
   return kExitFailure;
 }
