@@ -388,15 +388,15 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     defer_episode(s, a, {&occ.args[0]}, "(SELECT episode FROM tasks WHERE task = " + st + ".task)");
     return;
   }
+  const Binding* ep = s.lookup(episode_var_of(a));
   if (variant == 1) {
     // The pose stream of frame f: sample i holds during [t_i, t_{i+1}). With the episode and frame
     // known, the sample at t is one seek: the latest sample starting at or before t.
-    std::string ps = alias("ps");
-    s.from.push_back("poses AS " + ps);
     const Expr& frame = occ.args[0];
-    const Binding* ep = s.lookup(episode_var_of(a));
     bool frame_known =
         frame.kind != ExprKind::kAnon && (frame.kind != ExprKind::kVar || s.lookup(frame.name));
+    std::string ps = alias("ps");
+    s.from.push_back("poses AS " + ps);
     if (ep && frame_known) {
       Type tf;
       std::string f = expr_sql(s, frame, Type::kTerm, &tf);
@@ -432,6 +432,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     return;
   }
   std::string oc = alias("oc");
+  const std::size_t conditions_before = s.where.size();
   if (occ.kind == ExprKind::kCompound && !occ.is_ground()) {
     // A pattern (Loc(Robot, p)): its few matching terms first, then one seek per term on the key
     // (term, episode, t_begin); the other way round reads every earlier occasion of the episode.
@@ -455,8 +456,46 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     s.from.push_back("occasions AS " + oc);
     bind(s, occ, oc + ".term", Type::kTerm);
   }
+  // The occasion's term as an expression of what precedes it in the join (the pattern's term, the
+  // bound variable, the constant): the condition that binding it just added, `X = oc.term`.
+  std::string term;
+  for (std::size_t i = conditions_before; i < s.where.size() && term.empty(); ++i) {
+    const std::string& w = s.where[i];
+    const std::string lhs = oc + ".term = ";
+    const std::string rhs = " = " + oc + ".term";
+    if (w.compare(0, lhs.size(), lhs) == 0)
+      term = w.substr(lhs.size());
+    else if (w.size() > rhs.size() && w.compare(w.size() - rhs.size(), rhs.size(), rhs) == 0)
+      term = w.substr(0, w.size() - rhs.size());
+    if (term.find(oc + ".") != std::string::npos) term.clear();
+  }
   bind_episode(s, a, oc + ".episode");
-  interval(ts, oc + ".t_begin", oc + ".t_end");
+  if (!ep || term.empty()) {
+    interval(ts, oc + ".t_begin", oc + ".t_end");
+    return;
+  }
+  // The term and the episode known: the intervals of one occasion in one episode never overlap (the
+  // importer ignores a begin while it holds), so the one holding at t is the latest to begin at or
+  // before t: one seek, where `t_begin <= t` read every earlier interval of the term.
+  auto latest = [&](const std::string& t) {
+    return "(SELECT t_begin FROM occasions WHERE term = " + term + " AND episode = " + ep->sql +
+           " AND t_begin <= " + t + " ORDER BY t_begin DESC LIMIT 1)";
+  };
+  switch (ts.kind) {
+    case TimeSpec::kPoint:
+      s.where.push_back(oc + ".t_begin = " + latest(ts.t));
+      s.where.push_back(ts.t + " < " + oc + ".t_end");
+      break;
+    case TimeSpec::kThroughout:
+      s.where.push_back(oc + ".t_begin = " + latest(ts.t1));
+      s.where.push_back(ts.t2 + " <= " + oc + ".t_end");
+      break;
+    case TimeSpec::kDuring:
+      s.where.push_back(oc + ".t_begin >= COALESCE(" + latest(ts.t1) + ", " + ts.t1 + ")");
+      s.where.push_back(oc + ".t_begin < " + ts.t2);
+      s.where.push_back(ts.t1 + " < " + oc + ".t_end");
+      break;
+  }
 }
 
 }  // namespace cramq::datalog
