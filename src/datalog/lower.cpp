@@ -990,8 +990,8 @@ LoweredProgram Lowerer::run() {
 }
 
 LoweredProgram lower(const ResolvedProgram& program, const SqlDialect& dialect, TermCatalog& catalog,
-                     DiagnosticSink& sink) {
-  return Lowerer(program, dialect, catalog, sink).run();
+                     DiagnosticSink& sink, const StatisticsCatalog* statistics) {
+  return Lowerer(program, dialect, catalog, sink, statistics).run();
 }
 
 std::string dump_lowered(const LoweredProgram& lowered) {

@@ -13,6 +13,7 @@
 #include "diagnostics.h"
 #include "program.h"
 #include "sql_dialect.h"
+#include "statistics_catalog.h"
 
 namespace cramq::datalog {
 
@@ -67,8 +68,10 @@ struct LoweredProgram {
   bool episodic = false;
 };
 
+// `statistics` (may be null: nothing known) chooses between access paths whose cost depends on the
+// data (an occasion's intervals per episode).
 LoweredProgram lower(const ResolvedProgram& program, const SqlDialect& dialect, TermCatalog& catalog,
-                     DiagnosticSink& sink);
+                     DiagnosticSink& sink, const StatisticsCatalog* statistics = nullptr);
 std::string dump_lowered(const LoweredProgram& lowered);
 
 }  // namespace cramq::datalog

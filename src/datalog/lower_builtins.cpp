@@ -26,6 +26,12 @@ bool reads_poses(const Expr& occ) {
   return is_compound(o, "Loc", 2) && (o.args[1].kind == ExprKind::kVar || o.args[1].kind == ExprKind::kAnon);
 }
 
+// From this many intervals per occasion and episode on, Holds with the term known seeks the one
+// interval that can hold; below it, reading the few intervals that began before t costs fewer steps
+// than the seek's subquery (both corpora of bench/race have 2 per key: the seek took 1.35-1.55x the
+// VM steps there).
+constexpr double kManyIntervals = 8;
+
 struct TimeSpec {
   enum Kind { kPoint, kDuring, kThroughout } kind = kPoint;
   std::string t, t1, t2;
@@ -459,41 +465,63 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
   // The occasion's term as an expression of what precedes it in the join (the pattern's term, the
   // bound variable, the constant): the condition that binding it just added, `X = oc.term`.
   std::string term;
-  for (std::size_t i = conditions_before; i < s.where.size() && term.empty(); ++i) {
+  std::size_t term_condition = 0;
+  bool other_reads_oc = false;
+  for (std::size_t i = conditions_before; i < s.where.size(); ++i) {
     const std::string& w = s.where[i];
     const std::string lhs = oc + ".term = ";
     const std::string rhs = " = " + oc + ".term";
+    std::string other;
     if (w.compare(0, lhs.size(), lhs) == 0)
-      term = w.substr(lhs.size());
+      other = w.substr(lhs.size());
     else if (w.size() > rhs.size() && w.compare(w.size() - rhs.size(), rhs.size(), rhs) == 0)
-      term = w.substr(0, w.size() - rhs.size());
-    if (term.find(oc + ".") != std::string::npos) term.clear();
+      other = w.substr(0, w.size() - rhs.size());
+    if (term.empty() && !other.empty() && other.find(oc + ".") == std::string::npos) {
+      term = other;
+      term_condition = i;
+    } else if (w.find(oc + ".") != std::string::npos) {
+      other_reads_oc = true;
+    }
   }
-  bind_episode(s, a, oc + ".episode");
-  if (!ep || term.empty()) {
+  // Mean intervals of one occasion in one episode (sqlite_stat1 on the key (term, episode, t_begin)).
+  const double per_key = statistics_ ? statistics_->rows_per_key("occasions", 2, 0) : 0;
+  if (per_key < kManyIntervals || !ep || term.empty() || other_reads_oc || s.from.empty() ||
+      s.from.back() != "occasions AS " + oc) {
+    bind_episode(s, a, oc + ".episode");
     interval(ts, oc + ".t_begin", oc + ".t_end");
     return;
   }
-  // The term and the episode known: the intervals of one occasion in one episode never overlap (the
-  // importer ignores a begin while it holds), so the one holding at t is the latest to begin at or
-  // before t: one seek, where `t_begin <= t` read every earlier interval of the term.
-  auto latest = [&](const std::string& t) {
-    return "(SELECT t_begin FROM occasions WHERE term = " + term + " AND episode = " + ep->sql +
-           " AND t_begin <= " + t + " ORDER BY t_begin DESC LIMIT 1)";
+  // The term and the episode known, an occasion of many intervals per episode: Holds binds nothing,
+  // it is a test, not a join. The intervals of one occasion in one episode never overlap (the importer
+  // ignores a begin while it holds), so the one that can hold at t is the latest to begin at or before
+  // t: one seek for its end, where joining the table read every earlier interval of the term.
+  s.from.pop_back();
+  s.where.erase(s.where.begin() + static_cast<std::ptrdiff_t>(term_condition));
+  // The subqueries' own alias (oc2 becomes oc2l), so that no name of the outer query is shadowed.
+  const std::string l = oc + "l";
+  const std::string from =
+      " FROM occasions AS " + l + " WHERE " + l + ".term = " + term + " AND " + l + ".episode = " + ep->sql;
+  auto latest = [&](const char* column, const std::string& t) {
+    return "(SELECT " + l + "." + column + from + " AND " + l + ".t_begin <= " + t + " ORDER BY " + l +
+           ".t_begin DESC LIMIT 1)";
   };
   switch (ts.kind) {
     case TimeSpec::kPoint:
-      s.where.push_back(oc + ".t_begin = " + latest(ts.t));
-      s.where.push_back(ts.t + " < " + oc + ".t_end");
+      s.where.push_back(ts.t + " < " + latest("t_end", ts.t));
       break;
     case TimeSpec::kThroughout:
-      s.where.push_back(oc + ".t_begin = " + latest(ts.t1));
-      s.where.push_back(ts.t2 + " <= " + oc + ".t_end");
+      // The interval holding at t1 lasts to t2; an empty or reversed range (t2 <= t1) asks only for an
+      // interval that began by t1 and lasted to t2, as the join did.
+      s.where.push_back("(" + ts.t2 + " <= " + latest("t_end", ts.t1) + " OR (" + ts.t2 + " <= " + ts.t1 +
+                        " AND EXISTS (SELECT 1" + from + " AND " + l + ".t_begin <= " + ts.t1 + " AND " +
+                        ts.t2 + " <= " + l + ".t_end)))");
       break;
     case TimeSpec::kDuring:
-      s.where.push_back(oc + ".t_begin >= COALESCE(" + latest(ts.t1) + ", " + ts.t1 + ")");
-      s.where.push_back(oc + ".t_begin < " + ts.t2);
-      s.where.push_back(ts.t1 + " < " + oc + ".t_end");
+      // The interval holding at t1 (which began before t2, unless the range is reversed), or one that
+      // began within (t1, t2).
+      s.where.push_back("((" + ts.t1 + " < " + latest("t_end", ts.t1) + " AND (" + ts.t1 + " < " + ts.t2 +
+                        " OR " + latest("t_begin", ts.t1) + " < " + ts.t2 + ")) OR EXISTS (SELECT 1" + from +
+                        " AND " + l + ".t_begin > " + ts.t1 + " AND " + l + ".t_begin < " + ts.t2 + "))");
       break;
   }
 }

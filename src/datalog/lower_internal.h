@@ -62,8 +62,9 @@ struct Scope {
 
 class Lowerer {
  public:
-  Lowerer(const ResolvedProgram& p, const SqlDialect& d, TermCatalog& cat, DiagnosticSink& sink)
-      : p_(p), d_(d), cat_(cat), sink_(sink) {}
+  Lowerer(const ResolvedProgram& p, const SqlDialect& d, TermCatalog& cat, DiagnosticSink& sink,
+          const StatisticsCatalog* statistics)
+      : p_(p), d_(d), cat_(cat), statistics_(statistics), sink_(sink) {}
   LoweredProgram run();
 
   // --- used by the built-ins ---
@@ -135,6 +136,7 @@ class Lowerer {
   const ResolvedProgram& p_;
   const SqlDialect& d_;
   TermCatalog& cat_;
+  const StatisticsCatalog* statistics_;  // null: nothing known about the data
   DiagnosticSink& sink_;
   int alias_ = 0;
   std::vector<SqlParam> params_;

@@ -125,7 +125,7 @@ TEST(CompileCost, CompilationGrowsLinearlyInTheProgram) {
     build_kitchen(db);
     path = db.path();
   }
-  auto engine = QueryEngine::open(path, EngineOptions{});
+  auto engine = open_engine_at(path, EngineOptions{});
   ASSERT_TRUE(engine) << engine.status().message();
   struct Shape {
     const char* name;

@@ -418,5 +418,47 @@ TEST_F(EngineTest, AProgramThatNeverEndsStopsAtTheMemoryCeiling) {
   EXPECT_EQ(next->rows.size(), 1u);
 }
 
+// #13 item 3: with many intervals of one occasion per episode (sqlite_stat1 says so), Holds with the
+// term known seeks the one interval that can hold instead of reading every earlier one. The answers
+// are those of the join (the database without statistics), at a point, During and Throughout, and
+// the work is a fraction of it.
+TEST(HoldsSeekTest, ManyIntervalsPerOccasionAreOneSeek) {
+  const std::string base = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/holds_seek";
+  for (const char* suffix : {"_plain", "_analysed"}) {
+    FixtureDb db(fixture_db_path(std::string("holds_seek") + suffix));
+    const std::int64_t ep = db.episode("ep-1", 3000 * kSec);
+    for (int k = 0; k < 4; ++k) {
+      const std::int64_t in_hand = db.compound("ObjectInHand", {db.atom("Cup" + std::to_string(k))});
+      // 300 intervals [10 i + k, 10 i + k + 5) s; tasks during [10 i + 3, 10 i + 5) s, every 7th i.
+      for (int i = 0; i < 300; ++i) {
+        const TimeNs begin = (10 * i + k) * kSec;
+        db.occasion(ep, in_hand, begin, begin + 5 * kSec);
+      }
+    }
+    for (int i = 0; i < 300; i += 7) db.task(ep, 0, "Look", 0, (10 * i + 3) * kSec, (10 * i + 5) * kSec, "Done");
+    if (std::string(suffix) == "_analysed") db.exec("ANALYZE");
+  }
+  auto plain = open_engine(base + "_plain.db");
+  auto analysed = open_engine(base + "_analysed.db");
+  for (const char* q : {"?- TaskStart(t, s), Holds(ObjectInHand(o), s).",
+                        "?- TaskStart(t, s), TaskEnd(t, e), Holds(ObjectInHand(o), During(s, e)).",
+                        "?- TaskStart(t, s), TaskEnd(t, e), Holds(ObjectInHand(o), Throughout(s, e)).",
+                        "?- TaskStart(t, s), TaskEnd(t, e), Holds(ObjectInHand(o), Throughout(e, s))."}) {
+    auto joined = plain->run(q, "<q>", RunOptions{});
+    auto sought = analysed->run(q, "<q>", RunOptions{});
+    ASSERT_TRUE(joined.is_ok()) << joined.status().message();
+    ASSERT_TRUE(sought.is_ok()) << sought.status().message();
+    ASSERT_GT(joined->rows.size(), 0u) << q;
+    ASSERT_EQ(joined->rows.size(), sought->rows.size()) << q;
+    for (std::size_t i = 0; i < joined->rows.size(); ++i)
+      for (std::size_t c = 0; c < joined->rows[i].size(); ++c)
+        EXPECT_EQ(joined->rows[i][c].text, sought->rows[i][c].text) << q;
+    EXPECT_LT(sought->vm_steps * 3, joined->vm_steps) << q;
+  }
+  auto sql = analysed->compile_sql("?- TaskStart(t, s), Holds(ObjectInHand(o), s).", "<q>", RunOptions{});
+  ASSERT_TRUE(sql.is_ok());
+  EXPECT_THAT(*sql, HasSubstr("ORDER BY oc"));
+}
+
 }  // namespace
 }  // namespace cramq::datalog::testing
