@@ -46,16 +46,21 @@ void operator delete[](void* p, std::size_t) noexcept {
 namespace cramq::datalog::testing {
 namespace {
 
-TEST(CompileCost, TheDeadlineStopsCompilation) {
+// An engine on a kitchen database of its own, named `name`.
+Result<std::unique_ptr<QueryEngine>> kitchen_engine(const std::string& name, const EngineOptions& options) {
   std::string path;
   {
-    FixtureDb db(fixture_db_path("compile_deadline"));
+    FixtureDb db(fixture_db_path(name));
     build_kitchen(db);
     path = db.path();
   }
+  return open_engine_at(path, options);
+}
+
+TEST(CompileCost, TheDeadlineStopsCompilation) {
   EngineOptions options;
   options.timeout_seconds = 1e-6;
-  auto engine = open_engine_at(path, options);
+  auto engine = kitchen_engine("compile_deadline", options);
   ASSERT_TRUE(engine) << engine.status().message();
   std::string program;
   for (int i = 0; i < 20000; ++i) program += "P" + std::to_string(i) + "(" + std::to_string(i) + ").\n";
@@ -67,13 +72,7 @@ TEST(CompileCost, TheDeadlineStopsCompilation) {
 }
 
 TEST(CompileCost, WithoutADeadlineTheSameProgramAnswers) {
-  std::string path;
-  {
-    FixtureDb db(fixture_db_path("compile_no_deadline"));
-    build_kitchen(db);
-    path = db.path();
-  }
-  auto engine = open_engine_at(path, EngineOptions{});
+  auto engine = kitchen_engine("compile_no_deadline", EngineOptions{});
   ASSERT_TRUE(engine) << engine.status().message();
   std::string program;
   for (int i = 0; i < 2000; ++i) program += "P" + std::to_string(i) + "(" + std::to_string(i) + ").\n";
@@ -119,13 +118,7 @@ std::string many_rules_of_one_predicate(int n) {
 }
 
 TEST(CompileCost, CompilationGrowsLinearlyInTheProgram) {
-  std::string path;
-  {
-    FixtureDb db(fixture_db_path("compile_growth"));
-    build_kitchen(db);
-    path = db.path();
-  }
-  auto engine = open_engine_at(path, EngineOptions{});
+  auto engine = kitchen_engine("compile_growth", EngineOptions{});
   ASSERT_TRUE(engine) << engine.status().message();
   struct Shape {
     const char* name;
