@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <string_view>
 
 #include "cramq/core/quote.h"
 
@@ -16,6 +17,44 @@ bool is_ident_char(char c) {
 }
 bool is_digit(char c) {
   return c >= '0' && c <= '9';
+}
+
+struct QuotedText {
+  std::string value;
+  std::size_t end = 0;  // one past the closing quote, or where the scan stopped
+  bool closed = false;
+};
+
+// Strings and quoted atoms share their escapes (`\n`, `\t`, `\x` for any other x) and end at their
+// quote on the same line; a quoted atom also takes a doubled quote (`''`) for itself, as in Prolog.
+QuotedText scan_quoted(std::string_view text, std::size_t open, char quote) {
+  QuotedText q;
+  const std::size_t n = text.size();
+  std::size_t e = open + 1;
+  while (e < n) {
+    char d = text[e];
+    if (quote == '\'' && d == '\'' && e + 1 < n && text[e + 1] == '\'') {
+      q.value += '\'';
+      e += 2;
+      continue;
+    }
+    if (d == quote) {
+      q.closed = true;
+      ++e;
+      break;
+    }
+    if (d == '\n') break;
+    if (d == '\\' && e + 1 < n) {
+      char x = text[e + 1];
+      q.value += x == 'n' ? '\n' : x == 't' ? '\t' : x;
+      e += 2;
+      continue;
+    }
+    q.value += d;
+    ++e;
+  }
+  q.end = e;
+  return q;
 }
 
 }  // namespace
@@ -252,61 +291,22 @@ std::vector<Token> lex(int source, const std::string& text, DiagnosticSink& sink
       // A quoted atom, as in Prolog: `'navigate'`, `'Cup #1'`, with the escapes of strings plus `\'`
       // and a doubled `''`. It is the same token as a Capitalized name, so it stands wherever a name
       // can; `'Cup1'` and `Cup1` are one atom.
-      std::string value;
-      std::size_t e = i + 1;
-      bool closed = false;
-      while (e < n) {
-        char d = text[e];
-        if (d == '\'' && e + 1 < n && text[e + 1] == '\'') {
-          value += '\'';
-          e += 2;
-          continue;
-        }
-        if (d == '\'') {
-          closed = true;
-          ++e;
-          break;
-        }
-        if (d == '\n') break;
-        if (d == '\\' && e + 1 < n) {
-          char x = text[e + 1];
-          value += x == 'n' ? '\n' : x == 't' ? '\t' : x;
-          e += 2;
-          continue;
-        }
-        value += d;
-        ++e;
-      }
-      if (!closed) {
-        sink.error("E003", span(b, e), "unterminated quoted atom",
+      QuotedText q = scan_quoted(text, i, '\'');
+      if (!q.closed) {
+        sink.error("E003", span(b, q.end), "unterminated quoted atom",
                    {"a quoted atom ends with `'` on the same line"});
       }
+      std::size_t e = q.end;
+      std::string value = std::move(q.value);
       push(TokenKind::kUpper, b, e, value).quoted = true;
       i = e;
       continue;
     }
     if (c == '"') {
-      std::string value;
-      std::size_t e = i + 1;
-      bool closed = false;
-      while (e < n) {
-        char d = text[e];
-        if (d == '"') {
-          closed = true;
-          ++e;
-          break;
-        }
-        if (d == '\n') break;
-        if (d == '\\' && e + 1 < n) {
-          char x = text[e + 1];
-          value += x == 'n' ? '\n' : x == 't' ? '\t' : x;
-          e += 2;
-          continue;
-        }
-        value += d;
-        ++e;
-      }
-      if (!closed) sink.error("E003", span(b, e), "unterminated string");
+      QuotedText q = scan_quoted(text, i, '"');
+      if (!q.closed) sink.error("E003", span(b, q.end), "unterminated string");
+      std::size_t e = q.end;
+      std::string value = std::move(q.value);
       push(TokenKind::kString, b, e, value);
       i = e;
       continue;
