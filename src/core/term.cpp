@@ -111,11 +111,19 @@ std::string format_float(double value) {
 
 namespace {
 
-// `value` between two `quote` characters, with \quote \\ \n \t escapes: how the query language reads
-// strings ("...") and quoted atoms ('...').
+// `value` between two `quote` characters: how the query language reads strings ("...") and quoted
+// atoms ('...').
 std::string quoted(std::string_view value, char quote) {
   std::string out(1, quote);
-  for (char c : value) {
+  append_escaped(out, value, quote, ControlChars::kAsIs);
+  out += quote;
+  return out;
+}
+
+}  // namespace
+
+void append_escaped(std::string& out, std::string_view text, char quote, ControlChars control) {
+  for (char c : text) {
     if (c == quote || c == '\\') {
       out += '\\';
       out += c;
@@ -123,15 +131,15 @@ std::string quoted(std::string_view value, char quote) {
       out += "\\n";
     } else if (c == '\t') {
       out += "\\t";
+    } else if (control == ControlChars::kHexEscape && (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\x%02x\\", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += buffer;
     } else {
-      out += c;
+      out += c;  // UTF-8 bytes pass through
     }
   }
-  out += quote;
-  return out;
 }
-
-}  // namespace
 
 std::string quote_string(std::string_view value) {
   return quoted(value, '"');

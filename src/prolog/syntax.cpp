@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cramq/core/quote.h"
+
 namespace cramq::prolog {
 
 namespace {
@@ -17,39 +19,19 @@ bool is_plain_atom(std::string_view name) {
   return true;
 }
 
-void append_escaped(std::string& out, std::string_view text, char quote) {
-  for (char c : text) {
-    if (c == quote || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-      // Control characters would otherwise end the quoted text or be rejected by the reader.
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\x%02x\\", static_cast<unsigned>(static_cast<unsigned char>(c)));
-      out += buffer;
-    } else {
-      out += c;  // UTF-8 bytes pass through: SWI-Prolog reads source files as UTF-8 (we say so in the header)
-    }
-  }
-}
-
 }  // namespace
 
 std::string quote_atom(std::string_view name) {
   if (is_plain_atom(name)) return std::string(name);
   std::string out = "'";
-  append_escaped(out, name, '\'');
+  append_escaped(out, name, '\'', ControlChars::kHexEscape);  // SWI-Prolog reads UTF-8 source
   out += '\'';
   return out;
 }
 
 std::string quote_string(std::string_view value) {
   std::string out = "\"";
-  append_escaped(out, value, '"');
+  append_escaped(out, value, '"', ControlChars::kHexEscape);
   out += '"';
   return out;
 }
