@@ -1,8 +1,6 @@
 #include "cramq/prolog/export.h"
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string_view>
 #include <vector>
 
@@ -266,30 +264,6 @@ Result<ExportStats> export_facts(store::Database& db, std::ostream& out_stream,
   out_stream.flush();
   if (!out_stream) return Status::io_error("writing the Prolog facts failed");
   stats.bytes = out.bytes();
-  return stats;
-}
-
-Result<ExportStats> export_facts_to_file(store::Database& db, const std::string& out_path,
-                                         const ExportOptions& options) {
-  const std::string tmp_path = out_path + ".tmp";
-  Result<ExportStats> stats = Status::internal("unset");
-  {
-    std::ofstream file(tmp_path, std::ios::binary | std::ios::trunc);
-    if (!file) return Status::io_error(out_path + ": cannot create " + tmp_path);
-    stats = export_facts(db, file, options);
-    file.close();
-    if (stats && !file) stats = Status::io_error(out_path + ": writing failed");
-  }
-  std::error_code ec;
-  if (!stats) {
-    std::filesystem::remove(tmp_path, ec);
-    return stats.status();
-  }
-  std::filesystem::rename(tmp_path, out_path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp_path, ec);
-    return Status::io_error(out_path + ": cannot rename " + tmp_path + ": " + ec.message());
-  }
   return stats;
 }
 

@@ -250,7 +250,10 @@ TEST_F(PrologExport, NanNegativeZeroAndNulBytesReadBackAsStored) {
     INSERT INTO fluents VALUES (1, 26, 24, 100, 200), (1, 26, 25, 200, 300);
   )sql");
   const std::string facts = (dir_ / "facts.pl").string();
-  ASSERT_TRUE(export_facts_to_file(database(), facts));
+  {
+    std::ofstream file(facts, std::ios::binary);
+    ASSERT_TRUE(export_facts(database(), file));
+  }
   const std::string text = read_text(facts);
   EXPECT_NE(text.find("(database schema version " + std::to_string(store::kSchemaVersion) + ")"),
             std::string::npos);

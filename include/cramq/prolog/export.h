@@ -40,9 +40,4 @@ struct ExportStats {
 // argument that names no term), IOError when `out` fails.
 Result<ExportStats> export_facts(store::Database& db, std::ostream& out, const ExportOptions& options = {});
 
-// The same to `out_path`: first to `out_path.tmp`, renamed over `out_path` only when complete, so that
-// a failed export leaves no partial file behind.
-Result<ExportStats> export_facts_to_file(store::Database& db, const std::string& out_path,
-                                         const ExportOptions& options = {});
-
 }  // namespace cramq::prolog
