@@ -338,10 +338,9 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(store::Database& database
   impl->options = options;
   impl->db = database.handle();
   std::error_code ec;
-  // The page cache store::Database gives every connection (64 MB), read not mapped, and temp tables
-  // and sorts in files, so that a large sort spills to disk instead of counting against the heap.
-  for (const char* pragma :
-       {"PRAGMA mmap_size = 0", "PRAGMA cache_size = -65536", "PRAGMA temp_store = FILE"}) {
+  // Pages read, not mapped, and temp tables and sorts in files whatever the connection was opened
+  // for, so that a large sort spills to disk instead of counting against the run's heap limit.
+  for (const char* pragma : {"PRAGMA mmap_size = 0", "PRAGMA temp_store = FILE"}) {
     Status s = run_statement(impl->db, pragma);
     if (!s) return s.with_context(database.path());
   }

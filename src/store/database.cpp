@@ -252,8 +252,12 @@ Result<std::unique_ptr<Database>> Database::open(const std::string& path, OpenMo
     // WAL: queries keep reading while an import writes; NORMAL sync is durable at checkpoints and
     // never corrupts in WAL mode, which is right for a database rebuildable from its logs.
     CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL"));
+    // An import's index builds and sorts are bounded by one episode: they stay in memory.
+    CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA temp_store = MEMORY"));
   }
-  CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA cache_size = -65536; PRAGMA temp_store = MEMORY"));
+  // Every connection gets a 64 MB page cache. Readers keep SQLite's default temp store (files): a
+  // query's sort can be as large as its answers, and datalog::QueryEngine bounds the heap.
+  CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA cache_size = -65536"));
   return db;
 }
 
