@@ -4,6 +4,7 @@ add_library(cramq_log
   chunk_builder.cpp
   chunk_reader.cpp
   crc32c.cpp
+  episode_clock.cpp
   file_sink.cpp
   inspect.cpp
   jsonl_convert.cpp

@@ -2,6 +2,7 @@
 // keeps C++ exceptions and types on this side of the boundary.
 #include "cramq/log/cramq_log.h"
 
+#include <chrono>
 #include <cstring>
 #include <exception>
 #include <memory>
@@ -106,6 +107,29 @@ void cramq_log_writer_uuid(const cramq_log_writer* w, char out[37]) {
   if (w == nullptr || out == nullptr) return;
   std::string s = cramq::log::uuid_to_string(w->writer->uuid());
   std::memcpy(out, s.c_str(), 37);
+}
+
+int64_t cramq_log_now(cramq_log_writer* w) {
+  return w == nullptr ? 0 : w->writer->clock().now();
+}
+
+int64_t cramq_log_time_of_monotonic_ns(cramq_log_writer* w, int64_t monotonic_ns) {
+  if (w == nullptr) return 0;
+  return w->writer->clock().at(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(monotonic_ns)));
+}
+
+int64_t cramq_log_time_of_unix_ns(cramq_log_writer* w, int64_t unix_ns) {
+  if (w == nullptr) return 0;
+  return w->writer->clock().at(std::chrono::system_clock::time_point(
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::nanoseconds(unix_ns))));
+}
+
+int64_t cramq_log_time_of_stamp(cramq_log_writer* w, int64_t sec, uint32_t nanosec) {
+  return w == nullptr ? 0 : w->writer->clock().at_stamp(sec, nanosec);
+}
+
+void cramq_log_set_stamp_origin(cramq_log_writer* w, int64_t sec, uint32_t nanosec) {
+  if (w != nullptr) w->writer->clock().set_stamp_origin(sec, nanosec);
 }
 
 cramq_log_status cramq_log_writer_flush(cramq_log_writer* w) {

@@ -103,6 +103,7 @@ class WriterImpl final : public Writer {
                  std::chrono::system_clock::now().time_since_epoch())
                  .count();
     }
+    clock_ = EpisodeClock(std::chrono::steady_clock::now(), wall);
     const std::string& meta = episode.metadata_json;
     std::vector<std::uint8_t> h(format::kHeaderFixedSize);
     std::copy(format::kFileMagic.begin(), format::kFileMagic.end(), h.begin());
@@ -126,6 +127,7 @@ class WriterImpl final : public Writer {
   }
 
   const Uuid& uuid() const override { return uuid_; }
+  EpisodeClock& clock() override { return clock_; }
 
   // ---------------- interning ----------------
   SymbolId symbol(std::string_view text) override {
@@ -739,6 +741,7 @@ class WriterImpl final : public Writer {
 
   const WriterOptions options_;
   const Uuid uuid_;
+  EpisodeClock clock_;  // set by start(), before the writer is handed out
   const std::uint64_t serial_;
   const std::size_t buffer_bytes_;
 

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cramq/log/cramq_log.h"
@@ -33,6 +34,31 @@ int main(int argc, char** argv) {
   char uuid[37];
   cramq_log_writer_uuid(w, uuid);
   CHECK(strlen(uuid) == 36 && uuid[8] == '-');
+
+  /* The clock helpers (#16 item 7): monotonic time counts from the open, stamps from the wall-clock
+   * start unless an origin stamp is set, and the results saturate instead of overflowing. */
+  {
+    struct timespec mono, wall;
+    clock_gettime(CLOCK_MONOTONIC, &mono);
+    clock_gettime(CLOCK_REALTIME, &wall);
+    int64_t now = cramq_log_now(w);
+    CHECK(now >= 0 && now < 60LL * 1000000000LL);
+    int64_t mono_ns = (int64_t)mono.tv_sec * 1000000000LL + mono.tv_nsec;
+    int64_t at_mono = cramq_log_time_of_monotonic_ns(w, mono_ns);
+    CHECK(at_mono >= 0 && at_mono <= cramq_log_now(w));
+    CHECK(cramq_log_time_of_monotonic_ns(w, mono_ns + 5000) == at_mono + 5000);
+    int64_t wall_ns = (int64_t)wall.tv_sec * 1000000000LL + wall.tv_nsec;
+    int64_t at_wall = cramq_log_time_of_unix_ns(w, wall_ns);
+    CHECK(at_wall > -1000000000LL && at_wall < 60LL * 1000000000LL);
+    CHECK(cramq_log_time_of_stamp(w, (int64_t)wall.tv_sec, (uint32_t)wall.tv_nsec) == at_wall);
+    cramq_log_set_stamp_origin(w, 100, 500);
+    CHECK(cramq_log_time_of_stamp(w, 100, 500) == 0);
+    CHECK(cramq_log_time_of_stamp(w, 101, 0) == 999999500LL);
+    CHECK(cramq_log_time_of_stamp(w, 99, 0) == -1000000500LL);
+    CHECK(cramq_log_time_of_stamp(w, INT64_MAX, 0) == INT64_MAX - 1);
+    CHECK(cramq_log_time_of_stamp(w, INT64_MIN, 0) == INT64_MIN);
+    CHECK(cramq_log_now(NULL) == 0);
+  }
 
   uint32_t robot = cramq_log_atom(w, "Robot");
   uint32_t table = cramq_log_atom(w, "Table");

@@ -66,6 +66,19 @@ cramq_log_status cramq_log_writer_close(cramq_log_writer* w);
 /* Closes (if not yet closed) and frees the handle. NULL is allowed. */
 void cramq_log_writer_free(cramq_log_writer* w);
 
+/* --- episode time from the executor's clocks (cramq/log/episode_clock.h) ---
+ * Every event's t is ns since the episode start. Time 0 is when cramq_log_writer_open returned on the
+ * monotonic clock (CLOCK_MONOTONIC, std::chrono::steady_clock), and the episode's wall-clock start on
+ * the system clock (CLOCK_REALTIME) and for ROS-style stamps. Results saturate; earlier is negative.
+ * A NULL writer gives 0. */
+int64_t cramq_log_now(cramq_log_writer* w);
+int64_t cramq_log_time_of_monotonic_ns(cramq_log_writer* w, int64_t monotonic_ns);
+int64_t cramq_log_time_of_unix_ns(cramq_log_writer* w, int64_t unix_ns);
+/* A stamp {sec, nanosec} (builtin_interfaces/msg/Time); nanosec below 1,000,000,000. */
+int64_t cramq_log_time_of_stamp(cramq_log_writer* w, int64_t sec, uint32_t nanosec);
+/* Makes the stamp {sec, nanosec} episode time 0 for cramq_log_time_of_stamp (simulated time). */
+void cramq_log_set_stamp_origin(cramq_log_writer* w, int64_t sec, uint32_t nanosec);
+
 /* --- interning (cold path) --- */
 uint32_t cramq_log_symbol(cramq_log_writer* w, const char* text);
 uint32_t cramq_log_atom(cramq_log_writer* w, const char* name);

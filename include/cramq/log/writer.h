@@ -30,6 +30,7 @@
 
 #include "cramq/core/status.h"
 #include "cramq/core/term.h"
+#include "cramq/log/episode_clock.h"
 #include "cramq/log/records.h"
 
 namespace cramq::log {
@@ -91,6 +92,10 @@ class Writer {
   virtual ~Writer() = default;  // closes (errors are then only visible through status() before)
 
   virtual const Uuid& uuid() const = 0;
+  // Episode time from the executor's clocks (episode_clock.h): time 0 is when open() returned on the
+  // steady clock, and EpisodeInfo's wall-clock start on the system clock and for stamps.
+  // `writer.task_end(task, TaskStatus::kDone, kNoTerm, writer.clock().now())`.
+  virtual EpisodeClock& clock() = 0;
 
   // --- interning: cold path, thread-safe, each distinct value gets one id for the whole log ---
   virtual SymbolId symbol(std::string_view text) = 0;
