@@ -29,3 +29,26 @@ endif()
 if(EXISTS "${PROJECT_SOURCE_DIR}/share/btcpp")
   install(DIRECTORY share/btcpp/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cramq/btcpp FILES_MATCHING PATTERN "*.json")
 endif()
+# The Python writer module, into the prefix's Python package folder: the one the configured python3 has
+# on sys.path under the prefix (Debian's python3: lib/python3.X/dist-packages under /usr/local), else
+# lib/python3/dist-packages (then on PYTHONPATH). The installed copy knows the way from its folder to
+# the installed libcramq_log_c, so it needs no CRAMQ_LOG_LIB.
+if(TARGET cramq_log_c AND EXISTS "${PROJECT_SOURCE_DIR}/tools/python/cramq_log.py")
+  set(_cramq_pythondir "")
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND)
+    execute_process(
+      COMMAND ${Python3_EXECUTABLE} -c
+        "import sys; p = sys.argv[1].rstrip('/') + '/'; print(next((x[len(p):] for x in sys.path if x.startswith(p) and x.rstrip('/').endswith(('dist-packages', 'site-packages'))), ''))"
+        "${CMAKE_INSTALL_PREFIX}"
+      OUTPUT_VARIABLE _cramq_pythondir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  endif()
+  if(_cramq_pythondir STREQUAL "")
+    set(_cramq_pythondir "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages")
+  endif()
+  set(CRAMQ_INSTALL_PYTHONDIR "${_cramq_pythondir}" CACHE STRING
+    "Where cmake --install puts the Python module cramq_log, relative to the prefix")
+  file(RELATIVE_PATH CRAMQ_PYTHON_TO_LIBDIR "/prefix/${CRAMQ_INSTALL_PYTHONDIR}" "/prefix/${CMAKE_INSTALL_LIBDIR}")
+  configure_file(tools/python/cramq_log.py ${CMAKE_CURRENT_BINARY_DIR}/python/cramq_log.py @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/python/cramq_log.py DESTINATION ${CRAMQ_INSTALL_PYTHONDIR})
+endif()

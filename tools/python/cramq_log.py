@@ -8,9 +8,14 @@ CMake target cramq_log_c, installed to <prefix>/lib); no C++ compiler, no extens
     with Writer("episode.cramlog", metadata={"name": "demo"}) as w:
         goal = w.compound("Achieve", w.compound("ObjectInHand", w.atom("Cup1")))
         task = w.new_task_id()
-        w.task_begin(task, 0, "achieve", goal, t=0)
-        w.pose("Robot", 10_000_000, (1.0, 2.0, 0.0), (1.0, 0.0, 0.0, 0.0))
-        w.task_end(task, "Done", t=20_000_000)
+        w.task_begin(task, 0, "achieve", goal)           # t: now, by the writer's monotonic clock
+        w.pose("Robot", w.stamp(1718000000, 5), (1.0, 2.0, 0.0), (1.0, 0.0, 0.0, 0.0))  # a ROS stamp
+        w.task_end(task, "Done")
+
+Times are int nanoseconds since the episode start. An event's `t` defaults to now (the writer's
+monotonic clock, started when the writer opened); `w.stamp(sec, nanosec)` converts a ROS-style
+stamp (counted from the episode's wall-clock start, or from `w.set_stamp_origin(sec, nanosec)` for
+simulated time), `w.unix_time(ns)` a system-clock time.
 
 Run as a script it logs a small episode: python3 cramq_log.py [--lib PATH] OUT.cramlog
 """
@@ -30,12 +35,31 @@ class CramqLogError(RuntimeError):
     pass
 
 
+# Where `cmake --install` put libcramq_log_c, relative to this file's folder; the installed copy of this
+# module has it filled in (cmake/CramqInstall.cmake), the source copy does not.
+_LIBDIR_FROM_MODULE = "@CRAMQ_PYTHON_TO_LIBDIR@"
+
+
+def _installed_library():
+    if _LIBDIR_FROM_MODULE.startswith("@"):
+        return None
+    here = os.path.dirname(os.path.abspath(__file__))
+    candidate = os.path.normpath(os.path.join(here, _LIBDIR_FROM_MODULE, "libcramq_log_c.so.0"))
+    return candidate if os.path.exists(candidate) else None
+
+
 def load_library(path=None):
-    """Loads libcramq_log_c: `path`, else $CRAMQ_LOG_LIB, else the system search path."""
-    path = path or os.environ.get("CRAMQ_LOG_LIB") or ctypes.util.find_library("cramq_log_c")
+    """Loads libcramq_log_c: `path`, else $CRAMQ_LOG_LIB, else the library installed beside this module,
+    else the system search path."""
+    path = (path or os.environ.get("CRAMQ_LOG_LIB") or _installed_library()
+            or ctypes.util.find_library("cramq_log_c"))
     if not path:
-        raise CramqLogError("libcramq_log_c not found: pass its path or set CRAMQ_LOG_LIB")
-    lib = ctypes.CDLL(path)
+        raise CramqLogError("libcramq_log_c not found: install cramq (cmake --install), pass the library's "
+                            "path (lib= or --lib) or set CRAMQ_LOG_LIB")
+    try:
+        lib = ctypes.CDLL(path)
+    except OSError as e:
+        raise CramqLogError("cannot load %s: %s" % (path, e)) from None
     P = ctypes.c_void_p
     sig = {
         "cramq_log_last_error": (ctypes.c_char_p, []),
@@ -45,6 +69,10 @@ def load_library(path=None):
         "cramq_log_writer_flush": (ctypes.c_int, [P]),
         "cramq_log_writer_close": (ctypes.c_int, [P]),
         "cramq_log_writer_free": (None, [P]),
+        "cramq_log_now": (i64, [P]),
+        "cramq_log_time_of_unix_ns": (i64, [P, i64]),
+        "cramq_log_time_of_stamp": (i64, [P, i64, u32]),
+        "cramq_log_set_stamp_origin": (None, [P, i64, u32]),
         "cramq_log_symbol": (u32, [P, ctypes.c_char_p]),
         "cramq_log_atom": (u32, [P, ctypes.c_char_p]),
         "cramq_log_integer": (u32, [P, i64]),
@@ -78,7 +106,8 @@ def load_library(path=None):
 
 class Writer:
     """One episode log. Symbols may be given as str (interned on the fly); terms are ids from
-    atom()/compound()/... . Times are int nanoseconds since the episode start."""
+    atom()/compound()/... . Times are int nanoseconds since the episode start; an event's t defaults
+    to now()."""
 
     def __init__(self, path, metadata=None, flush_interval_ms=50, compress=True, lib=None):
         self._lib = lib if lib is not None else load_library()
@@ -106,6 +135,26 @@ class Writer:
         if s not in self._symbols:
             self._symbols[s] = self._id(self._lib.cramq_log_symbol(self._w, s.encode()), repr(s))
         return self._symbols[s]
+
+    # --- episode time ---
+    def now(self):
+        """Episode time of now, by the monotonic clock (0 when the writer opened)."""
+        return self._lib.cramq_log_now(self._w)
+
+    def stamp(self, sec, nanosec=0):
+        """Episode time of a ROS-style stamp {sec, nanosec}."""
+        return self._lib.cramq_log_time_of_stamp(self._w, sec, nanosec)
+
+    def set_stamp_origin(self, sec, nanosec=0):
+        """Makes the stamp {sec, nanosec} episode time 0 (for simulated time)."""
+        self._lib.cramq_log_set_stamp_origin(self._w, sec, nanosec)
+
+    def unix_time(self, ns):
+        """Episode time of a system-clock time in ns since the Unix epoch (time.time_ns())."""
+        return self._lib.cramq_log_time_of_unix_ns(self._w, ns)
+
+    def _t(self, t):
+        return self.now() if t is None else t
 
     @property
     def uuid(self):
@@ -143,49 +192,52 @@ class Writer:
         return self._lib.cramq_log_new_failure_id(self._w)
 
     # --- events ---
-    def task_begin(self, task, parent, name, goal=0, t=0):
-        self._lib.cramq_log_task_begin(self._w, task, parent, self._sym(name), goal, t)
+    def task_begin(self, task, parent, name, goal=0, t=None):
+        self._lib.cramq_log_task_begin(self._w, task, parent, self._sym(name), goal, self._t(t))
 
-    def task_status(self, task, status, t):
-        self._lib.cramq_log_task_status(self._w, task, _STATUSES[status], t)
+    def task_status(self, task, status, t=None):
+        self._lib.cramq_log_task_status(self._w, task, _STATUSES[status], self._t(t))
 
-    def task_end(self, task, outcome, result=0, t=0):
-        self._lib.cramq_log_task_end(self._w, task, _STATUSES[outcome], result, t)
+    def task_end(self, task, outcome, result=0, t=None):
+        self._lib.cramq_log_task_end(self._w, task, _STATUSES[outcome], result, self._t(t))
 
-    def failure(self, failure, task, cls, attributes=(), t=0):
+    def failure(self, failure, task, cls, attributes=(), t=None):
         names = (u32 * len(attributes))(*[self._sym(n) for n, _ in attributes])
         values = (u32 * len(attributes))(*[v for _, v in attributes])
-        self._lib.cramq_log_failure(self._w, failure, task, self._sym(cls), names, values, len(attributes), t)
+        self._lib.cramq_log_failure(self._w, failure, task, self._sym(cls), names, values, len(attributes),
+                                   self._t(t))
 
-    def fluent(self, name, value, t):
-        self._lib.cramq_log_fluent(self._w, self._sym(name), value, t)
+    def fluent(self, name, value, t=None):
+        self._lib.cramq_log_fluent(self._w, self._sym(name), value, self._t(t))
 
-    def designator_create(self, d, dtype, properties, t):
+    def designator_create(self, d, dtype, properties, t=None):
         arr = (u32 * len(properties))(*properties)
-        self._lib.cramq_log_designator_create(self._w, d, _DESIGNATOR_TYPES[dtype], arr, len(properties), t)
+        self._lib.cramq_log_designator_create(self._w, d, _DESIGNATOR_TYPES[dtype], arr, len(properties), self._t(t))
 
-    def designator_property(self, d, prop, asserted, t):
-        self._lib.cramq_log_designator_property(self._w, d, prop, 1 if asserted else 0, t)
+    def designator_property(self, d, prop, asserted, t=None):
+        self._lib.cramq_log_designator_property(self._w, d, prop, 1 if asserted else 0, self._t(t))
 
-    def designator_resolve(self, d, value, t):
-        self._lib.cramq_log_designator_resolve(self._w, d, value, t)
+    def designator_resolve(self, d, value, t=None):
+        self._lib.cramq_log_designator_resolve(self._w, d, value, self._t(t))
 
-    def occasion_begin(self, occasion, t):
-        self._lib.cramq_log_occasion_begin(self._w, occasion, t)
+    def occasion_begin(self, occasion, t=None):
+        self._lib.cramq_log_occasion_begin(self._w, occasion, self._t(t))
 
-    def occasion_end(self, occasion, t):
-        self._lib.cramq_log_occasion_end(self._w, occasion, t)
+    def occasion_end(self, occasion, t=None):
+        self._lib.cramq_log_occasion_end(self._w, occasion, self._t(t))
 
-    def event(self, event, t):
-        self._lib.cramq_log_event(self._w, event, t)
+    def event(self, event, t=None):
+        self._lib.cramq_log_event(self._w, event, self._t(t))
 
     def pose(self, frame, t, position, orientation):
+        """t is required here (None: now): poses come from sensors with their own stamps."""
+        t = self._t(t)
         x, y, z = position
         qw, qx, qy, qz = orientation
         self._lib.cramq_log_pose(self._w, self._sym(frame), t, x, y, z, qw, qx, qy, qz)
 
-    def annotation(self, key, text, t):
-        self._lib.cramq_log_annotation(self._w, self._sym(key), text.encode(), t)
+    def annotation(self, key, text, t=None):
+        self._lib.cramq_log_annotation(self._w, self._sym(key), text.encode(), self._t(t))
 
     def flush(self):
         self._check(self._lib.cramq_log_writer_flush(self._w))
@@ -245,7 +297,11 @@ def main(argv):
     p.add_argument("--lib", help="path of libcramq_log_c.so (default: $CRAMQ_LOG_LIB or the system path)")
     p.add_argument("out", help="log file to write")
     a = p.parse_args(argv)
-    uuid = log_demo_episode(a.out, lib=load_library(a.lib))
+    try:
+        uuid = log_demo_episode(a.out, lib=load_library(a.lib))
+    except CramqLogError as e:
+        print("cramq_log.py: %s" % e, file=sys.stderr)
+        return 2
     print("wrote %s (episode %s)" % (a.out, uuid))
     return 0
 

@@ -8,3 +8,8 @@ add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE cramq::log)
 add_executable(consumer_c main.c)
 target_link_libraries(consumer_c PRIVATE cramq::log_c)
+# The C++ example of docs/log-format.md, extracted by run_install_test.sh.
+if(DEFINED CRAMQ_DOCS_EXAMPLE)
+  add_executable(docs_example ${CRAMQ_DOCS_EXAMPLE})
+  target_link_libraries(docs_example PRIVATE cramq::log)
+endif()
