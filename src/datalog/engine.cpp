@@ -348,7 +348,7 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(store::Database& database
   impl->statistics.load(impl->db);
   CRAMQ_RETURN_IF_ERROR(prepare_connection(impl->db, &impl->deadline));
   impl->prepared = true;
-  impl->renderer = std::make_unique<ValueRenderer>(impl->db);
+  impl->renderer = std::make_unique<ValueRenderer>(impl->db, options.task_ids);
 
   // The library path: the caller's directories in order, then the standard library (#15: `-L DIR`
   // adds to it). Every *.dl of the caller's directories is loaded, and, if load_library, those of the

@@ -142,6 +142,9 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     case BuiltinId::kTaskName:
       tasks_row("name", Type::kTerm, false);
       return;
+    case BuiltinId::kTaskPath:
+      tasks_row("path", Type::kString, false);
+      return;
     case BuiltinId::kTaskStart:
       tasks_row("t_start", Type::kTime, false);
       return;

@@ -196,6 +196,7 @@ class BodyPlanner {
       case BuiltinId::kTask:
       case BuiltinId::kTaskGoal:
       case BuiltinId::kTaskName:
+      case BuiltinId::kTaskPath:
       case BuiltinId::kTaskStart:
       case BuiltinId::kTaskEnd:
       case BuiltinId::kTaskOutcome:
@@ -214,6 +215,7 @@ class BodyPlanner {
         if (x.size() > 1 && known(1)) {
           const char* index = l.builtin->id == BuiltinId::kTaskGoal      ? "tasks_by_goal"
                               : l.builtin->id == BuiltinId::kTaskName    ? "tasks_by_name"
+                              : l.builtin->id == BuiltinId::kTaskPath    ? "tasks_by_path"
                               : l.builtin->id == BuiltinId::kTaskOutcome ? "tasks_by_outcome"
                                                                          : nullptr;
           if (index) {

@@ -37,6 +37,7 @@ enum class BuiltinId {
   kTask,
   kTaskGoal,
   kTaskName,
+  kTaskPath,
   kTaskStart,
   kTaskEnd,
   kTaskOutcome,

@@ -66,26 +66,10 @@ std::string EvidenceReader::term_text(std::int64_t term) {
 std::string EvidenceReader::task_path(std::int64_t task) {
   auto it = paths_.find(task);
   if (it != paths_.end()) return it->second;
-  std::string path = "Task#" + std::to_string(task);
-  std::int64_t parent = 0;
-  bool has_parent = false;
-  {
-    // The k-th task of this name among its siblings (the top-level tasks of the episode for a root),
-    // named as the log wrote it (`set-table`, not the quoted atom), as diff and timeline show paths.
-    Query q(prepare("SELECT t.parent, COALESCE(n.functor, n.text), (SELECT count(*) FROM tasks s WHERE "
-                    "s.episode = t.episode "
-                    "AND s.parent IS t.parent AND s.name = t.name AND (s.t_start < t.t_start OR "
-                    "(s.t_start = t.t_start AND s.log_id < t.log_id))) FROM tasks t JOIN terms n ON "
-                    "n.term = t.name WHERE t.task = ?1"),
-            {task});
-    if (q.next()) {
-      has_parent = !q.null(0);
-      parent = q.integer(0);
-      const std::int64_t before = q.integer(2);
-      path = q.text(1) + (before > 0 ? "#" + std::to_string(before + 1) : "");
-    }
-  }
-  if (has_parent) path = task_path(parent) + "/" + path;
+  // The path the importer stored (tasks.path), as answers, diff and timeline name the task.
+  Query q(prepare("SELECT path FROM tasks WHERE task = ?1"), {task});
+  std::string path = q.next() ? q.text(0) : "";
+  if (path.empty()) path = "Task#" + std::to_string(task);
   paths_[task] = path;
   return path;
 }

@@ -22,6 +22,7 @@ ValueRenderer::~ValueRenderer() {
   sqlite3_finalize(term_lookup_);
   sqlite3_finalize(pose_lookup_);
   sqlite3_finalize(episode_lookup_);
+  sqlite3_finalize(task_lookup_);
 }
 
 sqlite3_stmt* ValueRenderer::cached(sqlite3_stmt*& st, const char* sql) {
@@ -74,6 +75,21 @@ const std::string& ValueRenderer::episode_name(std::int64_t id) {
   return episode_names_.emplace(id, std::move(name)).first->second;
 }
 
+const std::string& ValueRenderer::task_text(std::int64_t id) {
+  auto it = task_texts_.find(id);
+  if (it != task_texts_.end()) return it->second;
+  std::string text;
+  if (!task_ids_) {
+    sqlite3_stmt* st = cached(task_lookup_, "SELECT path FROM tasks WHERE task = ?1");
+    sqlite3_bind_int64(st, 1, id);
+    if (sqlite3_step(st) == SQLITE_ROW) text = column_string(st, 0);
+    sqlite3_reset(st);
+  }
+  // Rows not written by the importer (hand-made test databases) have no path.
+  if (text.empty()) text = "Task#" + std::to_string(id);
+  return task_texts_.emplace(id, std::move(text)).first->second;
+}
+
 Value ValueRenderer::render(sqlite3_stmt* st, int col, Type type, const SqliteTermCatalog& catalog) {
   Value v;
   int sqltype = sqlite3_column_type(st, col);
@@ -105,7 +121,7 @@ Value ValueRenderer::render(sqlite3_stmt* st, int col, Type type, const SqliteTe
       break;
     case Type::kTask:
       v.kind = ValueKind::kTask;
-      v.text = "Task#" + std::to_string(v.id);
+      v.text = task_text(v.id);
       break;
     case Type::kFailure:
       v.kind = ValueKind::kFailure;

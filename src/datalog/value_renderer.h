@@ -20,7 +20,8 @@ namespace cramq::datalog {
 
 class ValueRenderer {
  public:
-  explicit ValueRenderer(sqlite3* db) : db_(db) {}
+  // `task_ids`: tasks print as `Task#N` (row ids) instead of their paths (tasks.path).
+  ValueRenderer(sqlite3* db, bool task_ids) : db_(db), task_ids_(task_ids) {}
   ~ValueRenderer();
   ValueRenderer(const ValueRenderer&) = delete;
   ValueRenderer& operator=(const ValueRenderer&) = delete;
@@ -32,15 +33,19 @@ class ValueRenderer {
  private:
   const std::string& term_text(std::int64_t id, const SqliteTermCatalog& catalog);
   const std::string& episode_name(std::int64_t id);
+  const std::string& task_text(std::int64_t id);
   sqlite3_stmt* cached(sqlite3_stmt*& st, const char* sql);
 
   sqlite3* db_;
+  bool task_ids_ = false;
   // Node-based, so the references returned stay valid while more are added.
   std::unordered_map<std::int64_t, std::string> episode_names_;
   std::unordered_map<std::int64_t, std::string> term_texts_;
+  std::unordered_map<std::int64_t, std::string> task_texts_;
   sqlite3_stmt* term_lookup_ = nullptr;
   sqlite3_stmt* pose_lookup_ = nullptr;
   sqlite3_stmt* episode_lookup_ = nullptr;
+  sqlite3_stmt* task_lookup_ = nullptr;
 };
 
 // The order answers are printed in: column by column, numbers and times by value, everything else by

@@ -1,6 +1,9 @@
 #include "derived.h"
 
 #include <algorithm>
+#include <string>
+#include <string_view>
+#include <unordered_map>
 
 namespace cramq::store {
 
@@ -92,6 +95,72 @@ std::vector<ClosureRow> task_closure(const std::vector<std::int64_t>& parents, s
                rows.end());
   }
   return rows;
+}
+
+namespace {
+
+// A name as a path segment: `/` separates segments and `#` starts a sibling index, so both (and the
+// escape itself) are backslash-escaped inside a name.
+void append_segment_name(std::string& out, std::string_view name) {
+  for (char c : name) {
+    if (c == '/' || c == '#' || c == '\\') out += '\\';
+    out += c;
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> task_paths(const std::vector<std::int64_t>& parents,
+                                    const std::vector<std::string>& names,
+                                    const std::vector<TimeNs>& starts) {
+  const std::size_t n = parents.size();
+  // Parents as a forest: an index out of range is no parent, and a cycle (only a broken log has one) is
+  // cut where the walk up from a task first meets itself, as task_closure does.
+  std::vector<std::int64_t> parent(parents);
+  for (std::int64_t& p : parent) {
+    if (p < 0 || static_cast<std::size_t>(p) >= n) p = -1;
+  }
+  std::vector<char> state(n, 0);  // 0 unseen, 1 on the current walk, 2 done
+  std::vector<std::size_t> walk;
+  for (std::size_t i = 0; i < n; ++i) {
+    walk.clear();
+    std::size_t at = i;
+    while (state[at] == 0) {
+      state[at] = 1;
+      walk.push_back(at);
+      if (parent[at] < 0) break;
+      const auto up = static_cast<std::size_t>(parent[at]);
+      if (state[up] == 1) {
+        parent[at] = -1;  // the edge that closes the cycle
+        break;
+      }
+      at = up;
+    }
+    for (std::size_t w : walk) state[w] = 2;
+  }
+  // Children of each task (and of the root, at index n) in start order, then log order.
+  std::vector<std::vector<std::size_t>> children(n + 1);
+  for (std::size_t i = 0; i < n; ++i)
+    children[parent[i] < 0 ? n : static_cast<std::size_t>(parent[i])].push_back(i);
+  std::vector<std::string> paths(n);
+  std::vector<std::size_t> todo{n};
+  while (!todo.empty()) {
+    const std::size_t node = todo.back();
+    todo.pop_back();
+    std::vector<std::size_t>& kids = children[node];
+    std::stable_sort(kids.begin(), kids.end(),
+                     [&](std::size_t a, std::size_t b) { return starts[a] < starts[b]; });
+    std::unordered_map<std::string_view, int> seen;
+    for (std::size_t kid : kids) {
+      const int k = ++seen[names[kid]];
+      std::string& path = paths[kid];
+      if (node != n) path = paths[node] + "/";
+      append_segment_name(path, names[kid]);
+      if (k > 1) path += "#" + std::to_string(k);
+      todo.push_back(kid);
+    }
+  }
+  return paths;
 }
 
 Chains designator_chains(const std::vector<TimeNs>& created, std::vector<Equate> equates) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "cramq/core/time.h"
@@ -50,6 +51,14 @@ struct ClosureRow {
   std::int64_t depth = 0;
 };
 std::vector<ClosureRow> task_closure(const std::vector<std::int64_t>& parents, std::uint64_t* cycles);
+
+// Task paths (docs/schema.md, tasks.path): each task's names from its top-level task, joined by `/`, a
+// name that a sibling before it (by start time, then index) already had followed by `#k` (k >= 2):
+// `set-table/transport#2/fetch/grasp`. `/`, `#` and `\` inside a name are escaped with `\`. A parent
+// cycle is cut where the walk up from a task first meets itself (as task_closure cuts it); an index
+// out of range is no parent. Unique among the tasks given.
+std::vector<std::string> task_paths(const std::vector<std::int64_t>& parents,
+                                    const std::vector<std::string>& names, const std::vector<TimeNs>& starts);
 
 // Designator equate chains. designators[i] is created at created[i]; an equate makes `newer` the newest
 // description of the whole (merged) chain from time t on (design.md: a query about d sees the newest

@@ -87,6 +87,7 @@ struct TaskRecord {
   std::uint64_t log_id = 0;
   std::uint64_t parent_log_id = 0;
   std::int64_t name = 0;
+  std::string name_text;  // the name's atom, for the task's path
   std::optional<std::int64_t> goal;
   TimeNs t_start = 0;
   bool ended = false;
@@ -455,6 +456,7 @@ Status EpisodeImport::handle(const log::TaskBegin& r) {
   task.log_id = r.task;
   task.parent_log_id = r.parent;
   task.name = *name;
+  task.name_text = std::string(reader_->symbol(r.name));
   if (r.goal != log::kNoTerm) task.goal = terms_.term(r.goal);
   task.t_start = r.t;
   Result<std::int64_t> created = status_atom(log::TaskStatus::kCreated);
@@ -727,12 +729,24 @@ Status EpisodeImport::write_tasks_and_failures() {
   std::uint64_t cycles = 0;
   std::vector<ClosureRow> closure = task_closure(parents, &cycles);
   if (cycles > 0) problem("task parent cycles cut", std::to_string(cycles) + " cycle(s)");
+  std::vector<std::string> paths;
+  {
+    std::vector<std::string> names;
+    std::vector<TimeNs> starts;
+    names.reserve(tasks_.size());
+    starts.reserve(tasks_.size());
+    for (const TaskRecord& task : tasks_) {
+      names.push_back(task.name_text);
+      starts.push_back(task.t_start);
+    }
+    paths = task_paths(parents, names, starts);
+  }
 
   Statement insert_task;
   CRAMQ_RETURN_IF_ERROR(insert_task.prepare(
       db_.handle(),
-      "INSERT INTO tasks (task, episode, log_id, parent, name, goal, t_start, t_end, outcome, result) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)"));
+      "INSERT INTO tasks (task, episode, log_id, parent, name, goal, t_start, t_end, outcome, result, path) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)"));
   Statement insert_status;
   CRAMQ_RETURN_IF_ERROR(insert_status.prepare(
       db_.handle(), "INSERT INTO task_status (task, status, t_begin, t_end) VALUES (?1, ?2, ?3, ?4)"));
@@ -751,6 +765,7 @@ Status EpisodeImport::write_tasks_and_failures() {
     insert_task.bind(8, task.ended ? std::optional<std::int64_t>(task.t_end) : std::nullopt);
     insert_task.bind(9, task.ended ? std::optional<std::int64_t>(task.outcome) : std::nullopt);
     insert_task.bind(10, task.result);
+    insert_task.bind(11, std::string_view(paths[i]));
     CRAMQ_RETURN_IF_ERROR(insert_task.run());
     for (const Interval& interval : value_intervals(task.statuses)) {
       insert_status.bind(1, id);
@@ -1003,8 +1018,8 @@ Status EpisodeImport::write_episode_row() {
       db_.handle(),
       "INSERT INTO episodes (episode, uuid, name, scenario, wall_start_ns, duration_ns, metadata, "
       "source_file, "
-      "integrity, chunks_read, chunks_dropped, bytes_dropped, events, events_dropped, imported_at) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)"));
+      "integrity, chunks_read, chunks_dropped, bytes_dropped, events, events_dropped, imported_at, damage) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)"));
   const std::string uuid = log::uuid_to_string(header.uuid);
   const std::string imported_at = now_iso8601();
   insert.bind(1, episode_);
@@ -1026,6 +1041,11 @@ Status EpisodeImport::write_episode_row() {
   insert.bind(13, static_cast<std::int64_t>(events_));
   insert.bind(14, static_cast<std::int64_t>(stats.events_dropped));
   insert.bind(15, std::string_view(imported_at));
+  if (stats.integrity != log::Integrity::kComplete && !reporter_.lines().empty()) {
+    insert.bind(16, std::string_view(reporter_.lines().front()));
+  } else {
+    insert.bind_null(16);
+  }
   return insert.run();
 }
 

@@ -1,4 +1,4 @@
--- cramq database schema, version 2 (PRAGMA user_version = 2). Documented in docs/schema.md.
+-- cramq database schema, version 4 (PRAGMA user_version = 4). Documented in docs/schema.md.
 -- Conventions: times are int64 ns since the episode start; intervals are half-open [t_begin, t_end) and
 -- t_end = 9223372036854775807 (kOpenEnd) when the interval never ended. Columns that hold a term
 -- (names, goals, outcomes, classes, values, occasions) hold a terms.term id. Tasks, failures and
@@ -18,6 +18,7 @@ CREATE TABLE episodes (
   chunks_read    INTEGER NOT NULL DEFAULT 0,
   chunks_dropped INTEGER NOT NULL DEFAULT 0,
   bytes_dropped  INTEGER NOT NULL DEFAULT 0,
+  damage         TEXT,               -- the reader's first report ("byte 4096: ..."); NULL: complete
   events         INTEGER NOT NULL DEFAULT 0,
   events_dropped INTEGER NOT NULL DEFAULT 0,
   imported_at    TEXT    NOT NULL
@@ -61,8 +62,14 @@ CREATE TABLE tasks (
   t_end   INTEGER,                   -- NULL: never ended (the log was truncated)
   outcome INTEGER,                   -- term Done / Failed / Evaporated; NULL: unknown
   result  INTEGER,                   -- term; NULL: none
+  -- The task's name path from its top-level task, a same-named sibling's index after `#` (from 2, in
+  -- start order): `set-table/transport#2/fetch/grasp`; `/`, `#` and `\` in a name are \-escaped.
+  -- Unique within the episode and the same on every import of the log. '' only in rows not written by
+  -- the importer.
+  path    TEXT    NOT NULL DEFAULT '',
   UNIQUE (episode, log_id)
 );
+CREATE INDEX tasks_by_path ON tasks (path, episode);
 -- Subtask(t, child) with t known: the children's goals without reading their rows.
 CREATE INDEX tasks_by_parent ON tasks (parent, episode, goal);
 CREATE INDEX tasks_top_level ON tasks (episode) WHERE parent IS NULL;

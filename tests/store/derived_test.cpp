@@ -6,6 +6,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <string>
 #include <tuple>
 
 namespace cramq::store {
@@ -106,6 +107,36 @@ TEST(TaskClosure, ParentCycleIsCutAndCounted) {
   EXPECT_GT(cycles, 0u);
   std::set<std::pair<std::size_t, std::size_t>> pairs;
   for (const ClosureRow& row : rows) EXPECT_TRUE(pairs.emplace(row.ancestor, row.descendant).second);
+}
+
+// #15 item 3: a task's path is its names from the top, same-named siblings numbered in start order.
+TEST(TaskPaths, NamesFromTheTopWithSameNamedSiblingsNumberedByStart) {
+  //            0 set-table, 1 transport (t=30), 2 transport (t=10), 3 fetch under 1, 4 grasp under 3,
+  //            5 fetch under 1 (t=5, before 3), 6 a second top-level set-table
+  const std::vector<std::int64_t> parents = {-1, 0, 0, 1, 3, 1, -1};
+  const std::vector<std::string> names = {"set-table", "transport", "transport", "fetch",
+                                          "grasp",     "fetch",     "set-table"};
+  const std::vector<TimeNs> starts = {0, 30, 10, 40, 50, 5, 100};
+  const std::vector<std::string> paths = task_paths(parents, names, starts);
+  EXPECT_EQ(paths,
+            (std::vector<std::string>{"set-table", "set-table/transport#2", "set-table/transport",
+                                      "set-table/transport#2/fetch#2", "set-table/transport#2/fetch#2/grasp",
+                                      "set-table/transport#2/fetch", "set-table#2"}));
+}
+
+TEST(TaskPaths, SeparatorsInNamesAreEscapedSoPathsStayUnique) {
+  const std::vector<std::string> paths = task_paths({-1, 0, 0, 0}, {"a/b", "c#2", "c", "c"}, {0, 1, 2, 3});
+  EXPECT_EQ(paths, (std::vector<std::string>{"a\\/b", "a\\/b/c\\#2", "a\\/b/c", "a\\/b/c#2"}));
+  EXPECT_EQ(std::set<std::string>(paths.begin(), paths.end()).size(), paths.size());
+}
+
+TEST(TaskPaths, ParentCyclesAndDanglingParentsStillGetUniquePaths) {
+  // 0 -> 1 -> 0 is a cycle; 2's parent is out of range; 3 hangs below the cycle.
+  const std::vector<std::string> paths = task_paths({1, 0, 7, 1}, {"x", "y", "z", "w"}, {0, 1, 2, 3});
+  ASSERT_EQ(paths.size(), 4u);
+  for (const std::string& p : paths) EXPECT_FALSE(p.empty());
+  EXPECT_EQ(std::set<std::string>(paths.begin(), paths.end()).size(), paths.size());
+  EXPECT_EQ(paths[2], "z");
 }
 
 TEST(DesignatorChains, UnequatedDesignatorIsItsOwnNewestFromCreation) {

@@ -134,6 +134,7 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
   engine_options.load_library = !options.no_library;
   engine_options.timeout_seconds = options.timeout_seconds;
   if (options.memory_limit_mib >= 0) engine_options.memory_limit_bytes = options.memory_limit_mib << 20;
+  engine_options.task_ids = options.task_ids;
   for (const std::string& f : options.facts) {
     std::size_t eq = f.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -266,6 +267,7 @@ Command setup_query(CLI::App& app) {
                                      "explain each answer (or those matching PATTERN, e.g. 'Name(Cup1, _)')")
                          ->expected(0, 1);
   sub->add_option("--why-depth", options->why_depth, "rules deep below each answer to explain (default 4)");
+  sub->add_flag("--ids", options->task_ids, "print tasks as row ids (Task#12) instead of their paths");
   sub->add_flag("--no-warn-unknown", options->no_warn_unknown,
                 "do not warn about constants that occur in no episode");
   add_verbosity(*sub, options->verbosity);

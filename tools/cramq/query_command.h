@@ -30,6 +30,7 @@ struct QueryOptions {
   std::vector<std::string> facts;  // Name=file.csv
   std::vector<std::string> library_dirs;
   bool no_library = false;
+  bool task_ids = false;         // --ids: tasks as Task#N row ids instead of their paths
   bool no_warn_unknown = false;  // --no-warn-unknown: no W002 for constants no episode holds
   std::string predicate;         // --print NAME: print a predicate's rows
   bool why = false;              // --why [PATTERN]: explain the answers (docs/query-language.md, "Why")

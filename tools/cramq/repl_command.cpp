@@ -118,6 +118,7 @@ Result<std::unique_ptr<ReplSession>> ReplSession::open(const ReplOptions& option
   engine_options.library_dirs = options.library_dirs;
   engine_options.load_library = !options.no_library;
   engine_options.timeout_seconds = options.timeout_seconds;
+  engine_options.task_ids = options.task_ids;
   for (const std::string& spec : options.facts) {
     const auto eq = spec.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -490,6 +491,8 @@ Command setup_repl(CLI::App& app) {
                           "add a rule directory before the standard library (repeatable, in order)");
   command.app->add_flag("--no-lib,--no-library", options->no_library,
                         "Do not load the standard library (lib/*.dl)");
+  command.app->add_flag("--ids", options->task_ids,
+                        "Print tasks as row ids (Task#12) instead of their paths");
   command.app->add_option("--timeout", options->timeout_seconds, "Stop a query after this many seconds");
   command.app->add_option("--history", options->history_file,
                           "History file (default: $CRAMQ_HISTORY, else ~/.cramq_history)");

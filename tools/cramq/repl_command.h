@@ -23,6 +23,7 @@ struct ReplOptions {
   std::vector<std::string> facts;   // Name=file.csv, as for `cramq query --facts`
   std::vector<std::string> library_dirs;
   bool no_library = false;
+  bool task_ids = false;  // --ids: tasks as Task#N row ids instead of their paths
   double timeout_seconds = 0.0;
   std::string history_file;  // empty: $CRAMQ_HISTORY, else ~/.cramq_history
 };

@@ -126,6 +126,9 @@ struct EngineOptions {
   // the one before) and, together with it, the answers the engine holds. Reaching it stops the run
   // with StatusCode::kResourceExhausted.
   std::int64_t memory_limit_bytes = kDefaultMemoryLimit;
+  // Answers name a task by its path (tasks.path: `set-table/transport#2/fetch`), the same on every
+  // import; true: by its row id (`Task#N`, `cramq query --ids`), which a re-import changes.
+  bool task_ids = false;
 };
 
 struct RunOptions {
