@@ -83,15 +83,43 @@ std::string format_baseline(const CheckReport& report) {
   return out;
 }
 
+namespace {
+
+// The episode's "log integrity" test case: an <error> (not a failure: the rules could not see the
+// whole episode) saying where the log broke and what was salvaged.
+void junit_integrity_case(std::ostringstream& s, const DamagedEpisode& d) {
+  s << "    <testcase name=\"log integrity\" classname=\"" << xml_escape(d.episode_name) << "\" time=\"0\">\n"
+    << "      <error type=\"" << xml_escape(d.integrity) << "\" message=\"" << xml_escape(d.summary())
+    << "\">" << xml_escape(d.log_file.empty() ? d.source : d.log_file) << ": " << xml_escape(d.summary())
+    << "\nThe error rules ran on the salvaged part only.</error>\n"
+    << "    </testcase>\n";
+}
+
+}  // namespace
+
 std::string format_junit(const CheckReport& report) {
   std::ostringstream s;
   std::size_t failing = 0;
   for (const CheckCase& c : report.cases) failing += c.new_findings() > 0 ? 1 : 0;
+  std::map<std::string, const DamagedEpisode*> damaged;  // by uuid
+  for (const DamagedEpisode& d : report.damaged) damaged.emplace(d.episode_uuid, &d);
+  const auto groups = by_episode(report);
   s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  s << "<testsuites name=\"cramq check\" tests=\"" << report.cases.size() << "\" failures=\"" << failing
-    << "\" errors=\"0\" time=\"" << seconds(report.total_seconds) << "\">\n";
+  s << "<testsuites name=\"cramq check\" tests=\"" << report.cases.size() + report.damaged.size()
+    << "\" failures=\"" << failing << "\" errors=\"" << report.damaged.size() << "\" time=\""
+    << seconds(report.total_seconds) << "\">\n";
   int id = 0;
-  for (const auto& cases : by_episode(report)) {
+  auto suite_head = [&](const std::string& name, const std::string& source, const std::string& log_file,
+                        const std::string& uuid, std::size_t tests, std::size_t failures, std::size_t errors,
+                        double time) {
+    s << "  <testsuite name=\"" << xml_escape(name) << "\" id=\"" << id++ << "\" package=\""
+      << xml_escape(source) << "\"";
+    if (!log_file.empty()) s << " file=\"" << xml_escape(log_file) << "\"";
+    s << " tests=\"" << tests << "\" failures=\"" << failures << "\" errors=\"" << errors
+      << "\" skipped=\"0\" time=\"" << seconds(time) << "\">\n";
+    s << "    <properties><property name=\"uuid\" value=\"" << xml_escape(uuid) << "\"/></properties>\n";
+  };
+  for (const auto& cases : groups) {
     std::size_t suite_failing = 0;
     double suite_time = 0;
     for (const CheckCase* c : cases) {
@@ -99,11 +127,14 @@ std::string format_junit(const CheckReport& report) {
       suite_time += c->seconds;
     }
     const CheckCase& first = *cases.front();
-    s << "  <testsuite name=\"" << xml_escape(first.episode_name) << "\" id=\"" << id++ << "\" package=\""
-      << xml_escape(first.source) << "\" tests=\"" << cases.size() << "\" failures=\"" << suite_failing
-      << "\" errors=\"0\" skipped=\"0\" time=\"" << seconds(suite_time) << "\">\n";
-    s << "    <properties><property name=\"uuid\" value=\"" << xml_escape(first.episode_uuid)
-      << "\"/></properties>\n";
+    auto broken = damaged.find(first.episode_uuid);
+    const DamagedEpisode* d = broken == damaged.end() ? nullptr : broken->second;
+    suite_head(first.episode_name, first.source, first.log_file, first.episode_uuid,
+               cases.size() + (d ? 1 : 0), suite_failing, d ? 1 : 0, suite_time);
+    if (d) {
+      junit_integrity_case(s, *d);
+      damaged.erase(broken);
+    }
     for (const CheckCase* c : cases) {
       s << "    <testcase name=\"" << xml_escape(c->rule) << "\" classname=\""
         << xml_escape(first.episode_name) << "\" time=\"" << seconds(c->seconds) << "\"";
@@ -140,6 +171,13 @@ std::string format_junit(const CheckReport& report) {
     }
     s << "  </testsuite>\n";
   }
+  // Damaged episodes that no rule case named (a database without error rules).
+  for (const DamagedEpisode& d : report.damaged) {
+    if (!damaged.count(d.episode_uuid)) continue;
+    suite_head(d.episode_name, d.source, d.log_file, d.episode_uuid, 1, 0, 1, 0.0);
+    junit_integrity_case(s, d);
+    s << "  </testsuite>\n";
+  }
   s << "</testsuites>\n";
   return s.str();
 }
@@ -153,9 +191,9 @@ std::string format_check_json(const CheckReport& report) {
   j["findings"] = nlohmann::json::array();
   for (const CheckCase& c : report.cases) {
     for (const Finding& f : c.findings) {
-      nlohmann::json x = {{"episode", c.episode_name}, {"uuid", c.episode_uuid},
-                          {"source", c.source},        {"rule", c.rule},
-                          {"answer", f.answer},        {"accepted", f.accepted}};
+      nlohmann::json x = {{"episode", c.episode_name}, {"uuid", c.episode_uuid}, {"source", c.source},
+                          {"file", c.log_file},        {"rule", c.rule},         {"answer", f.answer},
+                          {"accepted", f.accepted}};
       if (f.t >= 0) {
         x["t_ns"] = f.t;
         x["time"] = format_time(f.t);
@@ -165,6 +203,19 @@ std::string format_check_json(const CheckReport& report) {
       if (!f.why.empty()) x["why"] = f.why;
       j["findings"].push_back(std::move(x));
     }
+  }
+  j["damaged"] = nlohmann::json::array();
+  for (const DamagedEpisode& d : report.damaged) {
+    j["damaged"].push_back({{"episode", d.episode_name},
+                            {"uuid", d.episode_uuid},
+                            {"source", d.source},
+                            {"file", d.log_file},
+                            {"integrity", d.integrity},
+                            {"damage", d.damage},
+                            {"events", d.events},
+                            {"events_dropped", d.events_dropped},
+                            {"bytes_dropped", d.bytes_dropped},
+                            {"summary", d.summary()}});
   }
   nlohmann::json timing = {{"total_seconds", report.total_seconds}, {"query_seconds", report.query_seconds}};
   timing["rule_seconds"] = report.rule_seconds;
@@ -196,6 +247,17 @@ std::string format_check_markdown(const CheckReport& report) {
     << "\n\n";
   s << report.episodes << " episodes, " << report.rules.size() << " error rules, "
     << report.accepted_findings() << " accepted by the baseline.\n\n";
+  if (!report.damaged.empty()) {
+    s << ":warning: " << report.damaged.size()
+      << (report.damaged.size() == 1 ? " episode's log was" : " episodes' logs were")
+      << " not read whole; the rules saw only what was salvaged:\n\n"
+      << "| episode | log | integrity |\n|---|---|---|\n";
+    for (const DamagedEpisode& d : report.damaged) {
+      s << "| " << md_escape(d.episode_name) << " | " << md_escape(d.log_file.empty() ? d.source : d.log_file)
+        << " | " << md_escape(d.summary()) << " |\n";
+    }
+    s << "\n";
+  }
   s << "| rule | episodes with new findings | new findings | accepted |\n|---|---:|---:|---:|\n";
   for (const std::string& rule : report.rules) {
     std::size_t episodes = 0, n = 0, accepted = 0;

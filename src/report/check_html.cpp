@@ -27,7 +27,7 @@ constexpr const char* kIndexHead =
     "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cramq check</title><style>"
     "body{font-family:Arial,sans-serif;margin:16px}td,th{border:1px solid #ccc;padding:4px 8px}"
     "table{border-collapse:collapse}.fail{color:#d62728}</style></head><body><h1>cramq check</h1>"
-    "<table><tr><th>episode</th><th>new findings</th><th>accepted</th></tr>\n";
+    "<table><tr><th>episode</th><th>new findings</th><th>accepted</th><th>log</th></tr>\n";
 
 }  // namespace
 
@@ -64,6 +64,8 @@ Status write_check_html(const std::string& dir, const std::vector<sqlite3*>& dat
   if (ec) return Status::io_error(dir + ": " + ec.message());
   std::map<std::string, std::vector<const CheckCase*>> cases;  // by episode UUID
   for (const CheckCase& c : report.cases) cases[c.episode_uuid].push_back(&c);
+  std::map<std::string, const DamagedEpisode*> damaged;  // by episode UUID
+  for (const DamagedEpisode& d : report.damaged) damaged.emplace(d.episode_uuid, &d);
   std::string index = kIndexHead;
   for (sqlite3* db : databases) {
     auto episodes = list_episodes(db);
@@ -84,7 +86,11 @@ Status write_check_html(const std::string& dir, const std::vector<sqlite3*>& dat
       // The page name needs no escaping in the attribute: it is [A-Za-z0-9_.-] only.
       index += "<tr><td><a href=\"" + page + "\">" + xml_escape(e.name) + "</a></td><td" +
                (fresh > 0 ? " class=\"fail\"" : "") + ">" + std::to_string(fresh) + "</td><td>" +
-               std::to_string(accepted) + "</td></tr>\n";
+               std::to_string(accepted) + "</td>";
+      auto broken = damaged.find(e.uuid);
+      index += broken == damaged.end()
+                   ? "<td>complete</td></tr>\n"
+                   : "<td class=\"fail\">" + xml_escape(broken->second->summary()) + "</td></tr>\n";
     }
   }
   index += "</table></body></html>\n";

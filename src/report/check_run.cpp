@@ -52,6 +52,15 @@ void add_proof_evidence(const datalog::ProofNode& node, Finding& f) {
 
 }  // namespace
 
+std::string DamagedEpisode::summary() const {
+  std::string s = integrity;
+  if (!damage.empty()) s += ": " + damage;
+  s += "; " + std::to_string(events) + " events salvaged";
+  if (events_dropped > 0) s += ", " + std::to_string(events_dropped) + " dropped";
+  if (bytes_dropped > 0) s += ", " + std::to_string(bytes_dropped) + " bytes unreadable";
+  return s;
+}
+
 std::size_t CheckCase::new_findings() const {
   return static_cast<std::size_t>(
       std::count_if(findings.begin(), findings.end(), [](const Finding& f) { return !f.accepted; }));
@@ -122,8 +131,13 @@ Result<CheckReport> run_check(const std::vector<store::Database*>& databases,
         c.episode_name = e.name;
         c.episode_uuid = e.uuid;
         c.source = source;
+        c.log_file = e.source_file;
         c.rule = rule;
         report.cases.push_back(std::move(c));
+      }
+      if (e.integrity != "complete") {
+        report.damaged.push_back(DamagedEpisode{e.name, e.uuid, source, e.source_file, e.integrity, e.damage,
+                                                e.events, e.events_dropped, e.bytes_dropped});
       }
     }
     report.episodes += o.episodes.size();

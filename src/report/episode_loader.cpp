@@ -12,7 +12,8 @@ namespace {
 
 constexpr std::string_view kEpisodeColumns =
     "SELECT episode, uuid, name, COALESCE(scenario, ''), duration_ns, integrity, wall_start_ns, "
-    "COALESCE(source_file, ''), chunks_dropped, bytes_dropped, events_dropped FROM episodes";
+    "COALESCE(source_file, ''), chunks_dropped, bytes_dropped, events_dropped, COALESCE(damage, ''), events "
+    "FROM episodes";
 
 EpisodeSummary read_summary(const Statement& s) {
   EpisodeSummary e;
@@ -27,6 +28,8 @@ EpisodeSummary read_summary(const Statement& s) {
   e.chunks_dropped = s.column_int(8);
   e.bytes_dropped = s.column_int(9);
   e.events_dropped = s.column_int(10);
+  e.damage = s.column_text(11);
+  e.events = s.column_int(12);
   return e;
 }
 

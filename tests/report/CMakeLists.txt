@@ -13,7 +13,7 @@ cramq_add_test(NAME report_cli_tests
   LABELS report)
 
 cramq_add_test(NAME report_recorded_tests
-  SOURCES diff_recorded_test.cpp
+  SOURCES diff_recorded_test.cpp check_identity_test.cpp
   LIBS nlohmann_json::nlohmann_json SQLite::SQLite3
   LABELS report)
 add_dependencies(report_recorded_tests cramq)

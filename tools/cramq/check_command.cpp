@@ -130,11 +130,17 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
       }
     }
     if (shown > cap) sink << "... " << shown - cap << " more findings (-v shows all)\n";
+    for (const report::DamagedEpisode& d : report.damaged) {
+      sink << paint(colour, Colour::kBold, display_text(d.episode_name)) << ": "
+           << paint(colour, Colour::kRed, "log " + display_text(d.summary())) << "\n";
+    }
     if (!options.verbosity.quiet) {
       sink << report.episodes << " episodes, " << report.rules.size() << " error rules: "
            << paint(colour && report.new_findings() > 0, Colour::kRed,
                     std::to_string(report.new_findings()) + " new findings")
-           << ", " << report.accepted_findings() << " accepted by the baseline\n";
+           << ", " << report.accepted_findings() << " accepted by the baseline";
+      if (!report.damaged.empty()) sink << ", " << report.damaged.size() << " logs not read whole";
+      sink << "\n";
     }
     return Status::ok();
   });
@@ -143,7 +149,8 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
     return kExitFailure;
   }
   if (!options.write_baseline.empty()) return kExitOk;  // every finding is now accepted
-  return report.new_findings() > 0 ? kExitFindings : kExitOk;
+  // A log not read whole fails the check as a finding does: its episode was checked only in part.
+  return report.new_findings() > 0 || !report.damaged.empty() ? kExitFindings : kExitOk;
 }
 
 Command setup_check(CLI::App& app) {

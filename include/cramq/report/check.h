@@ -51,7 +51,8 @@ struct Finding {
 struct CheckCase {
   std::string episode_name;
   std::string episode_uuid;
-  std::string source;  // the input path the episode came from
+  std::string source;    // the input (database or log) the episode was read through
+  std::string log_file;  // the log the episode was imported from (episodes.source_file), or ""
   std::string rule;
   std::vector<Finding> findings;
   double seconds = 0.0;  // this case's share of its rule's query time
@@ -59,9 +60,27 @@ struct CheckCase {
   std::size_t new_findings() const;  // findings not accepted by the baseline
 };
 
+// An episode whose log was not read whole: its answers come from what the reader salvaged, so a CI
+// report shows it as an error (JUnit <error>, JSON "damaged", Markdown, HTML), never as a clean pass.
+struct DamagedEpisode {
+  std::string episode_name;
+  std::string episode_uuid;
+  std::string source;
+  std::string log_file;
+  std::string integrity;  // truncated | damaged
+  std::string damage;     // the reader's first report ("byte 4096: ..."), or ""
+  std::int64_t events = 0;
+  std::int64_t events_dropped = 0;
+  std::int64_t bytes_dropped = 0;
+
+  // One line: "truncated at byte 4096 (...): 1,234 events salvaged, ...".
+  std::string summary() const;
+};
+
 struct CheckReport {
-  std::vector<std::string> rules;  // sorted, unique
-  std::vector<CheckCase> cases;    // by episode (in input order, then id), then rule
+  std::vector<std::string> rules;       // sorted, unique
+  std::vector<CheckCase> cases;         // by episode (in input order, then id), then rule
+  std::vector<DamagedEpisode> damaged;  // in the order of the cases' episodes
   std::size_t episodes = 0;
   double total_seconds = 0.0;                  // the whole run, including opening and loading rules
   double query_seconds = 0.0;                  // inside QueryEngine::run
