@@ -306,6 +306,8 @@ TEST_F(Recorded, EveryDocumentedExampleAnswersOnRecordedEpisodes) {
     for (char c : r.out) lines += c == '\n';
     EXPECT_GE(lines, 2u) << "no answers for the example at " << where << "\n" << program;
     EXPECT_THAT(r.err, Not(HasSubstr("W002"))) << where;
+    // Tasks print as their paths, never as row ids, unless --ids asks (#15 item 3).
+    EXPECT_THAT(r.out, Not(HasSubstr("Task#"))) << where << "\n" << r.out;
   }
 }
 
