@@ -230,8 +230,8 @@ std::unique_ptr<Compilation> compile_units(const CompileInput& input, TermCatalo
 
 std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* catalog,
                                      const SqlDialect* dialect) {
-  // A run compiles only the library rules its program reaches: checking and lowering all of them
-  // took about 0.2 ms of every query. Pass dumps and predicate listings see the whole library.
+  // A run compiles only the library rules its program reaches: checking and lowering all of them was
+  // a fixed cost of every query. Pass dumps and predicate listings see the whole library.
   const bool prune = catalog && dialect && input.stop_after.empty();
   auto c = compile_units(input, catalog, dialect, prune);
   // With an error, compile again with everything, so that the diagnostics are those of the whole

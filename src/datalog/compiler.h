@@ -24,7 +24,7 @@ struct NamedText {
 };
 
 // Rule files lexed and parsed once, to be shared by many compilations (the engine keeps one for its
-// library and loaded files: re-reading them made every run cost about 2 ms before its own work).
+// library and loaded files: re-reading them was a fixed cost of every run before its own work).
 struct ParsedRules {
   SourceSet sources;
   std::vector<std::shared_ptr<const Unit>> units;

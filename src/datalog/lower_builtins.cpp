@@ -27,9 +27,8 @@ bool reads_poses(const Expr& occ) {
 }
 
 // From this many intervals per occasion and episode on, Holds with the term known seeks the one
-// interval that can hold; below it, reading the few intervals that began before t costs fewer steps
-// than the seek's subquery (both corpora of bench/race have 2 per key: the seek took 1.35-1.55x the
-// VM steps there).
+// interval that can hold; below it, reading the few intervals that began before t costs fewer VM
+// steps than the seek's subquery (docs/performance.md, "Bounded output and interval lookups").
 constexpr double kManyIntervals = 8;
 
 struct TimeSpec {
@@ -452,7 +451,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     // A goal read from the trace: Holds(Achieve(s), t) means Holds(s, t).
     const Binding* v = s.lookup(occ.name);
     // The Achieve(s) terms (a few dozen goals) are listed once per statement, then looked up per row in
-    // memory: two B-tree seeks per row cost more (race Q3: 6.3 -> 5.1 ms for 6,000 goals).
+    // memory: two B-tree seeks per row cost more.
     std::string tg = alias("tg");
     std::string ta = alias("ta");
     std::string ach = alias("ach");

@@ -100,10 +100,10 @@ struct FactsFile {
 
 // The settings of the engine's SQLite connection (bench/race gives its hand-written SQL the same).
 // A 64 MB page cache, so that the queries of one engine (`cramq repl`, `cramq check`) re-read
-// nothing from the file (SQLite's default, 2 MB, held a tenth of race Q1's pages). The file is read,
-// not mapped: on the machines cramq is measured on, each fault on a mapped page costs about 24 µs
-// and a read of a cached page 3 µs, and race Q4's 1,000 pose lookups, each on a page of its own,
-// took 110 ms as a process mapped and 35 ms read.
+// nothing from the file (SQLite's default, 2 MB, holds a fraction of what the race's questions
+// touch). The file is read, not mapped: on the virtual machines cramq runs on, a fault on a mapped
+// page costs several times a read of a page the kernel has cached, and lookups scattered over the
+// file (a pose per sample) fault on a page each.
 inline constexpr const char* kReadConnectionSettings = "PRAGMA mmap_size = 0; PRAGMA cache_size = -65536";
 
 // A run's default memory ceiling (EngineOptions::memory_limit_bytes): far above what the paper's

@@ -111,10 +111,9 @@ class Database {
 
   // Rewrites the file (VACUUM) so that each table's and index's pages are contiguous. An import writes
   // the pages of every table and index interleaved as the file grows, and a query then reads pages
-  // scattered over the file: race Q1 (1,000 episodes) took 35.3 ms in-process and 81 ms as a process
-  // before, 32.8 and 75 ms after (medians, alternating runs). Takes about the time of writing the file
-  // once (7 s for 1.3 GB) and needs that much free space; worth it after a bulk import, not after each
-  // episode. PostgreSQL: VACUUM ANALYZE.
+  // scattered over the file. Takes about the time of writing the file once and needs that much free
+  // space; worth it after a bulk import (`cramq import --compact`), not after each episode.
+  // PostgreSQL: VACUUM ANALYZE.
   Status compact();
 
  private:
