@@ -51,11 +51,11 @@ struct Finding {
 struct CheckCase {
   std::string episode_name;
   std::string episode_uuid;
-  std::string source;    // the input (database or log) the episode was read through
-  std::string log_file;  // the log the episode was imported from (episodes.source_file), or ""
+  std::string source;  // the input (database or log) the episode was read through
   std::string rule;
   std::vector<Finding> findings;
   double seconds = 0.0;  // this case's share of its rule's query time
+  std::string log_file;  // the log the episode was imported from (episodes.source_file), or ""
 
   std::size_t new_findings() const;  // findings not accepted by the baseline
 };
