@@ -64,12 +64,12 @@ TEST_F(CheckHtml, IndexLinksEveryEpisodePageWithItsNewAndAcceptedFindings) {
   CheckReport report;
   report.rules = {"FailedTaskError", "UnachievedGoalError"};
   report.episodes = 2;
-  CheckCase failed{bad.name, bad.uuid, "episodes.db", "FailedTaskError", {}, 0.0};
+  CheckCase failed{bad.name, bad.uuid, "episodes.db", "FailedTaskError", {}, 0.0, ""};
   failed.findings.push_back({"FailedTaskError(Task#3)", 5_s, false, "", {3}, {}, {}});
-  CheckCase unachieved{bad.name, bad.uuid, "episodes.db", "UnachievedGoalError", {}, 0.0};
+  CheckCase unachieved{bad.name, bad.uuid, "episodes.db", "UnachievedGoalError", {}, 0.0, ""};
   unachieved.findings.push_back(
       {"UnachievedGoalError(ObjectPlacedAt(Cup1, Counter))", -1, true, "", {}, {}, {}});
-  report.cases = {failed, unachieved, {good.name, good.uuid, "episodes.db", "FailedTaskError", {}, 0.0}};
+  report.cases = {failed, unachieved, {good.name, good.uuid, "episodes.db", "FailedTaskError", {}, 0.0, ""}};
 
   const std::filesystem::path out = dir_ / "html" / "nested";  // created with its parent
   ASSERT_TRUE(write_check_html(out.string(), {db.handle()}, report).is_ok());
