@@ -34,7 +34,7 @@ struct EpisodeSummary {
   std::int64_t chunks_dropped = 0;
   std::int64_t bytes_dropped = 0;
   std::int64_t events_dropped = 0;
-  std::string damage;      // the reader's first report on a truncated or damaged log ("byte 4096: ..."), or ""
+  std::string damage;  // the reader's first report on a truncated or damaged log ("byte 4096: ..."), or ""
   std::int64_t events = 0;  // events imported (those salvaged, for a damaged log)
 };
 
