@@ -82,7 +82,7 @@ TEST_F(InputFiles, ReplLoadOfACharacterDeviceIsRefusedAndTheSessionGoesOn) {
   EXPECT_EQ(r.exit_code, 0) << r.describe();
   EXPECT_NE(r.err.find("/dev/zero: rule file is not a regular file (a character device)"), std::string::npos)
       << r.err;
-  EXPECT_NE(r.out.find("Task#"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("set-table"), std::string::npos) << r.out;  // the top-level task, by its path
 }
 
 // #14 item 14: a regular file past the limit (sparse: it takes no disk).
