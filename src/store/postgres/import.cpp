@@ -38,8 +38,8 @@ struct TableCopy {
 };
 
 const TableCopy kTables[] = {
-    {"tasks", "task, episode, log_id, parent, name, goal, t_start, t_end, outcome, result", "KEIKTTIITT",
-     "SELECT task, episode, log_id, parent, name, goal, t_start, t_end, outcome, result FROM tasks "
+    {"tasks", "task, episode, log_id, parent, name, goal, t_start, t_end, outcome, result, path", "KEIKTTIITTS",
+     "SELECT task, episode, log_id, parent, name, goal, t_start, t_end, outcome, result, path FROM tasks "
      "WHERE episode = ?1"},
     {"task_closure", "episode, ancestor, descendant, depth", "EKKI",
      "SELECT t.episode, c.ancestor, c.descendant, c.depth FROM task_closure c JOIN tasks t ON t.task = "
@@ -82,7 +82,7 @@ const TableCopy kTables[] = {
 
 const char* const kEpisodeColumns =
     "episode, uuid, name, scenario, wall_start_ns, duration_ns, metadata, source_file, integrity, "
-    "chunks_read, chunks_dropped, bytes_dropped, events, events_dropped, imported_at";
+    "chunks_read, chunks_dropped, bytes_dropped, events, events_dropped, imported_at, damage";
 
 struct StagedTerm {
   std::int64_t id = 0;
@@ -462,7 +462,7 @@ class Copier {
     }
     std::vector<std::optional<std::string>> values;
     std::string placeholders;
-    for (int c = 0; c < 15; ++c) {
+    for (int c = 0; c < 16; ++c) {
       if (c) placeholders += ", ";
       placeholders += "$" + std::to_string(c + 1);
       if (c == 0) {

@@ -27,6 +27,7 @@ CREATE TABLE episodes (
   chunks_read    bigint NOT NULL DEFAULT 0,
   chunks_dropped bigint NOT NULL DEFAULT 0,
   bytes_dropped  bigint NOT NULL DEFAULT 0,
+  damage         text,
   events         bigint NOT NULL DEFAULT 0,
   events_dropped bigint NOT NULL DEFAULT 0,
   imported_at    text   NOT NULL
@@ -71,12 +72,14 @@ CREATE TABLE tasks (
   t_end   bigint,
   outcome bigint,
   result  bigint,
+  path    text   NOT NULL DEFAULT '',
   PRIMARY KEY (task, episode),
   UNIQUE (episode, log_id)
 ) PARTITION BY HASH (episode);
 CREATE INDEX tasks_by_parent ON tasks (parent, episode, goal);
 CREATE INDEX tasks_top_level ON tasks (episode) WHERE parent IS NULL;
 CREATE INDEX tasks_by_goal ON tasks (goal, episode) WHERE goal IS NOT NULL;
+CREATE INDEX tasks_by_path ON tasks (path, episode);
 CREATE INDEX tasks_by_name ON tasks (name, episode);
 CREATE INDEX tasks_by_outcome ON tasks (outcome, goal);
 
