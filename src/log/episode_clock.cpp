@@ -10,17 +10,22 @@ namespace {
 constexpr TimeNs kLatest = kOpenEnd - 1;
 constexpr TimeNs kEarliest = std::numeric_limits<TimeNs>::min();
 
-TimeNs saturating_sub(std::int64_t a, std::int64_t b) {
-  std::int64_t out = 0;
-  if (__builtin_sub_overflow(a, b, &out)) return b < 0 ? kLatest : kEarliest;
-  return out > kLatest ? kLatest : out;
+// Exact in 128 bits (a GCC/Clang extension, hence __extension__ for -Wpedantic), then clamped into what
+// a TimeNs may hold.
+__extension__ using Wide = __int128;
+
+TimeNs clamped(Wide ns) {
+  if (ns > kLatest) return kLatest;
+  if (ns < kEarliest) return kEarliest;
+  return static_cast<TimeNs>(ns);
 }
 
-std::int64_t stamp_ns(std::int64_t sec, std::uint32_t nanosec) {
-  std::int64_t ns = 0;
-  if (__builtin_mul_overflow(sec, std::int64_t{1'000'000'000}, &ns)) return sec < 0 ? kEarliest : kLatest;
-  if (__builtin_add_overflow(ns, static_cast<std::int64_t>(nanosec), &ns)) return kLatest;
-  return ns;
+TimeNs saturating_sub(std::int64_t a, std::int64_t b) {
+  return clamped(static_cast<Wide>(a) - b);
+}
+
+Wide stamp_ns(std::int64_t sec, std::uint32_t nanosec) {
+  return static_cast<Wide>(sec) * 1'000'000'000 + nanosec;
 }
 
 std::int64_t system_now_ns() {
@@ -65,11 +70,12 @@ TimeNs EpisodeClock::at(std::chrono::system_clock::time_point t) const {
 }
 
 TimeNs EpisodeClock::at_stamp(std::int64_t sec, std::uint32_t nanosec) const {
-  return saturating_sub(stamp_ns(sec, nanosec), stamp_origin_ns_.load(std::memory_order_relaxed));
+  return clamped(stamp_ns(sec, nanosec) - stamp_origin_ns_.load(std::memory_order_relaxed));
 }
 
 void EpisodeClock::set_stamp_origin(std::int64_t sec, std::uint32_t nanosec) {
-  stamp_origin_ns_.store(stamp_ns(sec, nanosec), std::memory_order_relaxed);
+  // An origin outside what ns since the Unix epoch can hold (year 2262) is clamped there.
+  stamp_origin_ns_.store(clamped(stamp_ns(sec, nanosec)), std::memory_order_relaxed);
 }
 
 }  // namespace cramq::log

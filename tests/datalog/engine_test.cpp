@@ -66,7 +66,7 @@ TEST_F(EngineTest, AnOlderSchemaVersionIsRefusedWithWhatToDo) {
   ASSERT_FALSE(engine);
   EXPECT_EQ(engine.status().code(), StatusCode::kNotSupported);
   EXPECT_THAT(engine.status().message(),
-              HasSubstr("database schema version 1 is older than this cramq (3) and cannot be upgraded; "
+              HasSubstr("database schema version 1 is older than this cramq (" + std::to_string(store::kSchemaVersion) + ") and cannot be upgraded; "
                         "re-import the logs into a new file"));
 }
 

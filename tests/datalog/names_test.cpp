@@ -286,7 +286,9 @@ std::vector<std::pair<std::string, std::string>> documented_queries() {
         block += line + "\n";
       } else {
         std::smatch m;
-        if (std::regex_search(line, m, inline_query) && line.find("--sql") == std::string::npos)
+        // --sql prints SQL, and --memory-limit shows a program stopped at its ceiling: not answers.
+        if (std::regex_search(line, m, inline_query) && line.find("--sql") == std::string::npos &&
+            line.find("--memory-limit") == std::string::npos)
           out.emplace_back(std::string(doc) + ":" + std::to_string(line_no),
                            m[1].matched ? m[1].str() : m[2].str());
       }

@@ -152,7 +152,9 @@ TEST_F(CheckIdentity, TruncatedLogIsAJUnitErrorWithWhereItBrokeInEveryReport) {
     EXPECT_EQ(valid.exit_code, 0) << xsd << ": " << valid.out;
   }
   auto xpath = [&](const std::string& e) {
-    return run_shell("xmllint --xpath \"" + e + "\" " + path("junit.xml") + " 2>&1").out;
+    std::string out = run_shell("xmllint --xpath \"" + e + "\" " + path("junit.xml") + " 2>&1").out;
+    if (!out.empty() && out.back() == '\n') out.pop_back();
+    return out;
   };
   EXPECT_EQ(xpath("string(/testsuites/@errors)"), "1");
   EXPECT_EQ(xpath("string(//testsuite[@name='set-table-2']/@file)"), cut);
