@@ -86,7 +86,7 @@ TEST_F(Repl, MultiLineQueryEndsAtTheDotAndPrintsTheRows) {
 
 TEST_F(Repl, UpArrowRecallsThePreviousStatementAndHistoryIsSaved) {
   const long long tasks = sql_count("SELECT count(*) FROM tasks");
-  auto repl = start({"--ids"});  // tasks as Task#N, one per row, to count them
+  auto repl = start();
   repl->type("Task(t).\r");
   ASSERT_TRUE(repl->expect("(" + std::to_string(tasks) + " rows)")) << repl->output();
   ASSERT_TRUE(repl->expect("cramq> "));
@@ -223,7 +223,7 @@ TEST_F(Repl, TabCompletesPredicatesAtomsAndCommands) {
 TEST_F(Repl, LongResultsShowTheFirstHundredRowsAndAllOnRequest) {
   const long long tasks = sql_count("SELECT count(*) FROM tasks");
   ASSERT_GT(tasks, 100);
-  auto repl = start();
+  auto repl = start({"--ids"});  // tasks as Task#N, one per row, to count them
   repl->type("Task(t).\r");
   ASSERT_TRUE(repl->expect("\xE2\x80\xA6 " + std::to_string(tasks - 100) + " more (:all)")) << repl->output();
   ASSERT_TRUE(repl->expect("(" + std::to_string(tasks) + " rows)")) << repl->output();
