@@ -65,9 +65,10 @@ TEST_F(EngineTest, AnOlderSchemaVersionIsRefusedWithWhatToDo) {
       open_engine_at(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + "_v1.db", EngineOptions{});
   ASSERT_FALSE(engine);
   EXPECT_EQ(engine.status().code(), StatusCode::kNotSupported);
-  EXPECT_THAT(engine.status().message(),
-              HasSubstr("database schema version 1 is older than this cramq (" + std::to_string(store::kSchemaVersion) + ") and cannot be upgraded; "
-                        "re-import the logs into a new file"));
+  EXPECT_THAT(engine.status().message(), HasSubstr("database schema version 1 is older than this cramq (" +
+                                                   std::to_string(store::kSchemaVersion) +
+                                                   ") and cannot be upgraded; "
+                                                   "re-import the logs into a new file"));
 }
 
 TEST_F(EngineTest, IncludeLoadsARuleFileFromTheLibraryDirectory) {
@@ -435,7 +436,8 @@ TEST(HoldsSeekTest, ManyIntervalsPerOccasionAreOneSeek) {
         db.occasion(ep, in_hand, begin, begin + 5 * kSec);
       }
     }
-    for (int i = 0; i < 300; i += 7) db.task(ep, 0, "Look", 0, (10 * i + 3) * kSec, (10 * i + 5) * kSec, "Done");
+    for (int i = 0; i < 300; i += 7)
+      db.task(ep, 0, "Look", 0, (10 * i + 3) * kSec, (10 * i + 5) * kSec, "Done");
     if (std::string(suffix) == "_analysed") db.exec("ANALYZE");
   }
   auto plain = open_engine(base + "_plain.db");

@@ -86,7 +86,9 @@ TEST_F(DatabaseTest, NewerSchemaVersionIsRefusedWithAdvice) {
     auto db = Database::open(path("a.db"), mode);
     ASSERT_FALSE(db);
     EXPECT_EQ(db.status().code(), StatusCode::kNotSupported);
-    EXPECT_NE(db.status().message().find("schema version 7 is newer than this cramq (" + std::to_string(kSchemaVersion) + ")"), std::string::npos)
+    EXPECT_NE(db.status().message().find("schema version 7 is newer than this cramq (" +
+                                         std::to_string(kSchemaVersion) + ")"),
+              std::string::npos)
         << db.status().message();
     EXPECT_NE(db.status().message().find("re-import"), std::string::npos);
   }

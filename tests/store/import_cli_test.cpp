@@ -243,7 +243,9 @@ TEST(ImportCli, DatabaseOfNewerSchemaIsRefused) {
   }
   ProcessResult run = run_cramq_shell("import " + q(log) + " -d " + q(db));
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.err.find("database schema version 9 is newer than this cramq (" + std::to_string(cramq::store::kSchemaVersion) + ")"), std::string::npos)
+  EXPECT_NE(run.err.find("database schema version 9 is newer than this cramq (" +
+                         std::to_string(cramq::store::kSchemaVersion) + ")"),
+            std::string::npos)
       << run.err;
 }
 

@@ -38,7 +38,8 @@ struct TableCopy {
 };
 
 const TableCopy kTables[] = {
-    {"tasks", "task, episode, log_id, parent, name, goal, t_start, t_end, outcome, result, path", "KEIKTTIITTS",
+    {"tasks", "task, episode, log_id, parent, name, goal, t_start, t_end, outcome, result, path",
+     "KEIKTTIITTS",
      "SELECT task, episode, log_id, parent, name, goal, t_start, t_end, outcome, result, path FROM tasks "
      "WHERE episode = ?1"},
     {"task_closure", "episode, ancestor, descendant, depth", "EKKI",
