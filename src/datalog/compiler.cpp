@@ -202,7 +202,7 @@ std::unique_ptr<Compilation> compile_units(const CompileInput& input, TermCatalo
       {"resolve", resolve_pass, [&] { return dump_resolved(c->resolved); }},
       {"check", check_pass, [&] { return dump_resolved(c->resolved); }},
       {"plan", plan_pass, [&] { return dump_resolved(c->resolved); }},
-      {"lower", lower_pass, [&] { return dump_lowered(c->lowered); }},
+      {"lower", lower_pass, [&] { return dump_lowered(c->lowered, *dialect); }},
   };
   for (const Pass& pass : passes) {
     if (input.deadline && std::chrono::steady_clock::now() > *input.deadline) timed_out = true;

@@ -104,6 +104,8 @@ void bind_param(sqlite3_stmt* st, int idx, const SqlParam& p) {
     sqlite3_bind_int64(st, idx, p.i);
   else if (p.kind == SqlParam::Kind::kReal)
     sqlite3_bind_double(st, idx, p.d);
+  else if (p.kind == SqlParam::Kind::kBlob)
+    sqlite3_bind_blob(st, idx, p.s.data(), static_cast<int>(p.s.size()), SQLITE_TRANSIENT);
   else
     sqlite3_bind_text(st, idx, p.s.c_str(), static_cast<int>(p.s.size()), SQLITE_TRANSIENT);
 }

@@ -1,5 +1,6 @@
 // The engine's SQLite connection: what makes a connection safe and bounded for running compiled
-// programs, and the statement helpers every part of the engine runs SQL through.
+// programs, and the statement helpers of the SQLite session (sqlite_session.cpp), through which the
+// engine runs SQL on SQLite.
 //
 // A prepared connection: SQLITE_DBCONFIG_DEFENSIVE, an authorizer that allows reads of every schema
 // and writes only to `temp` (where the iteration driver and `--facts` tables live), a progress handler

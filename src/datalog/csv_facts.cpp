@@ -60,7 +60,7 @@ bool is_relation_name(const std::string& name) {
 }
 
 // A CSV field as the SQL value of its column's type.
-SqlParam csv_value(const Expr& e, Type type, SqliteTermCatalog& catalog) {
+SqlParam csv_value(const Expr& e, Type type, DatabaseTermCatalog& catalog) {
   SqlParam p;
   if (type == Type::kString) {
     p.kind = SqlParam::Kind::kText;
@@ -142,35 +142,24 @@ Result<CsvData> read_facts(const FactsFile& facts) {
   return data;
 }
 
-Status load_facts(sqlite3* db, const CsvData& data, const std::string& create_table_sql,
-                  SqliteTermCatalog& catalog) {
-  CRAMQ_RETURN_IF_ERROR(run_statement(db, create_table_sql));
-  std::string insert = "INSERT INTO temp." + data.table() + " VALUES (0";
-  for (int i = 0; i < data.arity; ++i) insert += ", ?" + std::to_string(i + 1);
+Status load_facts(SqlSession& session, const CsvData& data, DatabaseTermCatalog& catalog) {
+  std::string insert = "INSERT INTO " + session.dialect().temp_table(data.table()) + " VALUES (0";
+  for (int i = 0; i < data.arity; ++i) insert += ", " + session.dialect().param(i + 1);
   insert += ")";
-  sqlite3_stmt* st = nullptr;
-  int rc = sqlite3_prepare_v2(db, insert.c_str(), -1, &st, nullptr);
-  if (rc != SQLITE_OK) {
-    sqlite3_finalize(st);
-    return sqlite_error(db);
-  }
+  auto st = session.prepare(insert);
+  if (!st) return st.status();
   // A savepoint, not BEGIN: a run holds its read transaction open (QueryEngine::run).
-  CRAMQ_RETURN_IF_ERROR(run_statement(db, "SAVEPOINT cramq_csv"));
+  CRAMQ_RETURN_IF_ERROR(session.exec("SAVEPOINT cramq_csv"));
+  std::vector<SqlParam> params(static_cast<std::size_t>(data.arity));
   for (const auto& row : data.rows) {
-    for (std::size_t i = 0; i < row.size(); ++i)
-      bind_param(st, static_cast<int>(i + 1), csv_value(row[i], data.types[i], catalog));
-    rc = sqlite3_step(st);
-    sqlite3_reset(st);
-    if (rc != SQLITE_DONE) {
-      Status status = sqlite_error(db);
-      sqlite3_finalize(st);
-      (void)run_statement(db, "ROLLBACK TO cramq_csv");
-      (void)run_statement(db, "RELEASE cramq_csv");
+    for (std::size_t i = 0; i < row.size(); ++i) params[i] = csv_value(row[i], data.types[i], catalog);
+    if (Status status = (*st)->start(params); !status) {
+      (void)session.exec("ROLLBACK TO cramq_csv");
+      (void)session.exec("RELEASE cramq_csv");
       return status;
     }
   }
-  sqlite3_finalize(st);
-  return run_statement(db, "RELEASE cramq_csv");
+  return session.exec("RELEASE cramq_csv");
 }
 
 }  // namespace cramq::datalog

@@ -6,8 +6,6 @@
 // line can add SQL to a statement (#14 item 12). Field values only ever travel as bound parameters.
 #pragma once
 
-#include <sqlite3.h>
-
 #include <string>
 #include <vector>
 
@@ -41,10 +39,10 @@ struct CsvData {
 // NotFound when it cannot be read.
 Result<CsvData> read_facts(const FactsFile& facts);
 
-// Creates temp.`data.table()` (`CREATE TEMP TABLE`) and inserts its rows in one savepoint, one
-// prepared INSERT with bound values. Term fields become ids through `catalog` (program-only ids for
-// terms the database lacks). SQLite's errors come back as Internal with SQLite's message.
-Status load_facts(sqlite3* db, const CsvData& data, const std::string& create_table_sql,
-                  SqliteTermCatalog& catalog);
+// Inserts its rows into the temp table `data.table()` (created before: a run's temp-table DDL comes
+// first, sql_session.h) in one savepoint, one prepared INSERT with bound values. Term fields become ids
+// through `catalog` (program-only ids for terms the database lacks). The database's errors come back
+// with its message.
+Status load_facts(SqlSession& session, const CsvData& data, DatabaseTermCatalog& catalog);
 
 }  // namespace cramq::datalog

@@ -1,7 +1,5 @@
 #include "cramq/datalog/engine.h"
 
-#include <sqlite3.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +17,7 @@
 #include "cramq/store/database.h"
 #include "csv_facts.h"
 #include "sql_dialect.h"
+#include "sql_session.h"
 #include "term_catalog.h"
 #include "unknown_constants.h"
 #include "value_renderer.h"
@@ -70,60 +69,36 @@ std::int64_t held_bytes(const std::vector<Value>& row) {
   return static_cast<std::int64_t>(bytes);
 }
 
-// SQLite's heap limits (process-wide) set to a run's ceiling for the run's lifetime, and restored
-// after, so that one engine's ceiling does not outlive its run.
-class HeapCeiling {
- public:
-  explicit HeapCeiling(std::int64_t bytes)
-      : hard_(sqlite3_hard_heap_limit64(-1)), soft_(sqlite3_soft_heap_limit64(-1)), set_(bytes > 0) {
-    if (set_) sqlite3_hard_heap_limit64(bytes);
-  }
-  ~HeapCeiling() {
-    if (!set_) return;
-    sqlite3_hard_heap_limit64(hard_);
-    sqlite3_soft_heap_limit64(soft_);
-  }
-  HeapCeiling(const HeapCeiling&) = delete;
-  HeapCeiling& operator=(const HeapCeiling&) = delete;
-
- private:
-  sqlite3_int64 hard_;
-  sqlite3_int64 soft_;
-  bool set_;
-};
-
 }  // namespace
 
 struct QueryEngine::Impl {
-  sqlite3* db = nullptr;
+  std::unique_ptr<SqlSession> session;
   EngineOptions options;
   std::vector<std::string> library_dirs;
   std::vector<NamedText> rules;                     // library files, then load_rules() texts
   std::shared_ptr<const ParsedRules> parsed_rules;  // `rules` parsed; reset whenever they change
   std::vector<CsvData> csv;
-  std::unique_ptr<SqlDialect> dialect = make_sqlite_dialect();
   Deadline deadline;
   ColumnShares shares;
   std::unique_ptr<ValueRenderer> renderer;  // for the engine's lifetime: it caches texts by id
   StatisticsCatalog statistics;  // read once per engine, consulted by every compilation's plan pass
 
   std::unique_ptr<store::Database> owned;  // when the engine owns its database; else borrowed
-  bool prepared = false;                   // prepare_connection ran on db
 
   ~Impl() {
-    renderer.reset();  // finalizes its statements before the connection is released
-    if (prepared) release_connection(db);
+    renderer.reset();  // finalizes its statements before the session is released
+    session.reset();   // before `owned` closes the connection
   }
+  const SqlDialect& dialect() const { return session->dialect(); }
 
   // A statement failed: a timeout when the deadline interrupted it, the memory ceiling when SQLite's
   // heap reached it, else the error as it is.
   Status checked(Status status) const {
-    if (!status && deadline.fired) {
+    if (!status && (deadline.fired || status.code() == StatusCode::kTimeout)) {
       return Status::timeout("query timed out after " + format_float(options.timeout_seconds) +
                              " s (raise it with --timeout)");
     }
-    if (!status && options.memory_limit_bytes > 0 && sqlite3_errcode(db) == SQLITE_NOMEM)
-      return memory_exhausted();
+    if (!status && options.memory_limit_bytes > 0 && session->out_of_memory()) return memory_exhausted();
     return status;
   }
   Status memory_exhausted() const {
@@ -131,11 +106,7 @@ struct QueryEngine::Impl {
         "query stopped at the memory ceiling of " + std::to_string(options.memory_limit_bytes >> 20) +
         " MiB (raise it with --memory-limit, or print fewer rows with --limit)");
   }
-  Status exec(const std::string& sql) { return checked(run_statement(db, sql)); }
-  Status sql_error(const std::string& context = {}) const {
-    Status s = sqlite_error(db);
-    return checked(context.empty() ? s : Status(s.code(), s.message() + " in: " + context.substr(0, 200)));
-  }
+  Status exec(const std::string& sql) { return checked(session->exec(sql)); }
 
   CompileInput input(std::string_view program, std::string_view source_name, const RunOptions& options_in,
                      const std::string& stop_after) {
@@ -157,7 +128,7 @@ struct QueryEngine::Impl {
   // Compiles with a catalog over this database; the catalog outlives the compilation's use.
   std::unique_ptr<Compilation> compile_program(std::string_view program, std::string_view source_name,
                                                const RunOptions& run_options, const std::string& stop_after,
-                                               SqliteTermCatalog& catalog,
+                                               DatabaseTermCatalog& catalog,
                                                std::vector<Diagnostic>* diagnostics, Status& status) {
     // Only term columns hold term ids; a CSV term the database lacks becomes a program term.
     for (const CsvData& c : csv)
@@ -169,7 +140,7 @@ struct QueryEngine::Impl {
     if (options.timeout_seconds > 0)
       in.deadline = std::chrono::steady_clock::now() +
                     std::chrono::microseconds(static_cast<long long>(options.timeout_seconds * 1e6));
-    auto comp = compile(in, &catalog, dialect.get());
+    auto comp = compile(in, &catalog, &dialect());
     if (diagnostics) *diagnostics = comp->diagnostics;
     if (comp->timed_out) {
       status = Status::timeout("query timed out after " + format_float(options.timeout_seconds) +
@@ -187,47 +158,79 @@ struct QueryEngine::Impl {
     return comp;
   }
 
-  // Creates a run's temp tables and runs its iteration driver; adds the VM steps of the statements it
-  // runs to `vm_steps` when given.
-  Status setup(const SqliteTermCatalog& catalog, const LoweredProgram& lowered,
-               std::vector<std::string>& cleanup, std::int64_t* vm_steps = nullptr) {
-    auto run_with_params = [&](const std::string& sql, const std::vector<SqlParam>& params,
-                               int* changes) -> Status {
-      sqlite3_stmt* st = nullptr;
-      int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
-      if (rc != SQLITE_OK) {
-        sqlite3_finalize(st);
-        return sql_error(sql);
-      }
-      bind_params(st, params);
-      rc = sqlite3_step(st);
-      while (rc == SQLITE_ROW) rc = sqlite3_step(st);
-      if (vm_steps) *vm_steps += sqlite3_stmt_status(st, SQLITE_STMTSTATUS_VM_STEP, 0);
-      Status status = rc == SQLITE_DONE ? Status::ok() : sql_error();
-      sqlite3_finalize(st);
-      CRAMQ_RETURN_IF_ERROR(status);
-      if (changes) *changes = sqlite3_changes(db);
-      return Status::ok();
-    };
+  // Runs one statement of a run with the program's parameters; adds its rows written to `changes` and
+  // its work to `work` when given.
+  Status run_with_params(const std::string& sql, const std::vector<SqlParam>& params, std::int64_t* changes,
+                         std::int64_t* work) {
+    // Rounds of small statements may never reach SQLite's progress handler; check between them too.
+    if (deadline.expired()) return checked(Status::internal("interrupted"));
+    auto st = session->prepare(sql);
+    if (!st) return checked(st.status());
+    Status status = (*st)->start(params);
+    while (status && (*st)->step()) {
+    }
+    if (status) status = (*st)->status();
+    if (work) *work += (*st)->work();
+    CRAMQ_RETURN_IF_ERROR(checked(status));
+    if (changes) *changes = (*st)->changes();
+    return Status::ok();
+  }
+
+  // A run's temp tables: the program's own terms, the CSV relations, the iteration driver's (every
+  // CREATE TEMP of the lowered script). Before begin_reads() (sql_session.h); `cleanup` gets the
+  // statements that drop them.
+  Status setup_tables(const DatabaseTermCatalog& catalog, const LoweredProgram& lowered,
+                      std::vector<std::string>& cleanup) {
+    const SqlDialect& d = dialect();
     if (catalog.has_program_terms()) {
-      cleanup.push_back(std::string("DROP VIEW IF EXISTS temp.") + kAllTermsView);
-      cleanup.push_back(std::string("DROP VIEW IF EXISTS temp.") + kAllTermArgsView);
-      cleanup.push_back(std::string("DROP TABLE IF EXISTS temp.") + kProgramTermsTable);
-      cleanup.push_back(std::string("DROP TABLE IF EXISTS temp.") + kProgramTermArgsTable);
+      cleanup.push_back("DROP VIEW IF EXISTS " + d.temp_table(kAllTermsView));
+      cleanup.push_back("DROP VIEW IF EXISTS " + d.temp_table(kAllTermArgsView));
+      cleanup.push_back(d.drop_temp_table(kProgramTermsTable));
+      cleanup.push_back(d.drop_temp_table(kProgramTermArgsTable));
+      // Typed columns that both backends read the same: PostgreSQL needs them, SQLite keeps them as
+      // its affinities.
       CRAMQ_RETURN_IF_ERROR(exec(std::string("CREATE TEMP TABLE ") + kProgramTermsTable +
-                                 " (term INTEGER PRIMARY KEY, kind, functor, arity, ival, fval, text)"));
+                                 " (term BIGINT PRIMARY KEY, kind BIGINT, functor TEXT, arity BIGINT, ival "
+                                 "BIGINT, fval DOUBLE PRECISION, text TEXT)"));
       CRAMQ_RETURN_IF_ERROR(exec(std::string("CREATE TEMP TABLE ") + kProgramTermArgsTable +
-                                 " (term, pos, arg, PRIMARY KEY (term, pos))"));
+                                 " (term BIGINT, pos BIGINT, arg BIGINT, PRIMARY KEY (term, pos))"));
       CRAMQ_RETURN_IF_ERROR(
           exec(std::string("CREATE TEMP VIEW ") + kAllTermsView +
-               " AS SELECT term, kind, functor, arity, fval FROM main.terms UNION ALL SELECT term, "
-               "kind, functor, arity, fval FROM temp." +
-               kProgramTermsTable));
+               " AS SELECT term, kind, functor, arity, fval FROM terms UNION ALL SELECT term, "
+               "kind, functor, arity, fval FROM " +
+               d.temp_table(kProgramTermsTable)));
       CRAMQ_RETURN_IF_ERROR(
           exec(std::string("CREATE TEMP VIEW ") + kAllTermArgsView +
-               " AS SELECT term, pos, arg FROM main.term_args UNION ALL SELECT term, pos, arg FROM "
-               "temp." +
-               kProgramTermArgsTable));
+               " AS SELECT term, pos, arg FROM term_args UNION ALL SELECT term, pos, arg FROM " +
+               d.temp_table(kProgramTermArgsTable)));
+    }
+    for (CsvData& c : csv) {
+      // Without term columns a CSV's rows do not depend on the run's catalog: load them once, for the
+      // engine's lifetime. Term columns may hold program-only ids, which are per run.
+      if (!c.per_run() && c.loaded) continue;
+      if (c.per_run()) cleanup.push_back(d.drop_temp_table(c.table()));
+      CRAMQ_RETURN_IF_ERROR(exec(d.create_temp_table(c.table(), c.types)));
+    }
+    for (const std::string& t : lowered.cleanup)
+      cleanup.push_back(d.drop_temp_table(t.substr(t.find('.') + 1)));
+    for (const std::string& t : lowered.cleanup) (void)exec(d.drop_temp_table(t.substr(t.find('.') + 1)));
+    for (const ScriptStep& step : lowered.script)
+      for (const std::string& sql : step.statements)
+        if (is_temp_ddl(sql)) CRAMQ_RETURN_IF_ERROR(exec(sql));
+    return Status::ok();
+  }
+
+  // Fills a run's temp tables and runs its iteration driver (after setup_tables and begin_reads);
+  // adds the work of the statements it runs to `work` when given.
+  Status setup_rows(DatabaseTermCatalog& catalog, const LoweredProgram& lowered,
+                    std::int64_t* work = nullptr) {
+    const SqlDialect& d = dialect();
+    if (catalog.has_program_terms()) {
+      const std::string terms_insert = "INSERT INTO " + d.temp_table(kProgramTermsTable) + " VALUES (" +
+                                       d.param(1) + ", " + d.param(2) + ", " + d.param(3) + ", " +
+                                       d.param(4) + ", " + d.param(5) + ", ";
+      const std::string args_insert = "INSERT INTO " + d.temp_table(kProgramTermArgsTable) + " VALUES (" +
+                                      d.param(1) + ", " + d.param(2) + ", " + d.param(3) + ")";
       for (const auto& t : catalog.program_terms()) {
         std::vector<SqlParam> ps(7);
         ps[0].i = t.id;
@@ -240,79 +243,42 @@ struct QueryEngine::Impl {
         ps[5].d = t.fval;
         ps[6].kind = SqlParam::Kind::kText;
         ps[6].s = t.text;
-        std::string fv = t.has_fval ? "?6" : "NULL";
-        CRAMQ_RETURN_IF_ERROR(run_with_params(std::string("INSERT INTO temp.") + kProgramTermsTable +
-                                                  " VALUES (?1, ?2, ?3, ?4, ?5, " + fv + ", ?7)",
-                                              ps, nullptr));
+        std::string fv = t.has_fval ? d.param(6) : "NULL";
+        CRAMQ_RETURN_IF_ERROR(
+            run_with_params(terms_insert + fv + ", " + d.param(7) + ")", ps, nullptr, nullptr));
         for (std::size_t i = 0; i < t.args.size(); ++i) {
           std::vector<SqlParam> ap(3);
           ap[0].i = t.id;
           ap[1].i = static_cast<std::int64_t>(i);
           ap[2].i = t.args[i];
-          CRAMQ_RETURN_IF_ERROR(run_with_params(
-              std::string("INSERT INTO temp.") + kProgramTermArgsTable + " VALUES (?1, ?2, ?3)", ap,
-              nullptr));
+          CRAMQ_RETURN_IF_ERROR(run_with_params(args_insert, ap, nullptr, nullptr));
         }
       }
     }
     for (CsvData& c : csv) {
-      // Without term columns a CSV's rows do not depend on the run's catalog: load them once, for the
-      // engine's lifetime. Term columns may hold program-only ids, which are per run.
       if (!c.per_run() && c.loaded) continue;
-      if (c.per_run()) cleanup.push_back(dialect->drop_temp_table(c.table()));
-      CRAMQ_RETURN_IF_ERROR(checked(load_facts(db, c, dialect->create_temp_table(c.table(), c.arity),
-                                               const_cast<SqliteTermCatalog&>(catalog))));
+      CRAMQ_RETURN_IF_ERROR(checked(load_facts(*session, c, catalog)));
       c.loaded = !c.per_run();
     }
-    for (const std::string& t : lowered.cleanup)
-      cleanup.push_back(dialect->drop_temp_table(t.substr(t.find('.') + 1)));
-    for (const std::string& t : lowered.cleanup)
-      (void)exec(dialect->drop_temp_table(t.substr(t.find('.') + 1)));
     for (const ScriptStep& step : lowered.script) {
       if (!step.loop) {
         for (const std::string& sql : step.statements)
-          CRAMQ_RETURN_IF_ERROR(run_with_params(sql, lowered.params, nullptr));
+          if (!is_temp_ddl(sql)) CRAMQ_RETURN_IF_ERROR(run_with_params(sql, lowered.params, nullptr, work));
         continue;
       }
       // Semi-naive rounds until no predicate of the component gained a row. Each round adds rows, and
       // there are finitely many, so this ends; the deadline bounds it in time.
       while (true) {
-        // Rounds of small statements may never reach the progress handler; check between rounds too.
-        if (deadline.expired()) return checked(Status::internal("interrupted"));
-        long long added = 0;
+        std::int64_t added = 0;
         for (std::size_t i = 0; i < step.statements.size(); ++i) {
-          int changes = 0;
-          CRAMQ_RETURN_IF_ERROR(run_with_params(step.statements[i], lowered.params, &changes));
+          std::int64_t changes = 0;
+          CRAMQ_RETURN_IF_ERROR(run_with_params(step.statements[i], lowered.params, &changes, work));
           if (std::find(step.counted.begin(), step.counted.end(), i) != step.counted.end()) added += changes;
         }
         if (added == 0) break;
       }
     }
     return Status::ok();
-  }
-
-  // SQLite's EXPLAIN QUERY PLAN of one statement, one line per plan node, indented by depth.
-  Result<std::string> plan_of(const std::string& statement, const std::vector<SqlParam>& params) {
-    sqlite3_stmt* st = nullptr;
-    std::string sql = "EXPLAIN QUERY PLAN " + statement;
-    int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
-    if (rc != SQLITE_OK) {
-      sqlite3_finalize(st);
-      return sql_error();
-    }
-    bind_params(st, params);
-    std::string out;
-    std::map<int, int> depth;
-    while (sqlite3_step(st) == SQLITE_ROW) {
-      int id = sqlite3_column_int(st, 0);
-      int parent = sqlite3_column_int(st, 1);
-      int d = depth.count(parent) ? depth[parent] + 1 : 0;
-      depth[id] = d;
-      out += std::string(static_cast<std::size_t>(2 * d), ' ') +
-             reinterpret_cast<const char*>(sqlite3_column_text(st, 3)) + "\n";
-    }
-    sqlite3_finalize(st);
-    return out;
   }
 };
 
@@ -336,19 +302,16 @@ Result<std::unique_ptr<QueryEngine>> QueryEngine::open(store::Database& database
                                                        const EngineOptions& options) {
   auto impl = std::make_unique<Impl>();
   impl->options = options;
-  impl->db = database.handle();
   std::error_code ec;
-  // Pages read, not mapped, and temp tables and sorts in files whatever the connection was opened
-  // for, so that a large sort spills to disk instead of counting against the run's heap limit.
-  for (const char* pragma : {"PRAGMA mmap_size = 0", "PRAGMA temp_store = FILE"}) {
-    Status s = run_statement(impl->db, pragma);
-    if (!s) return s.with_context(database.path());
-  }
-  impl->shares.load(impl->db);
-  impl->statistics.load(impl->db);
-  CRAMQ_RETURN_IF_ERROR(prepare_connection(impl->db, &impl->deadline));
-  impl->prepared = true;
-  impl->renderer = std::make_unique<ValueRenderer>(impl->db, options.task_ids);
+  Result<std::unique_ptr<SqlSession>> session =
+      database.backend() == store::Backend::kPostgres
+          ? make_postgres_session(database.postgres_handle(), &impl->deadline)
+          : make_sqlite_session(database.handle(), &impl->deadline);
+  if (!session) return session.status().with_context(database.path());
+  impl->session = std::move(*session);
+  impl->shares.load(*impl->session);
+  impl->statistics.load(*impl->session);
+  impl->renderer = std::make_unique<ValueRenderer>(*impl->session, options.task_ids);
 
   // The library path: the caller's directories in order, then the standard library (#15: `-L DIR`
   // adds to it). Every *.dl of the caller's directories is loaded, and, if load_library, those of the
@@ -477,11 +440,11 @@ Result<std::vector<PredicateInfo>> QueryEngine::predicates(std::string_view prog
 Result<std::string> QueryEngine::compile_sql(std::string_view program, std::string_view source_name,
                                              const RunOptions& options,
                                              std::vector<Diagnostic>* diagnostics) {
-  SqliteTermCatalog catalog(impl_->db, impl_->shares);
+  DatabaseTermCatalog catalog(*impl_->session, impl_->shares);
   Status status;
   auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status);
   if (!status) return status;
-  return dump_lowered(comp->lowered);
+  return dump_lowered(comp->lowered, impl_->dialect());
 }
 
 Result<std::string> QueryEngine::dump_after(std::string_view pass, std::string_view program,
@@ -493,7 +456,7 @@ Result<std::string> QueryEngine::dump_after(std::string_view pass, std::string_v
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
     return Status::invalid_argument("unknown pass `" + std::string(pass) + "` (passes: " + list + ")");
   }
-  SqliteTermCatalog catalog(impl_->db, impl_->shares);
+  DatabaseTermCatalog catalog(*impl_->session, impl_->shares);
   Status status;
   auto comp =
       impl_->compile_program(program, source_name, options, std::string(pass), catalog, diagnostics, status);
@@ -503,14 +466,17 @@ Result<std::string> QueryEngine::dump_after(std::string_view pass, std::string_v
 
 Result<std::string> QueryEngine::explain(std::string_view program, std::string_view source_name,
                                          const RunOptions& options, std::vector<Diagnostic>* diagnostics) {
-  SqliteTermCatalog catalog(impl_->db, impl_->shares);
+  DatabaseTermCatalog catalog(*impl_->session, impl_->shares);
   Status status;
   auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status);
   if (!status) return status;
   std::vector<std::string> cleanup;
-  impl_->deadline.stop();
-  std::optional<HeapCeiling> ceiling(std::in_place, impl_->options.memory_limit_bytes);
-  Status s = impl_->setup(catalog, comp->lowered, cleanup);
+  Impl& im = *impl_;
+  im.deadline.stop();
+  im.session->limit_memory(im.options.memory_limit_bytes);
+  Status s = im.setup_tables(catalog, comp->lowered, cleanup);
+  if (s) s = im.checked(im.session->begin_reads(im.options.timeout_seconds));
+  if (s) s = im.setup_rows(catalog, comp->lowered);
   std::string out;
   // The iteration driver's statements first (they ran in setup, so their temp tables exist to plan
   // against), each under a header; then the query. Without a driver, just the query's plan.
@@ -522,7 +488,7 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
       if (sql.rfind("INSERT", 0) != 0 && sql.rfind("SELECT", 0) != 0 && sql.rfind("WITH", 0) != 0) continue;
       out += "-- step " + std::to_string(n + 1) + (step.loop ? " (each round)" : "") + ", statement " +
              std::to_string(i + 1) + ": " + statement_head(sql) + " ...\n";
-      Result<std::string> plan = impl_->plan_of(sql, lowered.params);
+      Result<std::string> plan = im.session->explain(sql, lowered.params);
       if (!plan)
         s = plan.status();
       else
@@ -531,87 +497,86 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
   }
   if (s) {
     if (!lowered.script.empty()) out += "-- query\n";
-    Result<std::string> plan = impl_->plan_of(lowered.query, lowered.params);
+    Result<std::string> plan = im.session->explain(lowered.query, lowered.params);
     if (!plan)
       s = plan.status();
     else
       out += *plan;
   }
-  ceiling.reset();
-  for (const std::string& c : cleanup) (void)impl_->exec(c);
+  im.session->end_reads();
+  im.session->limit_memory(0);
+  for (const std::string& c : cleanup) (void)im.exec(c);
   if (!s) return s;
   return out;
 }
 
 Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view source_name,
                                      const RunOptions& options, std::vector<Diagnostic>* diagnostics) {
-  // One read transaction for the whole run: every statement of it (the constants' lookups, the
-  // query, the answers' texts) sees one snapshot while an import may be writing, and SQLite locks
-  // the file once instead of once per statement. Committed, not rolled back, on every path: the temp
-  // tables a run creates for CSV facts stay for the engine's lifetime.
-  const bool own_transaction = sqlite3_get_autocommit(impl_->db) != 0;
-  if (own_transaction) (void)impl_->exec("BEGIN");
-  struct EndTransaction {
-    Impl* im;
-    bool own;
-    ~EndTransaction() {
-      if (own && !im->exec("COMMIT")) (void)im->exec("ROLLBACK");
-    }
-  } end_transaction{impl_.get(), own_transaction};
-  SqliteTermCatalog catalog(impl_->db, impl_->shares);
-  Status status;
-  auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status);
-  if (!status) return status;
   Impl& im = *impl_;
+  // The run's transactions (sql_session.h): on SQLite one read transaction from the constants'
+  // lookups to the answers' texts.
+  (void)im.session->begin_run();
+  struct EndRun {
+    SqlSession& session;
+    ~EndRun() { session.end_run(); }
+  } end_run{*im.session};
+  DatabaseTermCatalog catalog(*im.session, im.shares);
+  Status status;
+  auto comp = im.compile_program(program, source_name, options, "", catalog, diagnostics, status);
+  if (!status) return status;
   im.deadline.start(im.options.timeout_seconds);
-  std::optional<HeapCeiling> ceiling(std::in_place, im.options.memory_limit_bytes);
+  im.session->limit_memory(im.options.memory_limit_bytes);
   std::vector<std::string> cleanup;
   QueryResult result;
   for (const Diagnostic& d : comp->diagnostics)
     if (d.severity != Diagnostic::Severity::kError) result.warnings.push_back(d);
   if (options.warn_unknown)
-    for (Diagnostic& d : unknown_constant_warnings(*comp, im.db)) result.warnings.push_back(std::move(d));
-  Status s = im.setup(catalog, comp->lowered, cleanup, &result.vm_steps);
+    for (Diagnostic& d : unknown_constant_warnings(*comp, *im.session))
+      result.warnings.push_back(std::move(d));
   const LoweredProgram& lw = comp->lowered;
+  Status s = im.setup_tables(catalog, lw, cleanup);
+  if (s) s = im.checked(im.session->begin_reads(im.options.timeout_seconds));
+  if (s) s = im.setup_rows(catalog, lw, &result.vm_steps);
   if (s) {
-    sqlite3_stmt* st = nullptr;
-    int rc = sqlite3_prepare_v2(im.db, lw.query.c_str(), -1, &st, nullptr);
-    if (rc != SQLITE_OK) {
-      s = im.sql_error();
+    auto prepared = im.session->prepare(lw.query);
+    if (!prepared) {
+      s = im.checked(prepared.status());
     } else {
-      bind_params(st, lw.params);
-      result.columns.push_back("episode");
-      for (const std::string& c : lw.columns) result.columns.push_back(c);
-      // Rows are taken as SQLite produces them; with a limit the statement stops after one more row
-      // than is printed (which says that rows were cut off), so the work and the memory are those of
-      // the printed rows, not of the whole answer.
-      std::int64_t held = 0;  // bytes of the rows held, counted against the memory ceiling
-      const std::int64_t max_bytes = im.options.memory_limit_bytes;
-      while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
-        if (options.limit > 0 && result.rows.size() == options.limit) {
-          result.truncated = true;
-          rc = SQLITE_DONE;
-          break;
+      SqlStatement& st = **prepared;
+      s = im.checked(st.start(lw.params));
+      if (s) {
+        result.columns.push_back("episode");
+        for (const std::string& c : lw.columns) result.columns.push_back(c);
+        // Rows are taken as the database produces them; with a limit the statement stops after one more
+        // row than is printed (which says that rows were cut off), so the work and the memory are those
+        // of the printed rows, not of the whole answer.
+        std::int64_t held = 0;  // bytes of the rows held, counted against the memory ceiling
+        const std::int64_t max_bytes = im.options.memory_limit_bytes;
+        while (st.step()) {
+          if (options.limit > 0 && result.rows.size() == options.limit) {
+            result.truncated = true;
+            break;
+          }
+          std::vector<Value> row;
+          row.reserve(1 + lw.column_types.size());
+          row.push_back(im.renderer->render(st, 0, Type::kEpisode, catalog));
+          for (std::size_t c = 0; c < lw.column_types.size(); ++c)
+            row.push_back(im.renderer->render(st, static_cast<int>(c + 1), lw.column_types[c], catalog));
+          held += held_bytes(row);
+          result.rows.push_back(std::move(row));
+          if (max_bytes > 0 && result.rows.size() % 64 == 0 && held + im.session->memory_used() > max_bytes) {
+            s = im.memory_exhausted();
+            break;
+          }
         }
-        std::vector<Value> row;
-        row.reserve(1 + lw.column_types.size());
-        row.push_back(im.renderer->render(st, 0, Type::kEpisode, catalog));
-        for (std::size_t c = 0; c < lw.column_types.size(); ++c)
-          row.push_back(im.renderer->render(st, static_cast<int>(c + 1), lw.column_types[c], catalog));
-        held += held_bytes(row);
-        result.rows.push_back(std::move(row));
-        if (max_bytes > 0 && result.rows.size() % 64 == 0 && held + sqlite3_memory_used() > max_bytes) {
-          s = im.memory_exhausted();
-          break;
-        }
+        if (s && !result.truncated) s = im.checked(st.status());
+        result.vm_steps += st.work();
       }
-      if (s && rc != SQLITE_DONE) s = im.sql_error();
-      result.vm_steps += sqlite3_stmt_status(st, SQLITE_STMTSTATUS_VM_STEP, 0);
-      sqlite3_finalize(st);
     }
   }
+  im.session->end_reads();
   im.deadline.stop();
-  ceiling.reset();
+  im.session->limit_memory(0);
   for (const std::string& c : cleanup) (void)im.exec(c);
   if (!s) return s;
   std::sort(result.rows.begin(), result.rows.end(), row_less);

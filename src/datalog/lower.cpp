@@ -18,6 +18,8 @@ std::string SqlParam::to_string() const {
       return format_float(d);
     case Kind::kText:
       return quote_string(s);
+    case Kind::kBlob:
+      return "<" + std::to_string(s.size()) + " bytes>";
   }
   return "?";
 }
@@ -280,7 +282,8 @@ std::string Lowerer::expr_sql(Scope& s, const Expr& e, Type hint, Type* type) {
       } else {
         *type = ((ta == Type::kTime) != (tb == Type::kTime)) ? Type::kTime : Type::kNumber;
       }
-      if (e.op == '/') return "(" + d_.to_real(a) + " / " + b + ")";
+      // NULLIF: x / 0 is NULL (no answer) on every backend; PostgreSQL would raise an error instead.
+      if (e.op == '/') return "(" + d_.to_real(a) + " / NULLIF(" + b + ", 0))";
       return "(" + a + " " + std::string(1, e.op) + " " + b + ")";
     }
     default:
@@ -511,7 +514,8 @@ std::string Lowerer::columns_list(const PredicateDef& def) const {
 }
 
 std::string Lowerer::every_episode(const PredicateDef& def, const std::string& source, bool values) const {
-  if (!def.episodic) return "SELECT * FROM " + source;
+  // Aliased: PostgreSQL requires a name for a subquery in FROM.
+  if (!def.episodic) return "SELECT * FROM " + source + " AS f";
   // VALUES names its columns column1 (the episode placeholder 0), column2, ...; a relation ep, c0, ...
   std::string s = "SELECT e.episode";
   for (int i = 0; i < def.arity; ++i)
@@ -520,9 +524,13 @@ std::string Lowerer::every_episode(const PredicateDef& def, const std::string& s
 }
 
 std::string Lowerer::empty_select(const PredicateDef& def) const {
+  // Typed NULLs and a boolean condition: PostgreSQL gives an untyped NULL the type text, which no
+  // term column compares with, and refuses an integer as a condition.
   std::string s = "SELECT 0";
-  for (int i = 0; i < def.arity; ++i) s += ", NULL";
-  return s + " WHERE 0";
+  for (int i = 0; i < def.arity; ++i)
+    s += def.types[static_cast<std::size_t>(i)] == Type::kString ? ", CAST(NULL AS TEXT)"
+                                                                 : ", CAST(NULL AS BIGINT)";
+  return s + " WHERE 1 = 0";
 }
 
 // `Q(x, y) :- P(x, y).` (any order of the variables, P's episode for an episode-tied Q): the rows of P
@@ -664,7 +672,7 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
   int k = 0;
   for (const auto& [name, b] : s.vars) inner.push_back(b.sql + " AS x" + std::to_string(k++));
   return "SELECT " + join(outer, ", ") + " FROM (SELECT DISTINCT " + join(inner, ", ") + from + where +
-         ") GROUP BY " + join(group, ", ");
+         ") AS g GROUP BY " + join(group, ", ");
 }
 
 std::vector<std::string> Lowerer::rule_selects(const PredicateDef& def, const Clause& c, bool distinct) {
@@ -901,7 +909,7 @@ LoweredProgram Lowerer::run() {
           ctes.push_back(cte);
       } else {
         ScriptStep create;
-        create.statements.push_back(d_.create_temp_table(rel_[comp[0]], def.arity));
+        create.statements.push_back(d_.create_temp_table(rel_[comp[0]], def.types));
         create.statements.push_back(d_.with_recursive() + " " + cte + "\nINSERT INTO " + rel_[comp[0]] +
                                     " SELECT * FROM " + name);
         out.script.push_back(create);
@@ -921,7 +929,7 @@ LoweredProgram Lowerer::run() {
       std::string next = d_.temp_table("cramq_n_" + key_identifier(k));
       delta_rel_[k] = delta;
       for (const std::string& t : {full, delta, next}) {
-        init.statements.push_back(d_.create_temp_table(t, def.arity));
+        init.statements.push_back(d_.create_temp_table(t, def.types));
         out.cleanup.push_back(t);
       }
     }
@@ -994,7 +1002,7 @@ LoweredProgram lower(const ResolvedProgram& program, const SqlDialect& dialect, 
   return Lowerer(program, dialect, catalog, sink, statistics).run();
 }
 
-std::string dump_lowered(const LoweredProgram& lowered) {
+std::string dump_lowered(const LoweredProgram& lowered, const SqlDialect& dialect) {
   std::string s;
   for (const ScriptStep& step : lowered.script) {
     if (step.loop) s += "-- repeat until no new rows:\n";
@@ -1005,7 +1013,7 @@ std::string dump_lowered(const LoweredProgram& lowered) {
   if (!lowered.params.empty()) {
     s += "-- parameters:";
     for (std::size_t i = 0; i < lowered.params.size(); ++i)
-      s += " ?" + std::to_string(i + 1) + "=" + lowered.params[i].to_string();
+      s += " " + dialect.param(static_cast<int>(i + 1)) + "=" + lowered.params[i].to_string();
     s += "\n";
   }
   return s;

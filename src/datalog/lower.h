@@ -18,7 +18,7 @@
 namespace cramq::datalog {
 
 struct SqlParam {
-  enum class Kind { kInt, kReal, kText };
+  enum class Kind { kInt, kReal, kText, kBlob };  // kBlob: `s` holds the bytes
   Kind kind = Kind::kInt;
   std::int64_t i = 0;
   double d = 0.0;
@@ -72,6 +72,8 @@ struct LoweredProgram {
 // data (an occasion's intervals per episode).
 LoweredProgram lower(const ResolvedProgram& program, const SqlDialect& dialect, TermCatalog& catalog,
                      DiagnosticSink& sink, const StatisticsCatalog* statistics = nullptr);
-std::string dump_lowered(const LoweredProgram& lowered);
+// The script and the query, one statement a line group, then the parameters as an SQL comment, each
+// named as the dialect writes it (`?1=...` / `$1=...`).
+std::string dump_lowered(const LoweredProgram& lowered, const SqlDialect& dialect);
 
 }  // namespace cramq::datalog

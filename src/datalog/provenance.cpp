@@ -574,6 +574,10 @@ Result<std::vector<Explanation>> explain(QueryEngine& engine, store::Database& d
                                          std::string_view source_name, const RunOptions& run_options,
                                          const QueryResult& result, const WhyOptions& options) {
   std::vector<Explanation> out;
+  // Explanations read the evidence through SQLite's C API (provenance_evidence.cpp).
+  if (db.handle() == nullptr)
+    return Status::not_supported(db.path() +
+                                 ": --why is not supported on PostgreSQL yet (docs/postgresql.md)");
   std::vector<const std::vector<Value>*> asked;
   for (const auto& row : result.rows) {
     if (options.pattern) {

@@ -18,7 +18,8 @@ namespace cramq::datalog {
 
 class TermReader {
  public:
-  explicit TermReader(sqlite3* db) : db_(db), catalog_(db, shares_) {}
+  explicit TermReader(sqlite3* db)
+      : db_(db), session_(make_sqlite_reader_session(db)), catalog_(*session_, shares_) {}
   ~TermReader();
   TermReader(const TermReader&) = delete;
   TermReader& operator=(const TermReader&) = delete;
@@ -37,8 +38,9 @@ class TermReader {
   sqlite3* db_;
   sqlite3_stmt* term_ = nullptr;
   sqlite3_stmt* args_ = nullptr;
-  ColumnShares shares_;        // empty: the catalog is used only to find terms by key
-  SqliteTermCatalog catalog_;  // after shares_, which it borrows
+  ColumnShares shares_;  // empty: the catalog is used only to find terms by key
+  std::unique_ptr<SqlSession> session_;
+  DatabaseTermCatalog catalog_;  // after shares_ and session_, which it borrows
   std::map<std::int64_t, std::optional<Expr>> cache_;
 };
 

@@ -1,10 +1,13 @@
 // SqlDialect: everything the lowering needs to know about the SQL it writes that is not standard SQL.
-// SQLite is the only implementation; a PostgreSQL backend implements this interface and nothing else
-// in the compiler changes (docs/query-language.md, "Lowering").
+// Implemented for SQLite (sqlite_dialect.cpp) and PostgreSQL (postgres_dialect.cpp); nothing else in
+// the compiler knows which one it writes for (docs/query-language.md, "Lowering").
 #pragma once
 
 #include <memory>
 #include <string>
+#include <vector>
+
+#include "program.h"
 
 namespace cramq::datalog {
 
@@ -17,7 +20,8 @@ class SqlDialect {
   virtual std::string param(int index) const = 0;
   // A table of the session's scratch schema, where the iteration driver writes.
   virtual std::string temp_table(const std::string& name) const = 0;
-  virtual std::string create_temp_table(const std::string& name, int columns) const = 0;
+  // `name` (temp_table()'s) with the columns ep, c0.. of these types.
+  virtual std::string create_temp_table(const std::string& name, const std::vector<Type>& types) const = 0;
   virtual std::string drop_temp_table(const std::string& name) const = 0;
   // The keyword that starts a CTE list that may contain recursive CTEs.
   virtual std::string with_recursive() const = 0;
@@ -33,5 +37,6 @@ class SqlDialect {
 };
 
 std::unique_ptr<SqlDialect> make_sqlite_dialect();
+std::unique_ptr<SqlDialect> make_postgres_dialect();
 
 }  // namespace cramq::datalog

@@ -10,9 +10,10 @@ class SqliteDialect final : public SqlDialect {
  public:
   std::string param(int index) const override { return "?" + std::to_string(index); }
   std::string temp_table(const std::string& name) const override { return "temp." + name; }
-  std::string create_temp_table(const std::string& name, int columns) const override {
+  // Untyped columns: SQLite keeps each value's own type (an integer stays one beside a float).
+  std::string create_temp_table(const std::string& name, const std::vector<Type>& types) const override {
     std::string s = "CREATE TEMP TABLE " + name + " (ep";
-    for (int i = 0; i < columns; ++i) s += ", c" + std::to_string(i);
+    for (std::size_t i = 0; i < types.size(); ++i) s += ", c" + std::to_string(i);
     return s + ")";
   }
   std::string drop_temp_table(const std::string& name) const override {

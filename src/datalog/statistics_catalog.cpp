@@ -3,26 +3,41 @@
 #include <algorithm>
 #include <sstream>
 
+#include "sql_session.h"
+
 namespace cramq::datalog {
 
 namespace {
 
 // Runs `sql` and hands each row to `row`; a missing table (an older database) is no error here.
 template <typename Row>
-void each_row(sqlite3* db, const char* sql, Row row) {
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) != SQLITE_OK) {
-    sqlite3_finalize(st);
-    return;
-  }
-  while (sqlite3_step(st) == SQLITE_ROW) row(st);
-  sqlite3_finalize(st);
+void each_row(SqlSession& session, const char* sql, Row row) {
+  auto st = session.prepare(sql);
+  if (!st || !(*st)->start({})) return;
+  while ((*st)->step()) row(**st);
 }
 
-std::string text(sqlite3_stmt* st, int column) {
-  const unsigned char* t = sqlite3_column_text(st, column);
-  return t ? reinterpret_cast<const char*>(t) : "";
-}
+// PostgreSQL: per index of the cramq tables (a partitioned table's own, not its partitions'), the
+// table's rows (summed over its partitions) and each index column's distinct values (pg_stats of
+// the table; inherited = true for a partitioned one), in index column order. ANALYZE after an import
+// writes them.
+constexpr const char* kPostgresIndexStatistics = R"(
+WITH tbl AS (
+  SELECT c.oid, c.relname,
+         COALESCE((SELECT SUM(GREATEST(p.reltuples, 0)) FROM pg_inherits i JOIN pg_class p ON p.oid = i.inhrelid
+                   WHERE i.inhparent = c.oid), GREATEST(c.reltuples, 0)) AS rows
+  FROM pg_class c
+  WHERE c.relkind IN ('r', 'p') AND c.relnamespace = current_schema()::regnamespace
+    AND NOT c.relispartition)
+SELECT t.relname, ic.relname, t.rows, k.n, s.n_distinct
+FROM tbl t
+JOIN pg_index x ON x.indrelid = t.oid
+JOIN pg_class ic ON ic.oid = x.indexrelid
+CROSS JOIN LATERAL unnest(x.indkey::smallint[]) WITH ORDINALITY AS k(attnum, n)
+JOIN pg_attribute a ON a.attrelid = t.oid AND a.attnum = k.attnum
+LEFT JOIN pg_stats s ON s.schemaname = current_schema() AND s.tablename = t.relname AND s.attname = a.attname
+  AND s.inherited = (SELECT c.relkind = 'p' FROM pg_class c WHERE c.oid = t.oid)
+ORDER BY 1, 2, 4)";
 
 }  // namespace
 
@@ -33,33 +48,57 @@ std::string StatisticsCatalog::shape_key(const std::string& functor, std::size_t
   return key;
 }
 
-void StatisticsCatalog::load(sqlite3* db) {
-  each_row(db, "SELECT tbl, idx, stat FROM sqlite_stat1", [&](sqlite3_stmt* st) {
-    const std::string table = text(st, 0);
-    const std::string index = text(st, 1);
-    std::istringstream in(text(st, 2));
-    std::vector<double> numbers;
-    double v = 0;
-    while (in >> v) numbers.push_back(v);
-    if (numbers.empty()) return;
-    // A partial index (tasks_by_goal: WHERE goal IS NOT NULL) counts fewer rows than its table.
-    rows_[table] = std::max(rows_[table], numbers[0]);
-    numbers.erase(numbers.begin());
-    per_key_[index] = std::move(numbers);
-  });
-  each_row(db,
+void StatisticsCatalog::load(SqlSession& session) {
+  if (session.kind() == SqlSession::Kind::kPostgres) {
+    // sqlite_stat1's numbers rebuilt: rows, then rows per distinct key of each index prefix (the
+    // columns taken as independent, which is what SQLite's own estimate of a prefix amounts to).
+    std::string last;
+    double distinct = 1;
+    bool known = true;
+    each_row(session, kPostgresIndexStatistics, [&](const SqlStatement& st) {
+      const std::string table = st.text(0);
+      const std::string index = st.text(1);
+      const double rows = st.real(2);
+      if (rows <= 0) return;
+      rows_[table] = std::max(rows_[table], rows);
+      if (index != last) {
+        last = index;
+        distinct = 1;
+        known = true;
+      }
+      if (st.is_null(4)) known = false;
+      if (!known) return;
+      const double n = st.real(4);
+      distinct = std::min(rows, distinct * (n < 0 ? -n * rows : std::max(n, 1.0)));
+      per_key_[index].push_back(rows / std::max(distinct, 1.0));
+    });
+  } else {
+    each_row(session, "SELECT tbl, idx, stat FROM sqlite_stat1", [&](const SqlStatement& st) {
+      const std::string table = st.text(0);
+      const std::string index = st.text(1);
+      std::istringstream in(st.text(2));
+      std::vector<double> numbers;
+      double v = 0;
+      while (in >> v) numbers.push_back(v);
+      if (numbers.empty()) return;
+      // A partial index (tasks_by_goal: WHERE goal IS NOT NULL) counts fewer rows than its table.
+      rows_[table] = std::max(rows_[table], numbers[0]);
+      numbers.erase(numbers.begin());
+      per_key_[index] = std::move(numbers);
+    });
+  }
+  each_row(session,
            "SELECT functor, arity, inner_functor, inner_arity, terms, goal_tasks, occasions, max_duration "
            "FROM term_shapes",
-           [&](sqlite3_stmt* st) {
+           [&](const SqlStatement& st) {
              Shape s;
-             s.terms = sqlite3_column_double(st, 4);
-             s.goal_tasks = sqlite3_column_double(st, 5);
-             s.occasions = sqlite3_column_double(st, 6);
-             s.max_duration = sqlite3_column_double(st, 7);
-             const std::string functor = text(st, 0);
-             const auto arity = static_cast<std::size_t>(sqlite3_column_int64(st, 1));
-             shapes_[shape_key(functor, arity, text(st, 2),
-                               static_cast<std::size_t>(sqlite3_column_int64(st, 3)))] = s;
+             s.terms = st.real(4);
+             s.goal_tasks = st.real(5);
+             s.occasions = st.real(6);
+             s.max_duration = st.real(7);
+             const std::string functor = st.text(0);
+             const auto arity = static_cast<std::size_t>(st.integer(1));
+             shapes_[shape_key(functor, arity, st.text(2), static_cast<std::size_t>(st.integer(3)))] = s;
              Shape& all = shapes_[shape_key(functor, arity, "", 0) + "*"];
              all.terms += s.terms;
              all.goal_tasks += s.goal_tasks;

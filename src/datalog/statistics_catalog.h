@@ -1,16 +1,17 @@
 // What the planning pass knows about a database: table sizes and rows per index key from SQLite's
-// sqlite_stat1, and per term shape the terms, task goals and occasions from term_shapes (both written
-// by every import, src/store/planner_statistics.cpp). Read once per engine; planning only consults it,
-// so the compiler runs no SQL while it plans or lowers.
+// sqlite_stat1 (PostgreSQL: pg_class.reltuples and pg_stats' n_distinct of the index columns), and per term
+// shape the terms, task goals and occasions from term_shapes (both written by every import,
+// src/store/planner_statistics.cpp). Read once per engine; planning only consults it, so the compiler runs no
+// SQL while it plans or lowers.
 #pragma once
 
 #include <map>
 #include <string>
 #include <vector>
 
-#include <sqlite3.h>
-
 namespace cramq::datalog {
+
+class SqlSession;
 
 class StatisticsCatalog {
  public:
@@ -23,7 +24,7 @@ class StatisticsCatalog {
 
   // Reads sqlite_stat1 and term_shapes; what a database lacks (an import before version 3, a database
   // never analysed) stays unknown and the planner's defaults stand in.
-  void load(sqlite3* db);
+  void load(SqlSession& session);
 
   // Rows of `table`, or `fallback` when unknown.
   double rows(const std::string& table, double fallback) const;

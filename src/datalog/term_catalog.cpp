@@ -32,14 +32,14 @@ Term to_term(const Expr& e) {
 
 }  // namespace
 
-const std::string* SqliteTermCatalog::text(std::int64_t id) const {
+const std::string* DatabaseTermCatalog::text(std::int64_t id) const {
   if (id < kProgramTermBase) return nullptr;
   std::size_t i = static_cast<std::size_t>(id - kProgramTermBase);
   return i < program_.size() ? &program_[i].text : nullptr;
 }
 
 // One seek on the UNIQUE terms.key: the same hash-cons key the importer interned the term by.
-std::int64_t SqliteTermCatalog::lookup(const Expr& e, const std::vector<std::int64_t>& args) {
+std::int64_t DatabaseTermCatalog::lookup(const Expr& e, const std::vector<std::int64_t>& args) {
   std::string key;
   switch (e.kind) {
     case ExprKind::kSymbol:
@@ -61,20 +61,24 @@ std::int64_t SqliteTermCatalog::lookup(const Expr& e, const std::vector<std::int
     default:
       return 0;
   }
-  if (!by_key_ &&
-      sqlite3_prepare_v2(db_, "SELECT term FROM terms WHERE key = ?1", -1, &by_key_, nullptr) != SQLITE_OK) {
-    sqlite3_finalize(by_key_);
-    by_key_ = nullptr;
-    return 0;
+  if (!by_key_ && !by_key_failed_) {
+    auto st = session_.prepare("SELECT term FROM terms WHERE key = " + session_.dialect().param(1));
+    if (st)
+      by_key_ = std::move(*st);
+    else
+      by_key_failed_ = true;
   }
-  sqlite3_bind_blob(by_key_, 1, key.data(), static_cast<int>(key.size()), SQLITE_TRANSIENT);
+  if (!by_key_) return 0;
+  std::vector<SqlParam> params(1);
+  params[0].kind = SqlParam::Kind::kBlob;
+  params[0].s = std::move(key);
   std::int64_t id = 0;
-  if (sqlite3_step(by_key_) == SQLITE_ROW) id = sqlite3_column_int64(by_key_, 0);
-  sqlite3_reset(by_key_);
+  if (by_key_->start(params) && by_key_->step()) id = by_key_->integer(0);
+  by_key_->reset();
   return id;
 }
 
-std::int64_t SqliteTermCatalog::id(const Expr& e) {
+std::int64_t DatabaseTermCatalog::id(const Expr& e) {
   Expr g = e;
   if (g.kind == ExprKind::kTime) g.kind = ExprKind::kInt;
   std::string key = std::to_string(static_cast<int>(g.kind)) + ":" + expr_to_string(g);
@@ -106,18 +110,11 @@ std::int64_t SqliteTermCatalog::id(const Expr& e) {
   return found;
 }
 
-void ColumnShares::load(sqlite3* db) {
+void ColumnShares::load(SqlSession& session) {
   shares_.clear();
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db, "SELECT tbl, col, value, share FROM column_values", -1, &st, nullptr) ==
-      SQLITE_OK) {
-    while (sqlite3_step(st) == SQLITE_ROW) {
-      std::string key = std::string(reinterpret_cast<const char*>(sqlite3_column_text(st, 0))) + "." +
-                        reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
-      shares_[key][sqlite3_column_int64(st, 2)] = sqlite3_column_double(st, 3);
-    }
-  }
-  sqlite3_finalize(st);
+  auto st = session.prepare("SELECT tbl, col, value, share FROM column_values");
+  if (!st || !(*st)->start({})) return;
+  while ((*st)->step()) shares_[(*st)->text(0) + "." + (*st)->text(1)][(*st)->integer(2)] = (*st)->real(3);
 }
 
 double ColumnShares::share(const std::string& table, const std::string& column, std::int64_t id) const {

@@ -7,9 +7,10 @@
 #include <string>
 #include <vector>
 
-#include <sqlite3.h>
+#include <memory>
 
 #include "lower.h"
+#include "sql_session.h"
 
 namespace cramq::datalog {
 
@@ -18,7 +19,7 @@ namespace cramq::datalog {
 class ColumnShares {
  public:
   // Absent from databases imported before column_values existed: then nothing is known.
-  void load(sqlite3* db);
+  void load(SqlSession& session);
   // The share of `table.column`'s rows that hold `id`; 0 for a value not recorded in a recorded
   // column; -1 when the column is not recorded.
   double share(const std::string& table, const std::string& column, std::int64_t id) const;
@@ -27,12 +28,12 @@ class ColumnShares {
   std::map<std::string, std::map<std::int64_t, double>> shares_;  // "table.column" -> value -> share
 };
 
-class SqliteTermCatalog final : public TermCatalog {
+// Over the database of `session`, which must outlive it.
+class DatabaseTermCatalog final : public TermCatalog {
  public:
-  SqliteTermCatalog(sqlite3* db, const ColumnShares& shares) : db_(db), shares_(shares) {}
-  ~SqliteTermCatalog() override { sqlite3_finalize(by_key_); }
-  SqliteTermCatalog(const SqliteTermCatalog&) = delete;
-  SqliteTermCatalog& operator=(const SqliteTermCatalog&) = delete;
+  DatabaseTermCatalog(SqlSession& session, const ColumnShares& shares) : session_(session), shares_(shares) {}
+  DatabaseTermCatalog(const DatabaseTermCatalog&) = delete;
+  DatabaseTermCatalog& operator=(const DatabaseTermCatalog&) = delete;
   std::int64_t id(const Expr& ground) override;
   void mark_stored(const Expr& ground) override {
     if (id(ground) >= kProgramTermBase) stored_program_term_ = true;
@@ -59,8 +60,9 @@ class SqliteTermCatalog final : public TermCatalog {
 
  private:
   std::int64_t lookup(const Expr& e, const std::vector<std::int64_t>& args);
-  sqlite3* db_;
-  sqlite3_stmt* by_key_ = nullptr;
+  SqlSession& session_;
+  std::unique_ptr<SqlStatement> by_key_;
+  bool by_key_failed_ = false;
   std::map<std::string, std::int64_t> cache_;
   std::vector<ProgramTerm> program_;
   bool stored_program_term_ = false;

@@ -22,26 +22,54 @@ std::string normalized(std::string_view name) {
   return out;
 }
 
-class Sqlite {
+// A prepared lookup, or nothing when it cannot be prepared (then it finds nothing).
+class Lookup {
  public:
-  Sqlite(sqlite3* db, const char* sql) { sqlite3_prepare_v2(db, sql, -1, &st_, nullptr); }
-  ~Sqlite() { sqlite3_finalize(st_); }
-  Sqlite(const Sqlite&) = delete;
-  Sqlite& operator=(const Sqlite&) = delete;
-  sqlite3_stmt* get() const { return st_; }
+  Lookup(SqlSession& session, const std::string& sql) {
+    auto st = session.prepare(sql);
+    if (st) st_ = std::move(*st);
+  }
   bool ok() const { return st_ != nullptr; }
+  // Runs it: true when it has a row.
+  bool found(const std::vector<SqlParam>& params) {
+    const bool row = st_ && st_->start(params) && st_->step();
+    if (st_) st_->reset();
+    return row;
+  }
+  // Runs it and hands column 0 of each row to `f`.
+  template <typename F>
+  void each(F f) {
+    if (!st_ || !st_->start({})) return;
+    while (st_->step()) f(st_->text(0));
+  }
 
  private:
-  sqlite3_stmt* st_ = nullptr;
+  std::unique_ptr<SqlStatement> st_;
 };
+
+SqlParam text_param(const std::string& s) {
+  SqlParam p;
+  p.kind = SqlParam::Kind::kText;
+  p.s = s;
+  return p;
+}
+
+SqlParam int_param(std::int64_t i) {
+  SqlParam p;
+  p.i = i;
+  return p;
+}
 
 class Finder {
  public:
-  Finder(const Compilation& c, sqlite3* db)
-      : db_(db),
+  Finder(const Compilation& c, SqlSession& session)
+      : session_(session),
         sink_(c.sources),
-        has_term_(db, "SELECT 1 FROM terms WHERE functor = ?1 AND kind = ?2 AND arity = ?3 LIMIT 1"),
-        has_episode_(db, "SELECT 1 FROM episodes WHERE name = ?1 LIMIT 1") {}
+        has_term_(session, "SELECT 1 FROM terms WHERE functor = " + session.dialect().param(1) +
+                               " AND kind = " + session.dialect().param(2) +
+                               " AND arity = " + session.dialect().param(3) + " LIMIT 1"),
+        has_episode_(session,
+                     "SELECT 1 FROM episodes WHERE name = " + session.dialect().param(1) + " LIMIT 1") {}
 
   std::vector<Diagnostic> run(const Compilation& c) {
     if (!has_term_.ok() || !has_episode_.ok() || !any_term()) return {};
@@ -68,8 +96,8 @@ class Finder {
 
  private:
   bool any_term() {
-    Sqlite st(db_, "SELECT 1 FROM terms LIMIT 1");
-    return st.ok() && sqlite3_step(st.get()) == SQLITE_ROW;
+    Lookup st(session_, "SELECT 1 FROM terms LIMIT 1");
+    return st.found({});
   }
 
   void collect_fact_constants(const Expr& e) {
@@ -84,33 +112,17 @@ class Finder {
   }
 
   bool db_has(const std::string& name, TermKind kind, std::size_t arity) {
-    sqlite3_stmt* st = has_term_.get();
-    sqlite3_reset(st);
-    sqlite3_bind_text(st, 1, name.data(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
-    sqlite3_bind_int(st, 2, static_cast<int>(kind));
-    sqlite3_bind_int64(st, 3, static_cast<sqlite3_int64>(arity));
-    bool found = sqlite3_step(st) == SQLITE_ROW;
-    sqlite3_reset(st);
-    return found;
+    return has_term_.found(
+        {text_param(name), int_param(static_cast<int>(kind)), int_param(static_cast<std::int64_t>(arity))});
   }
-  bool is_episode_name(const std::string& name) {
-    sqlite3_stmt* st = has_episode_.get();
-    sqlite3_reset(st);
-    sqlite3_bind_text(st, 1, name.data(), static_cast<int>(name.size()), SQLITE_TRANSIENT);
-    bool found = sqlite3_step(st) == SQLITE_ROW;
-    sqlite3_reset(st);
-    return found;
-  }
+  bool is_episode_name(const std::string& name) { return has_episode_.found({text_param(name)}); }
 
   // The database's atom and functor names by their normalized spelling, read once, when needed.
   const std::map<std::string, std::vector<std::string>>& names() {
     if (!names_loaded_) {
       names_loaded_ = true;
-      Sqlite st(db_, "SELECT DISTINCT functor FROM terms WHERE kind IN (1, 5) AND functor IS NOT NULL");
-      while (st.ok() && sqlite3_step(st.get()) == SQLITE_ROW) {
-        std::string name = reinterpret_cast<const char*>(sqlite3_column_text(st.get(), 0));
-        names_[normalized(name)].push_back(std::move(name));
-      }
+      Lookup st(session_, "SELECT DISTINCT functor FROM terms WHERE kind IN (1, 5) AND functor IS NOT NULL");
+      st.each([&](std::string name) { names_[normalized(name)].push_back(std::move(name)); });
     }
     return names_;
   }
@@ -179,10 +191,10 @@ class Finder {
     sink_.warning("W002", e.span, std::move(message), std::move(notes));
   }
 
-  sqlite3* db_;
+  SqlSession& session_;
   DiagnosticSink sink_;
-  Sqlite has_term_;
-  Sqlite has_episode_;
+  Lookup has_term_;
+  Lookup has_episode_;
   std::set<std::string> in_facts_;
   bool names_loaded_ = false;
   std::map<std::string, std::vector<std::string>> names_;
@@ -190,8 +202,8 @@ class Finder {
 
 }  // namespace
 
-std::vector<Diagnostic> unknown_constant_warnings(const Compilation& compilation, sqlite3* db) {
-  return Finder(compilation, db).run(compilation);
+std::vector<Diagnostic> unknown_constant_warnings(const Compilation& compilation, SqlSession& session) {
+  return Finder(compilation, session).run(compilation);
 }
 
 }  // namespace cramq::datalog

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include <sqlite3.h>
+#include "sql_session.h"
 
 #include "compiler.h"
 
@@ -16,6 +16,6 @@ namespace cramq::datalog {
 // database's own atoms (compared without case, `-`, `_` and quotes: `Navigate` -> `'navigate'`).
 // A constant that a fact of the program holds is not reported; nor is anything when the database
 // holds no term at all. `db` is read only; the caller holds any transaction.
-std::vector<Diagnostic> unknown_constant_warnings(const Compilation& compilation, sqlite3* db);
+std::vector<Diagnostic> unknown_constant_warnings(const Compilation& compilation, SqlSession& session);
 
 }  // namespace cramq::datalog

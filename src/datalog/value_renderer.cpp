@@ -7,58 +7,43 @@
 
 namespace cramq::datalog {
 
-namespace {
-
-std::string column_string(sqlite3_stmt* st, int col) {
-  const unsigned char* text = sqlite3_column_text(st, col);
-  if (text == nullptr) return {};
-  return std::string(reinterpret_cast<const char*>(text),
-                     static_cast<std::size_t>(sqlite3_column_bytes(st, col)));
+SqlStatement* ValueRenderer::lookup(std::unique_ptr<SqlStatement>& st, const std::string& sql,
+                                    std::int64_t id) {
+  if (!st) {
+    auto prepared = session_.prepare(sql + session_.dialect().param(1));
+    if (!prepared) return nullptr;
+    st = std::move(*prepared);
+  }
+  std::vector<SqlParam> params(1);
+  params[0].i = id;
+  if (!st->start(params) || !st->step()) return nullptr;
+  return st.get();
 }
 
-}  // namespace
-
-ValueRenderer::~ValueRenderer() {
-  sqlite3_finalize(term_lookup_);
-  sqlite3_finalize(pose_lookup_);
-  sqlite3_finalize(episode_lookup_);
-  sqlite3_finalize(task_lookup_);
-}
-
-sqlite3_stmt* ValueRenderer::cached(sqlite3_stmt*& st, const char* sql) {
-  if (!st) sqlite3_prepare_v2(db_, sql, -1, &st, nullptr);
-  return st;
-}
-
-const std::string& ValueRenderer::term_text(std::int64_t id, const SqliteTermCatalog& catalog) {
+const std::string& ValueRenderer::term_text(std::int64_t id, const DatabaseTermCatalog& catalog) {
   if (const std::string* t = catalog.text(id)) return *t;
   auto it = term_texts_.find(id);
   if (it != term_texts_.end()) return it->second;
   std::string text;
-  sqlite3_stmt* st = nullptr;
   if (id < 0) {
-    st = cached(pose_lookup_, "SELECT x, y, z, qw, qx, qy, qz FROM poses WHERE pose = ?1");
-    sqlite3_bind_int64(st, 1, -id);
-    if (sqlite3_step(st) == SQLITE_ROW) {
+    if (SqlStatement* st =
+            lookup(pose_lookup_, "SELECT x, y, z, qw, qx, qy, qz FROM poses WHERE pose = ", -id)) {
       Pose p;
-      p.position = Eigen::Vector3d(sqlite3_column_double(st, 0), sqlite3_column_double(st, 1),
-                                   sqlite3_column_double(st, 2));
-      p.orientation = Eigen::Quaterniond(sqlite3_column_double(st, 3), sqlite3_column_double(st, 4),
-                                         sqlite3_column_double(st, 5), sqlite3_column_double(st, 6));
+      p.position = Eigen::Vector3d(st->real(0), st->real(1), st->real(2));
+      p.orientation = Eigen::Quaterniond(st->real(3), st->real(4), st->real(5), st->real(6));
       text = Term::pose(p).to_string();
+      st->reset();
     } else {
       text = "Pose#" + std::to_string(-id);
     }
   } else {
-    st = cached(term_lookup_, "SELECT text FROM terms WHERE term = ?1");
-    sqlite3_bind_int64(st, 1, id);
-    if (sqlite3_step(st) == SQLITE_ROW) {
-      text = column_string(st, 0);
+    if (SqlStatement* st = lookup(term_lookup_, "SELECT text FROM terms WHERE term = ", id)) {
+      text = st->text(0);
+      st->reset();
     } else {
       text = "Term#" + std::to_string(id);
     }
   }
-  sqlite3_reset(st);
   return term_texts_.emplace(id, std::move(text)).first->second;
 }
 
@@ -68,10 +53,10 @@ const std::string& ValueRenderer::episode_name(std::int64_t id) {
   auto it = episode_names_.find(id);
   if (it != episode_names_.end()) return it->second;
   std::string name = "Episode#" + std::to_string(id);
-  sqlite3_stmt* st = cached(episode_lookup_, "SELECT name FROM episodes WHERE episode = ?1");
-  sqlite3_bind_int64(st, 1, id);
-  if (sqlite3_step(st) == SQLITE_ROW) name = column_string(st, 0);
-  sqlite3_reset(st);
+  if (SqlStatement* st = lookup(episode_lookup_, "SELECT name FROM episodes WHERE episode = ", id)) {
+    name = st->text(0);
+    st->reset();
+  }
   return episode_names_.emplace(id, std::move(name)).first->second;
 }
 
@@ -80,22 +65,22 @@ const std::string& ValueRenderer::task_text(std::int64_t id) {
   if (it != task_texts_.end()) return it->second;
   std::string text;
   if (!task_ids_) {
-    sqlite3_stmt* st = cached(task_lookup_, "SELECT path FROM tasks WHERE task = ?1");
-    sqlite3_bind_int64(st, 1, id);
-    if (sqlite3_step(st) == SQLITE_ROW) text = column_string(st, 0);
-    sqlite3_reset(st);
+    if (SqlStatement* st = lookup(task_lookup_, "SELECT path FROM tasks WHERE task = ", id)) {
+      text = st->text(0);
+      st->reset();
+    }
   }
   // Rows not written by the importer (hand-made test databases) have no path.
   if (text.empty()) text = "Task#" + std::to_string(id);
   return task_texts_.emplace(id, std::move(text)).first->second;
 }
 
-Value ValueRenderer::render(sqlite3_stmt* st, int col, Type type, const SqliteTermCatalog& catalog) {
+Value ValueRenderer::render(const SqlStatement& row, int col, Type type, const DatabaseTermCatalog& catalog) {
   Value v;
-  int sqltype = sqlite3_column_type(st, col);
-  if (sqltype == SQLITE_NULL) return v;
-  v.id = sqlite3_column_int64(st, col);
-  v.number = sqlite3_column_double(st, col);
+  if (row.is_null(col)) return v;
+  const bool integer = row.is_integer(col);
+  v.number = row.real(col);
+  v.id = integer ? row.integer(col) : static_cast<std::int64_t>(v.number);
   switch (type) {
     case Type::kEpisode:
       v.kind = ValueKind::kEpisode;
@@ -108,12 +93,12 @@ Value ValueRenderer::render(sqlite3_stmt* st, int col, Type type, const SqliteTe
       break;
     case Type::kTime:
       v.kind = ValueKind::kTime;
-      if (sqltype == SQLITE_FLOAT) v.id = static_cast<std::int64_t>(std::llround(v.number));
+      if (!integer) v.id = static_cast<std::int64_t>(std::llround(v.number));
       v.text = format_time(v.id);
       break;
     case Type::kNumber:
       v.kind = ValueKind::kNumber;
-      if (sqltype == SQLITE_INTEGER) {
+      if (integer) {
         v.text = std::to_string(v.id);
       } else {
         v.text = format_float(v.number);
@@ -129,12 +114,11 @@ Value ValueRenderer::render(sqlite3_stmt* st, int col, Type type, const SqliteTe
       break;
     case Type::kString:
       v.kind = ValueKind::kString;
-      v.text = column_string(st, col);
+      v.text = row.text(col);
       break;
   }
   return v;
 }
-
 bool row_less(const std::vector<Value>& a, const std::vector<Value>& b) {
   for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
     bool numeric =

@@ -185,23 +185,32 @@ Status check_tables(sqlite3* db, const std::string& path) {
 
 }  // namespace
 
+Status require_sqlite(const Database& db) {
+  if (db.handle() != nullptr) return Status::ok();
+  return Status::not_supported(
+      db.path() +
+      ": only `cramq query` reads a PostgreSQL database so far; `cramq import` writes "
+      "to one (docs/postgresql.md)");
+}
+
+void* Database::postgres_handle() const {
+  return pg_ ? pg_->get() : nullptr;
+}
+
 bool is_postgres_url(std::string_view name) {
   return name.starts_with("postgresql://") || name.starts_with("postgres://");
 }
 
 Result<std::unique_ptr<Database>> Database::open_postgres(const std::string& url, OpenMode mode) {
   CRAMQ_RETURN_IF_ERROR(postgres::check_url(url));
-  if (mode == OpenMode::kReadOnly) {
-    // Refused before connecting: the commands that read (query, check, diff, timeline, export, repl)
-    // run their SQL through SQLite's C API, which a PostgreSQL database does not have.
-    return Status::not_supported(url +
-                                 ": reading a PostgreSQL database is not supported yet; `cramq import` "
-                                 "writes to one (docs/postgresql.md)");
-  }
   auto connection = postgres::Connection::connect(url, url);
   if (!connection) return connection.status();
   CRAMQ_RETURN_IF_ERROR(postgres::ensure_schema(**connection, mode == OpenMode::kCreate, schema_tables()));
-  std::unique_ptr<Database> db(new Database(nullptr, url, false, false));
+  // Read-only: the session's transactions are (the query engine's session says so again, and keeps
+  // its temp tables in pg_temp).
+  if (mode == OpenMode::kReadOnly)
+    CRAMQ_RETURN_IF_ERROR((*connection)->exec("SET default_transaction_read_only = on"));
+  std::unique_ptr<Database> db(new Database(nullptr, url, mode == OpenMode::kReadOnly, false));
   db->pg_ = std::move(*connection);
   return db;
 }

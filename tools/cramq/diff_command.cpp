@@ -39,6 +39,9 @@ Result<Side> resolve_side(const std::string& arg, const std::string& db_path) {
     return side;
   }
   auto db = store::Database::open(db_path, store::OpenMode::kReadOnly);
+  if (db) {
+    if (Status s = store::require_sqlite(**db); !s) return s;
+  }
   if (!db) {
     return Status(db.status().code(),
                   "'" + arg + "' is not a file; looking it up as an episode: " + db.status().message());

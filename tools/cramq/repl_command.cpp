@@ -113,6 +113,8 @@ Result<std::unique_ptr<ReplSession>> ReplSession::open(const ReplOptions& option
   std::unique_ptr<ReplSession> session(new ReplSession());
   auto opened = store::open_inputs(options.inputs);
   if (!opened) return opened.status();
+  // The session reads atoms and runs explanations through SQLite's C API.
+  CRAMQ_RETURN_IF_ERROR(store::require_sqlite(*opened->db));
   session->database_ = std::move(opened->db);
   datalog::EngineOptions engine_options;
   engine_options.library_dirs = options.library_dirs;

@@ -57,6 +57,9 @@ int open_episode(const std::string& selector, const std::string& db, report::Inp
   }
   const std::string db_path = db.empty() ? store::kDefaultDatabaseName : db;
   auto opened = store::Database::open(db_path, store::OpenMode::kReadOnly);
+  if (opened) {
+    if (Status s = store::require_sqlite(**opened); !s) opened = s;
+  }
   if (!opened) {
     err << kPrefix << opened.status().message() << "\n";
     return exit_code_for(opened.status());

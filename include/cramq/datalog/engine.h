@@ -13,6 +13,10 @@
 //   thread-safe (use one engine per thread). Open the database read-only: the engine adds
 //   SQLITE_DBCONFIG_DEFENSIVE and an authorizer that allows reads and writes only to the `temp` schema,
 //   and removes the authorizer when it is destroyed.
+// - On a PostgreSQL database (store::Backend::kPostgres) the same programs give the same answers:
+//   the SQL is PostgreSQL's dialect, a run reads in one REPEATABLE READ READ ONLY transaction with
+//   --timeout as statement_timeout (docs/postgresql.md, "Queries"); explanations (provenance.h) are
+//   NotSupported there.
 // - Rules loaded with load_rules()/load_file() and the library rules stay for the engine's lifetime;
 //   each run() sees them plus the program it is given.
 #pragma once

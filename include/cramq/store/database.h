@@ -43,6 +43,11 @@ enum class OpenMode {
   kCreate,     // like kReadWrite, but a missing or empty file gets the schema (version kSchemaVersion)
 };
 
+class Database;
+// NotSupported for a PostgreSQL database ("URL: only `cramq query` reads a PostgreSQL database so
+// far ..."), for the commands that read through SQLite's C API (handle()); OK for SQLite.
+Status require_sqlite(const Database& db);
+
 class Database {
  public:
   // Opens `path`: an SQLite file, or a PostgreSQL database when is_postgres_url(path).
@@ -52,9 +57,10 @@ class Database {
   //  - InvalidArgument: the URL holds a password ("the command line is visible in `ps`"; the message
   //    does not repeat the URL), or libpq cannot parse it;
   //  - IOError: the server cannot be reached or refuses the connection;
-  //  - NotSupported: kReadOnly (the query engine does not run on PostgreSQL yet: only `cramq import`
-  //    writes to it), or a schema version other than kSchemaVersion;
+  //  - NotSupported: a schema version other than kSchemaVersion;
   //  - InvalidArgument: a database with tables that are not cramq's, or empty without kCreate.
+  // kReadOnly makes the session's transactions read-only (default_transaction_read_only); only the
+  // query engine reads a PostgreSQL database (handle() is nullptr there).
   // kCreate creates the schema in an empty database (one transaction under an advisory lock, so that
   // concurrent importers creating it at once do not collide). SQLite errors:
   //  - NotFound: the file does not exist (kReadOnly, kReadWrite);
@@ -82,6 +88,8 @@ class Database {
   Backend backend() const { return pg_ ? Backend::kPostgres : Backend::kSqlite; }
   // The PostgreSQL connection (nullptr for SQLite); valid while the Database lives.
   postgres::Connection* postgres() const { return pg_.get(); }
+  // Its libpq connection (a PGconn*, so that this header needs no libpq); nullptr for SQLite.
+  void* postgres_handle() const;
   // The file's schema version (kSchemaVersion: open() refuses every other).
   int schema_version() const { return kSchemaVersion; }
 

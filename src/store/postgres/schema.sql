@@ -248,3 +248,63 @@ CREATE TABLE annotations (
   t       bigint NOT NULL
 ) PARTITION BY HASH (episode);
 CREATE INDEX annotations_by_episode ON annotations (episode, t);
+
+-- The pose functions compiled queries call (the query engine's SQLite connection registers the same
+-- in C++, src/datalog/pose_functions.cpp): a pose value is a pose sample (-poses.pose) or a pose term
+-- (term_poses.term); anything else is NULL. PL/pgSQL, not SQL: a SQL function whose body reads a
+-- table is planned again on every call (a hundred times slower on a query's thousand rows), and
+-- PL/pgSQL reads the pose once where the formula uses it several times.
+CREATE FUNCTION cramq_pose(p bigint) RETURNS double precision[] LANGUAGE plpgsql STABLE PARALLEL SAFE AS $$
+DECLARE
+  r double precision[];
+BEGIN
+  IF p < 0 THEN
+    SELECT ARRAY[x, y, z, qw, qx, qy, qz] INTO r FROM poses WHERE pose = -p LIMIT 1;
+  ELSE
+    SELECT ARRAY[x, y, z, qw, qx, qy, qz] INTO r FROM term_poses WHERE term = p;
+  END IF;
+  RETURN r;
+END
+$$;
+
+CREATE FUNCTION cramq_distance(p bigint, q bigint) RETURNS double precision LANGUAGE plpgsql STABLE PARALLEL SAFE AS $$
+DECLARE
+  a double precision[] := cramq_pose(p);
+  b double precision[] := cramq_pose(q);
+BEGIN
+  IF a IS NULL OR b IS NULL THEN
+    RETURN NULL;
+  END IF;
+  RETURN sqrt((a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]) + (a[3] - b[3]) * (a[3] - b[3]));
+END
+$$;
+
+CREATE FUNCTION cramq_position(p bigint, axis integer) RETURNS double precision LANGUAGE sql STABLE PARALLEL SAFE AS $$
+  SELECT CASE WHEN axis BETWEEN 0 AND 2 THEN (cramq_pose(p))[axis + 1] END
+$$;
+
+-- The heading: the pose's x axis rotated (column 0 of the normalized quaternion's rotation matrix,
+-- as Eigen computes it), projected onto the ground plane.
+CREATE FUNCTION cramq_yaw(p bigint) RETURNS double precision LANGUAGE plpgsql STABLE PARALLEL SAFE AS $$
+DECLARE
+  a double precision[] := cramq_pose(p);
+  n double precision;
+  w double precision;
+  x double precision;
+  y double precision;
+  z double precision;
+BEGIN
+  IF a IS NULL THEN
+    RETURN NULL;
+  END IF;
+  n := sqrt(a[5] * a[5] + a[6] * a[6] + a[7] * a[7] + a[4] * a[4]);
+  IF NOT n > 0 THEN
+    n := 1;
+  END IF;
+  w := a[4] / n;
+  x := a[5] / n;
+  y := a[6] / n;
+  z := a[7] / n;
+  RETURN atan2(2 * y * x + 2 * z * w, 1 - (2 * y * y + 2 * z * z));
+END
+$$;

@@ -1,1 +1,1 @@
-SELECT ep, h0, COUNT(DISTINCT h1) FROM (SELECT DISTINCT f1.episode AS ep, f1.class AS h0, f1.task AS h1, f1.episode AS x0, f1.class AS x1, f1.failure AS x2, f1.task AS x3 FROM failures AS f1) GROUP BY ep, h0;
+SELECT ep, h0, COUNT(DISTINCT h1) FROM (SELECT DISTINCT f1.episode AS ep, f1.class AS h0, f1.task AS h1, f1.episode AS x0, f1.class AS x1, f1.failure AS x2, f1.task AS x3 FROM failures AS f1) AS g GROUP BY ep, h0;

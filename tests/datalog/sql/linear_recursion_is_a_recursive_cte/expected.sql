@@ -1,6 +1,6 @@
 WITH RECURSIVE
   r_Edge_2(ep, c0, c1) AS (
-    SELECT * FROM (VALUES (0, ?1, ?2), (0, ?2, ?3), (0, ?3, ?1))),
+    SELECT * FROM (VALUES (0, ?1, ?2), (0, ?2, ?3), (0, ?3, ?1)) AS f),
   r_Reach_2(ep, c0, c1) AS (
     SELECT 0, u1.c0, u1.c1 FROM r_Edge_2 AS u1
     UNION SELECT 0, u3.c0, u2.c1 FROM r_Edge_2 AS u2 CROSS JOIN r_Reach_2 AS u3 WHERE u2.c0 = u3.c1),

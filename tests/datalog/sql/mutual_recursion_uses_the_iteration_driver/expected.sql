@@ -1,6 +1,6 @@
 CREATE TEMP TABLE temp.cramq_r_Succ_2 (ep, c0, c1);
 WITH RECURSIVE r_Succ_2(ep, c0, c1) AS (
-    SELECT * FROM (VALUES (0, ?1, ?2), (0, ?2, ?3), (0, ?3, ?4)))
+    SELECT * FROM (VALUES (0, ?1, ?2), (0, ?2, ?3), (0, ?3, ?4)) AS f)
 INSERT INTO temp.cramq_r_Succ_2 SELECT * FROM r_Succ_2;
 CREATE TEMP TABLE temp.cramq_r_Even_1 (ep, c0);
 CREATE TEMP TABLE temp.cramq_d_Even_1 (ep, c0);

@@ -1,0 +1,277 @@
+// `cramq query` on PostgreSQL answers what it answers on SQLite (#18 item 3): the committed sample logs
+// imported into both, then the paper's four queries, every ```datalog example of
+// docs/query-language.md (docs_examples.h) and every predicate of the standard library (lib/*.dl)
+// answered by the engine on both databases, row by row; and the CLI on a postgresql:// URL.
+#include <gtest/gtest.h>
+
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "common/cli_runner.h"
+#include "cramq/datalog/engine.h"
+#include "cramq/store/database.h"
+#include "datalog/docs_examples.h"
+#include "pg_test_util.h"
+
+namespace cramq::testing::pg {
+namespace {
+
+namespace fs = std::filesystem;
+using datalog::QueryEngine;
+
+constexpr const char* kPaperQueries[] = {
+    "NavigatedToGrasp(nav, obj) :- TaskGoal(nav, Achieve(Loc(Robot, loc))), Subtask+(grasp, nav), "
+    "TaskGoal(grasp, Achieve(ObjectInHand(obj))). NavigatedToGrasp.",
+    "GraspedGreen(obj) :- Task(t), TaskGoal(t, Achieve(ObjectInHand(obj))), TaskOutcome(t, Done), "
+    "TaskEnd(t, te), DesignatorValueAt(d, obj, te), DesignatorPropertyAt(d, Color(Green), te). GraspedGreen.",
+    "UnachievedGoalError(o) :- TopLevel(tt), Task(task), Subtask(tt, task), TaskGoal(task, o), "
+    "TaskEnd(tt, t), not Holds(o, t). UnachievedGoalError.",
+    "RobotAtFailure(task, cls, p) :- TaskFailureDescription(task, e), FailureClass(e, cls), "
+    "TaskEnd(task, t), Holds(Loc(Robot, p), t). RobotAtFailure.",
+};
+
+// The sample logs in an SQLite file and in a PostgreSQL database, imported once for the suite.
+class PostgresQueryTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // Each test runs in a process of its own (gtest_discover_tests), two at once under ctest -j2: the
+    // databases are the process's.
+    const std::string suffix = std::to_string(::getpid());
+    sqlite_path_ =
+        new std::string(std::string(CRAMQ_BINARY_DIR) + "/test-dbs/pg_query_samples_" + suffix + ".db");
+    fs::create_directories(fs::path(*sqlite_path_).parent_path());
+    fs::remove(*sqlite_path_);
+    const std::string logs = std::string(CRAMQ_SOURCE_DIR) + "/sample_logs";
+    ProcessResult a = run_cramq({"import", logs, "-d", *sqlite_path_});
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    url_ = new std::string(fresh_database("cramq_query_samples_" + suffix));
+    ProcessResult b = run_cramq({"import", logs, "-d", *url_});
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+  }
+  static void TearDownTestSuite() {
+    if (sqlite_path_) fs::remove(*sqlite_path_);
+    delete sqlite_path_;
+    delete url_;
+    sqlite_path_ = url_ = nullptr;
+  }
+
+  static std::unique_ptr<QueryEngine> engine(const std::string& where) {
+    auto db = store::Database::open(where, store::OpenMode::kReadOnly);
+    EXPECT_TRUE(db.is_ok()) << db.status().message();
+    if (!db) return nullptr;
+    auto e = QueryEngine::open(std::move(*db), datalog::EngineOptions{});
+    EXPECT_TRUE(e.is_ok()) << e.status().message();
+    return e ? std::move(*e) : nullptr;
+  }
+  // Each row as "v1 | v2 | ...", or the error.
+  static std::vector<std::string> rows(QueryEngine& e, const std::string& program,
+                                       const datalog::RunOptions& o, std::string* error) {
+    auto result = e.run(program, "<test>", o);
+    std::vector<std::string> out;
+    if (!result) {
+      *error = result.status().message();
+      return out;
+    }
+    for (const auto& row : result->rows) {
+      std::string line;
+      for (const datalog::Value& v : row) line += (line.empty() ? "" : " | ") + v.text;
+      out.push_back(line);
+    }
+    return out;
+  }
+
+  // "id|uuid|log_id" rows -> `Desig#id` -> `Desig(uuid:log_id)`.
+  static std::map<std::string, std::string> designator_names(const std::vector<std::string>& rows) {
+    std::map<std::string, std::string> out;
+    for (const std::string& r : rows) {
+      const std::size_t a = r.find('|');
+      out["Desig#" + r.substr(0, a)] = "Desig(" + r.substr(a + 1) + ")";
+    }
+    return out;
+  }
+  static std::vector<std::string> named(std::vector<std::string> rows,
+                                        const std::map<std::string, std::string>& names) {
+    static const std::regex kDesignator("Desig#[0-9]+");
+    for (std::string& row : rows) {
+      std::string out;
+      auto last = row.cbegin();
+      for (std::sregex_iterator it(row.begin(), row.end(), kDesignator), end; it != end; ++it) {
+        out.append(last, (*it)[0].first);
+        auto found = names.find(it->str());
+        out += found == names.end() ? it->str() : found->second;
+        last = (*it)[0].second;
+      }
+      out.append(last, row.cend());
+      row = std::move(out);
+    }
+    std::sort(rows.begin(), rows.end());
+    return rows;
+  }
+
+  static std::string* sqlite_path_;
+  static std::string* url_;
+};
+
+std::string* PostgresQueryTest::sqlite_path_ = nullptr;
+std::string* PostgresQueryTest::url_ = nullptr;
+
+TEST_F(PostgresQueryTest, TheAnswerSuiteAnswersTheSameAsOnSqlite) {
+  auto lite = engine(*sqlite_path_);
+  auto pg = engine(*url_);
+  ASSERT_NE(lite, nullptr);
+  ASSERT_NE(pg, nullptr);
+  struct Case {
+    std::string name;
+    std::string program;
+    datalog::RunOptions options;
+  };
+  // Designator ids are the importer's (each backend allocates its own): answers name a designator by
+  // its episode's UUID and its id in the log instead.
+  const std::string by_log_id =
+      "SELECT d.designator, e.uuid, d.log_id FROM designators AS d JOIN episodes AS e ON e.episode = "
+      "d.episode";
+  sqlite3* file = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(sqlite_path_->c_str(), &file, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  const auto lite_designators = designator_names(pg::rows(file, by_log_id));
+  sqlite3_close(file);
+  PGconn* conn = connect(*url_);
+  const auto pg_designators = designator_names(pg::rows(conn, by_log_id));
+  PQfinish(conn);
+  ASSERT_FALSE(lite_designators.empty());
+  ASSERT_EQ(lite_designators.size(), pg_designators.size());
+  std::vector<Case> cases;
+  for (const char* q : kPaperQueries) cases.push_back({q, q, {}});
+  for (const auto& [line, text] : datalog::testing::docs_datalog_examples())
+    cases.push_back({"docs/query-language.md:" + std::to_string(line), text, {}});
+  // Every predicate of the standard library, printed whole.
+  auto predicates = lite->predicates();
+  ASSERT_TRUE(predicates.is_ok()) << predicates.status().message();
+  for (const datalog::PredicateInfo& p : *predicates) {
+    if (p.builtin || p.file.find("/lib/") == std::string::npos) continue;
+    datalog::RunOptions o;
+    o.predicate = p.name;
+    cases.push_back({p.file + ": " + p.name, "", o});
+  }
+  int compared = 0, answered = 0, rows_compared = 0;
+  for (const Case& c : cases) {
+    std::string lite_error, pg_error;
+    std::vector<std::string> expected =
+        named(rows(*lite, c.program, c.options, &lite_error), lite_designators);
+    std::vector<std::string> actual = named(rows(*pg, c.program, c.options, &pg_error), pg_designators);
+    if (!lite_error.empty()) {
+      // A program SQLite cannot run (a documentation example that shows an error) fails on
+      // PostgreSQL too.
+      EXPECT_FALSE(pg_error.empty()) << c.name << "\n" << c.program;
+      continue;
+    }
+    ASSERT_EQ(pg_error, "") << c.name << "\n" << c.program;
+    EXPECT_EQ(actual, expected) << c.name << "\n" << c.program;
+    ++compared;
+    if (!expected.empty()) ++answered;
+    rows_compared += static_cast<int>(expected.size());
+  }
+  std::cout << compared << " programs compared (" << answered << " with answers), " << rows_compared
+            << " rows\n";
+  EXPECT_GT(compared, 30);
+  EXPECT_GT(answered, 10);
+}
+
+TEST_F(PostgresQueryTest, CliAnswersTheSameRowsAsOnTheSqliteFile) {
+  for (const char* q : kPaperQueries) {
+    ProcessResult lite = run_cramq({"query", "-d", *sqlite_path_, "-e", q});
+    ProcessResult pg = run_cramq({"query", "-d", *url_, "-e", q});
+    ASSERT_EQ(lite.exit_code, 0) << lite.err;
+    EXPECT_EQ(pg.exit_code, 0) << pg.err;
+    EXPECT_EQ(pg.out, lite.out) << q;
+    EXPECT_NE(pg.out.find(" rows)\n"), std::string::npos) << pg.out;
+  }
+}
+
+TEST_F(PostgresQueryTest, TheUrlWorksAsTheInputArgumentToo) {
+  ProcessResult lite = run_cramq({"query", *sqlite_path_, "-e", kPaperQueries[2]});
+  ProcessResult pg = run_cramq({"query", *url_, "-e", kPaperQueries[2]});
+  ASSERT_EQ(lite.exit_code, 0) << lite.err;
+  EXPECT_EQ(pg.exit_code, 0) << pg.err;
+  EXPECT_EQ(pg.out, lite.out);
+}
+
+TEST_F(PostgresQueryTest, SqlShowsPostgresParameters) {
+  ProcessResult r = run_cramq({"query", "-d", *url_, "--sql", "-e", kPaperQueries[0]});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("= $1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("?1"), std::string::npos) << r.out;
+  // A program the iteration driver runs: its temp tables are PostgreSQL's, typed.
+  ProcessResult m = run_cramq({"query", "-d", *url_, "--sql", "-e",
+                               "Succ(A, B). Succ(B, C). Even(A). Even(y) :- Odd(x), Succ(x, y). "
+                               "Odd(y) :- Even(x), Succ(x, y). ?- Odd(x)."});
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_NE(m.out.find("CREATE TEMP TABLE pg_temp."), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("ep bigint"), std::string::npos) << m.out;
+}
+
+TEST_F(PostgresQueryTest, MutualRecursionRunsInTheIterationDriver) {
+  const std::string program =
+      "Succ(A, B). Succ(B, C). Succ(C, D). Even(A). Even(y) :- Odd(x), Succ(x, y). "
+      "Odd(y) :- Even(x), Succ(x, y). ?- Odd(x).";
+  ProcessResult lite = run_cramq({"query", "-d", *sqlite_path_, "-e", program});
+  ProcessResult pg = run_cramq({"query", "-d", *url_, "-e", program});
+  ASSERT_EQ(lite.exit_code, 0) << lite.err;
+  EXPECT_EQ(pg.exit_code, 0) << pg.err;
+  EXPECT_EQ(pg.out, lite.out);
+  EXPECT_NE(pg.out.find("D"), std::string::npos) << pg.out;
+}
+
+TEST_F(PostgresQueryTest, ExplainPrintsPostgresPlan) {
+  ProcessResult r = run_cramq({"query", "-d", *url_, "--explain", "-e", kPaperQueries[2]});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("cost="), std::string::npos) << r.out;
+}
+
+TEST_F(PostgresQueryTest, AProgramPostgresRefusesIsOneLineExitThree) {
+  // SQLite turns an integer overflow into a float; PostgreSQL refuses it.
+  ProcessResult r = run_cramq({"query", "-d", *url_, "-e", "?- x = 9223372036854775807 * 2."});
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_EQ(r.err, "cramq query: PostgreSQL: bigint out of range\n");
+}
+
+TEST_F(PostgresQueryTest, TimeoutCancelsTheServerStatement) {
+  ProcessResult r =
+      run_cramq({"query", "-d", *url_, "--timeout", "0.5", "-e", "N(0). N(x) :- N(y), x = y + 1. ?- N(x)."});
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("timed out after 0.5 s"), std::string::npos) << r.err;
+}
+
+TEST_F(PostgresQueryTest, TheQuerySessionIsReadOnly) {
+  auto db = store::Database::open(*url_, store::OpenMode::kReadOnly);
+  ASSERT_TRUE(db.is_ok()) << db.status().message();
+  Status s = (*db)->exec("INSERT INTO cramq_schema_version VALUES (99)");
+  EXPECT_FALSE(s.is_ok());
+  EXPECT_NE(s.message().find("read-only transaction"), std::string::npos) << s.message();
+}
+
+TEST_F(PostgresQueryTest, CommandsThatDoNotReadPostgresYetSaySo) {
+  const std::vector<std::vector<std::string>> commands = {{"check", *url_},
+                                                          {"timeline", "-d", *url_, "set-table-1"},
+                                                          {"diff", "-d", *url_, "set-table-1", "set-table-2"},
+                                                          {"export", "-d", *url_},
+                                                          {"stats", *url_}};
+  for (const std::vector<std::string>& args : commands) {
+    const std::string& command = args[0];
+    ProcessResult r = run_cramq(args);
+    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
+    EXPECT_NE(r.err.find("only `cramq query` reads a PostgreSQL database"), std::string::npos)
+        << command << ": " << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace cramq::testing::pg
