@@ -187,13 +187,8 @@ struct QueryEngine::Impl {
       cleanup.push_back("DROP VIEW IF EXISTS " + d.temp_table(kAllTermArgsView));
       cleanup.push_back(d.drop_temp_table(kProgramTermsTable));
       cleanup.push_back(d.drop_temp_table(kProgramTermArgsTable));
-      // Typed columns that both backends read the same: PostgreSQL needs them, SQLite keeps them as
-      // its affinities.
-      CRAMQ_RETURN_IF_ERROR(exec(std::string("CREATE TEMP TABLE ") + kProgramTermsTable +
-                                 " (term BIGINT PRIMARY KEY, kind BIGINT, functor TEXT, arity BIGINT, ival "
-                                 "BIGINT, fval DOUBLE PRECISION, text TEXT)"));
-      CRAMQ_RETURN_IF_ERROR(exec(std::string("CREATE TEMP TABLE ") + kProgramTermArgsTable +
-                                 " (term BIGINT, pos BIGINT, arg BIGINT, PRIMARY KEY (term, pos))"));
+      CRAMQ_RETURN_IF_ERROR(exec(d.create_program_terms_table()));
+      CRAMQ_RETURN_IF_ERROR(exec(d.create_program_term_args_table()));
       CRAMQ_RETURN_IF_ERROR(
           exec(std::string("CREATE TEMP VIEW ") + kAllTermsView +
                " AS SELECT term, kind, functor, arity, fval FROM terms UNION ALL SELECT term, "

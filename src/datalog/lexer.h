@@ -47,7 +47,7 @@ struct Token {
   std::string text;
   std::int64_t ival = 0;
   double fval = 0.0;
-  std::string doc;  // `%` / `//` comment lines directly above this token
+  std::string doc;      // `%` / `//` comment lines directly above this token
   bool quoted = false;  // a kUpper written as a quoted atom (`'move-base'`); text is the unescaped name
 };
 

@@ -834,7 +834,8 @@ LoweredProgram Lowerer::run() {
     for (const std::string& k : needed)
       if (!index.count(k)) visit(k);
   }
-  // Which components SQLite's recursive CTE can express: one predicate, each rule reading it at most once.
+  // Which components the recursive CTE can express: one predicate, each rule reading it at most once;
+  // where the dialect takes one recursive SELECT (PostgreSQL), at most one SELECT reading it.
   auto recursive = [&](const std::vector<std::string>& comp) {
     if (comp.size() > 1) return true;
     return deps[comp[0]].count(comp[0]) > 0;
@@ -842,15 +843,23 @@ LoweredProgram Lowerer::run() {
   auto cte_expressible = [&](const std::vector<std::string>& comp) {
     if (comp.size() > 1) return false;
     std::set<std::string> keys(comp.begin(), comp.end());
+    int recursive_selects = 0;
     for (const Clause* c : p_.preds.at(comp[0]).clauses) {
       int n = 0;
       references(*c, keys, &n);
       if (n > 1) return false;
-      if (n == 1)
+      if (n == 1) {
         for (const Expr& a : c->head.args)
           if (a.kind == ExprKind::kAggregate) return false;
+        int selects = 1;
+        for (const Literal& l : c->body)
+          if (l.kind == LiteralKind::kAtom)
+            if (const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size()))
+              selects *= builtin_variants(*b, l.atom);
+        recursive_selects += selects;
+      }
     }
-    return true;
+    return recursive_selects <= 1 || !d_.one_recursive_select();
   };
   bool materialize = false;
   for (const auto& comp : sccs) {

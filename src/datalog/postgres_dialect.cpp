@@ -1,5 +1,6 @@
 // The PostgreSQL dialect. The pose functions and the median are the schema's (cramq_distance,
 // cramq_position, cramq_yaw in src/store/postgres/schema.sql) and percentile_cont.
+#include "lower.h"
 #include "sql_dialect.h"
 
 namespace cramq::datalog {
@@ -26,6 +27,16 @@ class PostgresDialect final : public SqlDialect {
   std::string drop_temp_table(const std::string& name) const override {
     return "DROP TABLE IF EXISTS pg_temp." + name;
   }
+  std::string create_program_terms_table() const override {
+    return std::string("CREATE TEMP TABLE ") + kProgramTermsTable +
+           " (term bigint PRIMARY KEY, kind bigint, functor text, arity bigint, ival bigint, fval double "
+           "precision, text text)";
+  }
+  std::string create_program_term_args_table() const override {
+    return std::string("CREATE TEMP TABLE ") + kProgramTermArgsTable +
+           " (term bigint, pos bigint, arg bigint, PRIMARY KEY (term, pos))";
+  }
+  bool one_recursive_select() const override { return true; }
   std::string with_recursive() const override { return "WITH RECURSIVE"; }
   std::string to_real(const std::string& e) const override { return "CAST(" + e + " AS double precision)"; }
   std::string pose_function(PoseFunction f, const std::string& p, const std::string& q) const override {

@@ -23,6 +23,13 @@ class SqlDialect {
   // `name` (temp_table()'s) with the columns ep, c0.. of these types.
   virtual std::string create_temp_table(const std::string& name, const std::vector<Type>& types) const = 0;
   virtual std::string drop_temp_table(const std::string& name) const = 0;
+  // The engine's temp tables of a run's program-only terms and their arguments (kProgramTermsTable,
+  // kProgramTermArgsTable; columns term, kind, functor, arity, ival, fval, text and term, pos, arg).
+  virtual std::string create_program_terms_table() const = 0;
+  virtual std::string create_program_term_args_table() const = 0;
+  // A recursive CTE takes one recursive SELECT after its base (PostgreSQL), not several (SQLite): a
+  // predicate with more is computed by the iteration driver.
+  virtual bool one_recursive_select() const = 0;
   // The keyword that starts a CTE list that may contain recursive CTEs.
   virtual std::string with_recursive() const = 0;
   // `e` as a floating-point value (for `/`).

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "lower.h"
+
 namespace cramq::datalog {
 
 namespace {
@@ -19,6 +21,17 @@ class SqliteDialect final : public SqlDialect {
   std::string drop_temp_table(const std::string& name) const override {
     return "DROP TABLE IF EXISTS temp." + name;
   }
+  // Untyped but for the rowid key: declared types would give the columns affinities, which change
+  // SQLite's plans over the views that read these tables beside `terms`.
+  std::string create_program_terms_table() const override {
+    return std::string("CREATE TEMP TABLE ") + kProgramTermsTable +
+           " (term INTEGER PRIMARY KEY, kind, functor, arity, ival, fval, text)";
+  }
+  std::string create_program_term_args_table() const override {
+    return std::string("CREATE TEMP TABLE ") + kProgramTermArgsTable +
+           " (term, pos, arg, PRIMARY KEY (term, pos))";
+  }
+  bool one_recursive_select() const override { return false; }
   std::string with_recursive() const override { return "WITH RECURSIVE"; }
   std::string to_real(const std::string& e) const override { return "CAST(" + e + " AS REAL)"; }
   std::string pose_function(PoseFunction f, const std::string& p, const std::string& q) const override {

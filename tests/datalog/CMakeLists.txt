@@ -1,4 +1,4 @@
-add_library(cramq_datalog_testing STATIC kitchen_db.cpp docs_examples.cpp)
+add_library(cramq_datalog_testing STATIC kitchen_db.cpp docs_examples.cpp random_programs.cpp)
 target_include_directories(cramq_datalog_testing PUBLIC ${PROJECT_SOURCE_DIR}/src/datalog)
 target_link_libraries(cramq_datalog_testing PUBLIC cramq_datalog cramq_fixture_db SQLite::SQLite3 GTest::gtest PRIVATE cramq_warnings)
 target_compile_definitions(cramq_datalog_testing PRIVATE

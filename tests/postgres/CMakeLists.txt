@@ -38,3 +38,6 @@ cramq_add_postgres_test(postgres_import_tests import_test.cpp)
 # The query engine on PostgreSQL against SQLite: the answer suite on the sample logs, and the CLI.
 cramq_add_postgres_test(postgres_query_tests query_test.cpp)
 target_link_libraries(postgres_query_tests PRIVATE cramq_datalog cramq_store cramq_datalog_testing)
+# The 1,000 random programs of the datalog differential test, on PostgreSQL against SQLite.
+cramq_add_postgres_test(postgres_random_program_tests random_programs_test.cpp)
+target_link_libraries(postgres_random_program_tests PRIVATE cramq_datalog cramq_store cramq_datalog_testing)
