@@ -111,7 +111,7 @@ Result<CheckReport> run_check(const std::vector<store::Database*>& databases,
     for (const datalog::PredicateInfo& p : *predicates) {
       if (is_error_rule(p)) o.rules.push_back(p.name);
     }
-    auto episodes = list_episodes(db->handle());
+    auto episodes = list_episodes(*db);
     if (!episodes) return episodes.status().with_context(db->path());
     o.episodes = std::move(*episodes);
     o.engine = std::move(*engine);

@@ -1,8 +1,10 @@
 // Reads one episode out of a cramq database into EpisodeData (include/cramq/report/episode.h).
 #include <algorithm>
+#include <cstdlib>
 #include <unordered_map>
 
 #include "cramq/report/episode.h"
+#include "cramq/store/database.h"
 #include "cramq/store/statement.h"
 
 namespace cramq::report {
@@ -150,6 +152,36 @@ Result<std::vector<EpisodeSummary>> list_episodes(sqlite3* db) {
   std::vector<EpisodeSummary> out;
   while (stmt->next()) out.push_back(read_summary(*stmt));
   CRAMQ_RETURN_IF_ERROR(stmt->status());
+  return out;
+}
+
+Result<std::vector<EpisodeSummary>> list_episodes(store::Database& db) {
+  if (db.handle() != nullptr) return list_episodes(db.handle());
+  auto rows = db.text_rows(std::string(kEpisodeColumns) + " ORDER BY episode");
+  if (!rows) return rows.status();
+  auto text = [](const std::optional<std::string>& v) { return v.value_or(""); };
+  auto integer = [](const std::optional<std::string>& v) -> std::int64_t {
+    return v ? std::strtoll(v->c_str(), nullptr, 10) : 0;
+  };
+  std::vector<EpisodeSummary> out;
+  for (const auto& r : *rows) {
+    if (r.size() < 13) return Status::internal("episodes: expected 13 columns");
+    EpisodeSummary e;
+    e.id = integer(r[0]);
+    e.uuid = text(r[1]);
+    e.name = text(r[2]);
+    e.scenario = text(r[3]);
+    e.duration = integer(r[4]);
+    e.integrity = text(r[5]);
+    e.wall_start_ns = integer(r[6]);
+    e.source_file = text(r[7]);
+    e.chunks_dropped = integer(r[8]);
+    e.bytes_dropped = integer(r[9]);
+    e.events_dropped = integer(r[10]);
+    e.damage = text(r[11]);
+    e.events = integer(r[12]);
+    out.push_back(std::move(e));
+  }
   return out;
 }
 

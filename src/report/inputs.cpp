@@ -10,8 +10,6 @@ Result<Input> open_input(const std::string& path) {
 #if CRAMQ_REPORT_HAS_IMPORTER
   auto opened = store::open_inputs({path});
   if (!opened) return opened.status();
-  // check, diff, timeline and stats read through SQLite's C API.
-  CRAMQ_RETURN_IF_ERROR(store::require_sqlite(*opened->db));
   Input input;
   input.path = path;
   input.db = std::move(opened->db);
@@ -22,7 +20,6 @@ Result<Input> open_input(const std::string& path) {
 #else
   auto db = store::Database::open(path, store::OpenMode::kReadOnly);
   if (!db) return db.status();
-  CRAMQ_RETURN_IF_ERROR(store::require_sqlite(**db));
   Input input;
   input.path = path;
   input.db = std::move(*db);

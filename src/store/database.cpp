@@ -189,7 +189,7 @@ Status require_sqlite(const Database& db) {
   if (db.handle() != nullptr) return Status::ok();
   return Status::not_supported(
       db.path() +
-      ": only `cramq query` reads a PostgreSQL database so far; `cramq import` writes "
+      ": only `cramq query` and `cramq check` read a PostgreSQL database so far; `cramq import` writes "
       "to one (docs/postgresql.md)");
 }
 
@@ -296,6 +296,29 @@ Database::~Database() {
     std::error_code ec;
     for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(path_ + suffix, ec);
   }
+}
+
+Result<std::vector<std::vector<std::optional<std::string>>>> Database::text_rows(const std::string& sql) {
+  if (pg_) {
+    Result<postgres::Rows> rows = pg_->query(sql);
+    if (!rows) return rows.status();
+    return std::move(rows->rows);
+  }
+  auto stmt = Statement::make(db_, sql);
+  if (!stmt) return stmt.status();
+  std::vector<std::vector<std::optional<std::string>>> out;
+  while (stmt->next()) {
+    std::vector<std::optional<std::string>> row;
+    for (int c = 0; c < sqlite3_column_count(stmt->get()); ++c) {
+      if (sqlite3_column_type(stmt->get(), c) == SQLITE_NULL)
+        row.emplace_back();
+      else
+        row.emplace_back(stmt->column_text(c));
+    }
+    out.push_back(std::move(row));
+  }
+  CRAMQ_RETURN_IF_ERROR(stmt->status());
+  return out;
 }
 
 Status Database::exec(const std::string& sql) {

@@ -103,16 +103,17 @@ TEST(PostgresUrl, ServerThatCannotBeReachedIsExit3) {
   EXPECT_NE(r.err.find("cannot connect"), std::string::npos) << r.describe();
 }
 
-// `cramq query` reads PostgreSQL (query_test.cpp); the other reading commands say that they do not yet.
+// `cramq query` and `cramq check` read PostgreSQL (query_test.cpp); the other reading commands say
+// that they do not yet.
 TEST(PostgresUrl, ReadingCommandsOtherThanQuerySayTheyCannotReadPostgresYet) {
   const std::string url = pg::fresh_database("cramq_readers");
   ASSERT_EQ(
       run_cramq({"import", CRAMQ_SOURCE_DIR "/sample_logs/set-table-clean.cramlog", "-d", url}).exit_code, 0);
   for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"check", url}, {"export", "--prolog", url}}) {
+       {std::vector<std::string>{"stats", url}, {"export", "--prolog", url}}) {
     ProcessResult r = run_cramq(args);
     EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.describe();
-    EXPECT_NE(r.err.find("only `cramq query` reads a PostgreSQL database"), std::string::npos)
+    EXPECT_NE(r.err.find("read a PostgreSQL database so far"), std::string::npos)
         << args[0] << ": " << r.describe();
   }
 }

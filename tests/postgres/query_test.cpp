@@ -258,9 +258,26 @@ TEST_F(PostgresQueryTest, TheQuerySessionIsReadOnly) {
   EXPECT_NE(s.message().find("read-only transaction"), std::string::npos) << s.message();
 }
 
+// The standard library's *Error rules, per episode: the same findings, the same report.
+TEST_F(PostgresQueryTest, CheckReportsWhatItReportsOnTheSqliteFile) {
+  ProcessResult lite = run_cramq({"check", *sqlite_path_, "--format", "json"});
+  ProcessResult pg = run_cramq({"check", *url_, "--format", "json"});
+  EXPECT_EQ(pg.exit_code, lite.exit_code) << pg.err;
+  EXPECT_EQ(lite.exit_code, 1) << lite.err;  // the sample logs hold findings
+  // The reports name their source (the path, the URL) and end with their run times.
+  auto normalized = [](std::string s, const std::string& source) {
+    for (std::size_t at; (at = s.find(source)) != std::string::npos;) s.replace(at, source.size(), "SOURCE");
+    return s.substr(0, s.find("\"timing\""));
+  };
+  EXPECT_EQ(normalized(pg.out, *url_), normalized(lite.out, *sqlite_path_));
+  EXPECT_NE(lite.out.find("Error"), std::string::npos) << lite.out;
+  ProcessResult why = run_cramq({"check", *url_, "--why"});
+  EXPECT_EQ(why.exit_code, 2);
+  EXPECT_NE(why.err.find("not supported on PostgreSQL"), std::string::npos) << why.err;
+}
+
 TEST_F(PostgresQueryTest, CommandsThatDoNotReadPostgresYetSaySo) {
-  const std::vector<std::vector<std::string>> commands = {{"check", *url_},
-                                                          {"timeline", "-d", *url_, "set-table-1"},
+  const std::vector<std::vector<std::string>> commands = {{"timeline", "-d", *url_, "set-table-1"},
                                                           {"diff", "-d", *url_, "set-table-1", "set-table-2"},
                                                           {"export", "-d", *url_},
                                                           {"stats", *url_}};
@@ -268,7 +285,8 @@ TEST_F(PostgresQueryTest, CommandsThatDoNotReadPostgresYetSaySo) {
     const std::string& command = args[0];
     ProcessResult r = run_cramq(args);
     EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
-    EXPECT_NE(r.err.find("only `cramq query` reads a PostgreSQL database"), std::string::npos)
+    EXPECT_NE(r.err.find("only `cramq query` and `cramq check` read a PostgreSQL database"),
+              std::string::npos)
         << command << ": " << r.err;
   }
 }

@@ -38,6 +38,12 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
       return exit_code_for(input.status());
     }
     for (const std::string& w : input->warnings) err << "cramq check: warning: " << w << "\n";
+    // The HTML report and the explanations read through SQLite's C API.
+    if (input->db->handle() == nullptr && (!options.html_dir.empty() || options.why)) {
+      err << "cramq check: " << path
+          << ": --html and --why are not supported on PostgreSQL yet (docs/postgresql.md)\n";
+      return kExitBadInput;
+    }
     databases.push_back(input->db.get());
     sources.push_back(path);
     inputs.push_back(std::move(*input));

@@ -18,6 +18,10 @@
 
 struct sqlite3;
 
+namespace cramq::store {
+class Database;
+}
+
 namespace cramq::report {
 
 // One row of `episodes`.
@@ -90,6 +94,8 @@ struct LoadOptions {
 
 // Every episode of the database, in id order.
 Result<std::vector<EpisodeSummary>> list_episodes(sqlite3* db);
+// The same on either backend (`cramq check` on a PostgreSQL database).
+Result<std::vector<EpisodeSummary>> list_episodes(store::Database& db);
 
 // Finds one episode by UUID, unique UUID prefix (at least 4 characters) or name. A name that several
 // episodes share is ambiguous: the error (InvalidArgument) lists their UUIDs. NotFound when nothing

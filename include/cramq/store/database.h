@@ -11,8 +11,10 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "cramq/core/status.h"
 #include "cramq/store/statement.h"
@@ -44,8 +46,9 @@ enum class OpenMode {
 };
 
 class Database;
-// NotSupported for a PostgreSQL database ("URL: only `cramq query` reads a PostgreSQL database so
-// far ..."), for the commands that read through SQLite's C API (handle()); OK for SQLite.
+// NotSupported for a PostgreSQL database ("URL: only `cramq query` and `cramq check` read a
+// PostgreSQL database so far ..."), for the commands that read through SQLite's C API (handle()); OK
+// for SQLite.
 Status require_sqlite(const Database& db);
 
 class Database {
@@ -107,6 +110,9 @@ class Database {
   // SQL written in cramq's code: never for text built from input.
   // Error messages carry SQLite's message and the path.
   Status exec(const std::string& sql);
+  // The rows of one query written in cramq's code (no parameters), every value as text and NULL as
+  // nullopt, on either backend: for the few reads outside the query engine that PostgreSQL serves too.
+  Result<std::vector<std::vector<std::optional<std::string>>>> text_rows(const std::string& sql);
 
   // Refreshes the statistics SQLite's query planner reads (sqlite_stat1): exact for every table but
   // the pose samples (sampled); and column_values, each value's share of the rows in the indexed
