@@ -6,6 +6,7 @@ add_library(cramq_core
   term_key.cpp
   text_file.cpp
   display_text.cpp
+  readable.cpp
   time.cpp)
 add_library(cramq::core ALIAS cramq_core)
 target_include_directories(cramq_core PUBLIC

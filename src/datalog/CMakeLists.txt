@@ -2,6 +2,7 @@
 add_library(cramq_datalog
   builtins.cpp
   check.cpp
+  dependency_graph.cpp
   compiler.cpp
   connection.cpp
   csv_facts.cpp

@@ -6,6 +6,7 @@
 #include <functional>
 #include <set>
 
+#include "dependency_graph.h"
 #include "parser.h"
 #include "passes.h"
 
@@ -248,6 +249,21 @@ class Checker {
     auto bad = [&](const std::string& why) {
       sink_.error("E051", l.span, "cannot compare " + why + ": `" + literal_to_string(l) + "`");
     };
+    // `s > 100` would compare nanoseconds without saying so: a time compares with a time literal. Zero
+    // is zero in every unit, so `d > 0` stays valid.
+    auto bare_number = [](const Expr& e) {
+      return (e.kind == ExprKind::kInt && e.ival != 0) || (e.kind == ExprKind::kFloat && e.fval != 0.0);
+    };
+    if ((a == Type::kTime && bare_number(l.rhs)) || (b == Type::kTime && bare_number(l.lhs))) {
+      const bool right = a == Type::kTime && bare_number(l.rhs);
+      const std::string number = expr_to_string(right ? l.rhs : l.lhs);
+      const std::string fixed = right ? expr_to_string(l.lhs) + " " + l.op + " " + number + "ms"
+                                      : number + "ms " + l.op + " " + expr_to_string(l.rhs);
+      sink_.error("E054", right ? l.rhs.span : l.lhs.span,
+                  "cannot compare a time with the bare number `" + number + "`: give it a unit",
+                  {"help: `" + fixed + "` (time literals: ns, us, ms, s, min, h)"});
+      return;
+    }
     if ((a == Type::kTime && b == Type::kTerm) || (a == Type::kTerm && b == Type::kTime)) {
       bad("a time with a term");
       return;
@@ -484,38 +500,17 @@ class Checker {
         }
       }
     }
-    // Tarjan's strongly connected components.
-    std::map<std::string, int> index, low;
-    std::vector<std::string> stack;
-    std::set<std::string> on_stack;
-    int counter = 0;
+    std::map<std::string, std::vector<std::string>> successors;
+    for (const auto& [from, edges] : graph)
+      for (const Edge& e : edges) successors[from].push_back(e.to);
+    std::vector<std::string> roots;
+    for (const auto& entry : p_.preds) roots.push_back(entry.first);
     std::map<std::string, int> component;
     int components = 0;
-    std::function<void(const std::string&)> visit = [&](const std::string& v) {
-      index[v] = low[v] = counter++;
-      stack.push_back(v);
-      on_stack.insert(v);
-      for (const Edge& e : graph[v]) {
-        if (!index.count(e.to)) {
-          visit(e.to);
-          low[v] = std::min(low[v], low[e.to]);
-        } else if (on_stack.count(e.to)) {
-          low[v] = std::min(low[v], index[e.to]);
-        }
-      }
-      if (low[v] == index[v]) {
-        while (true) {
-          std::string w = stack.back();
-          stack.pop_back();
-          on_stack.erase(w);
-          component[w] = components;
-          if (w == v) break;
-        }
-        ++components;
-      }
-    };
-    for (auto& [key, def] : p_.preds)
-      if (!index.count(key)) visit(key);
+    for (const auto& members : strongly_connected_components(roots, successors)) {
+      for (const std::string& m : members) component[m] = components;
+      ++components;
+    }
     for (auto& [from, edges] : graph) {
       for (const Edge& e : edges) {
         if (!e.negative || component[from] != component[e.to]) continue;

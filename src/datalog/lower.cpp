@@ -4,6 +4,7 @@
 #include <functional>
 
 #include "cramq/core/term.h"
+#include "dependency_graph.h"
 #include "lower_internal.h"
 #include "parser.h"
 #include "table_names.h"
@@ -799,41 +800,12 @@ LoweredProgram Lowerer::run() {
     terms_src_ = d_.temp_table(kAllTermsView);
     term_args_src_ = d_.temp_table(kAllTermArgsView);
   }
-  // Components in dependency order (Tarjan emits callees first).
-  std::vector<std::vector<std::string>> sccs;
-  {
-    std::map<std::string, int> index, low;
-    std::vector<std::string> st;
-    std::set<std::string> on;
-    int counter = 0;
-    std::function<void(const std::string&)> visit = [&](const std::string& v) {
-      index[v] = low[v] = counter++;
-      st.push_back(v);
-      on.insert(v);
-      for (const std::string& w : deps[v]) {
-        if (!index.count(w)) {
-          visit(w);
-          low[v] = std::min(low[v], low[w]);
-        } else if (on.count(w)) {
-          low[v] = std::min(low[v], index[w]);
-        }
-      }
-      if (low[v] == index[v]) {
-        std::vector<std::string> comp;
-        while (true) {
-          std::string w = st.back();
-          st.pop_back();
-          on.erase(w);
-          comp.push_back(w);
-          if (w == v) break;
-        }
-        std::sort(comp.begin(), comp.end());
-        sccs.push_back(comp);
-      }
-    };
-    for (const std::string& k : needed)
-      if (!index.count(k)) visit(k);
-  }
+  // Components in dependency order (callees first), each sorted by key.
+  std::map<std::string, std::vector<std::string>> successors;
+  for (const auto& [from, to] : deps) successors[from].assign(to.begin(), to.end());
+  std::vector<std::vector<std::string>> sccs =
+      strongly_connected_components(std::vector<std::string>(needed.begin(), needed.end()), successors);
+  for (auto& comp : sccs) std::sort(comp.begin(), comp.end());
   // Which components the recursive CTE can express: one predicate, each rule reading it at most once;
   // where the dialect takes one recursive SELECT (PostgreSQL), at most one SELECT reading it.
   auto recursive = [&](const std::vector<std::string>& comp) {

@@ -17,3 +17,7 @@ cramq_add_test(NAME cli_conventions_tests SOURCES conventions_test.cpp
 # #16 item 5: bash completion driven in a real bash, man pages rendered by man.
 cramq_add_test(NAME cli_completion_tests SOURCES completion_test.cpp LABELS cli)
 add_dependencies(cli_completion_tests cramq_man)
+
+# #16 item 2: readable values in tables, exact ones in CSV/JSON, through the real binary and run_query.
+cramq_add_test(NAME cli_readable_values_tests SOURCES readable_values_test.cpp
+  LIBS cramq_cli nlohmann_json::nlohmann_json LABELS cli)

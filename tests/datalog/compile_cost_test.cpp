@@ -113,7 +113,7 @@ std::string facts_of_one_predicate(int n) {
 std::string many_rules_of_one_predicate(int n) {
   std::string p;
   for (int i = 0; i < n; ++i)
-    p += "R(t) :- TaskGoal(t, g), TaskStart(t, s), s > " + std::to_string(i) + ".\n";
+    p += "R(t) :- TaskGoal(t, g), TaskStart(t, s), s > " + std::to_string(i) + "ns.\n";
   return p + "?- R(t).";
 }
 

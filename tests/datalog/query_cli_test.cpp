@@ -58,9 +58,14 @@ TEST_F(QueryCliTest, CsvJsonAndJsonlFormats) {
   std::string q = " --no-lib -e '?- TaskName(t, Navigate), TaskEnd(t, e).'";
   std::string task = "Task#" + std::to_string(kitchen_.navigate);
   EXPECT_EQ(run_cramq_shell("query " + db() + " --format csv" + q).out,
-            "episode,t,e\nep-1," + task + ",10.000s\n");
+            "episode,t,e\nep-1," + task + ",10000000000\n");
+  // Keys in column order, times as integer ns; --time-text adds the formatted time after it.
   EXPECT_EQ(run_cramq_shell("query " + db() + " --format jsonl" + q).out,
-            "{\"e\":\"10.000s\",\"episode\":\"ep-1\",\"t\":\"" + task + "\"}\n");
+            "{\"episode\":\"ep-1\",\"t\":\"" + task + "\",\"e\":10000000000}\n");
+  EXPECT_EQ(run_cramq_shell("query " + db() + " --format jsonl --time-text" + q).out,
+            "{\"episode\":\"ep-1\",\"t\":\"" + task + "\",\"e\":10000000000,\"e_text\":\"10.000s\"}\n");
+  EXPECT_EQ(run_cramq_shell("query " + db() + " --format csv --time-text" + q).out,
+            "episode,t,e,e_text\nep-1," + task + ",10000000000,10.000s\n");
   EXPECT_THAT(run_cramq_shell("query " + db() + " --format json" + q).out, HasSubstr("\"columns\": ["));
   ProcessResult bad = run_cramq_shell("query " + db() + " --format xml" + q);
   EXPECT_EQ(bad.exit_code, 2);

@@ -4,6 +4,7 @@ add_library(cramq_cli STATIC
   output.cpp
   conventions.cpp
   records.cpp
+  answer_format.cpp
   help_command.cpp
   cli_model.cpp
   completion_command.cpp

@@ -7,11 +7,9 @@
 #include <optional>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
+#include "answer_format.h"
 #include "commands.h"
 #include "cramq/btcpp/btcpp.h"
-#include "cramq/core/display_text.h"
 #include "cramq/core/text_file.h"
 #include "cramq/datalog/engine.h"
 #include "cramq/datalog/provenance.h"
@@ -22,59 +20,6 @@
 #include "records.h"
 
 namespace cramq::cli {
-
-namespace {
-
-// Code points, not bytes: a cell's width on a terminal for the scripts in robot logs (no wide glyphs).
-std::size_t display_width(const std::string& text) {
-  const std::string shown = display_text(text);
-  return static_cast<std::size_t>(std::count_if(
-      shown.begin(), shown.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
-}
-
-// Cells are display_text: no terminal escapes, invalid UTF-8 as U+FFFD (#14 items 9, 13).
-void print_table(const datalog::QueryResult& r, std::ostream& out) {
-  std::vector<std::size_t> width(r.columns.size());
-  for (std::size_t i = 0; i < r.columns.size(); ++i) width[i] = display_width(r.columns[i]);
-  for (const auto& row : r.rows)
-    for (std::size_t i = 0; i < row.size() && i < width.size(); ++i)
-      width[i] = std::max(width[i], display_width(row[i].text));
-  auto line = [&](const std::vector<std::string>& cells) {
-    std::string s;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      s += display_text(cells[i]);
-      if (i + 1 < cells.size()) s += std::string(width[i] - display_width(cells[i]) + 2, ' ');
-    }
-    out << s << "\n";
-  };
-  line(r.columns);
-  std::vector<std::string> rule;
-  for (std::size_t w : width) rule.push_back(std::string(w, '-'));
-  line(rule);
-  for (const auto& row : r.rows) {
-    std::vector<std::string> cells;
-    for (const auto& v : row) cells.push_back(v.text);
-    line(cells);
-  }
-  out << "(" << r.rows.size() << (r.rows.size() == 1 ? " row" : " rows")
-      << (r.truncated ? ", more not shown (--limit)" : "") << ")\n";
-}
-
-nlohmann::json row_object(const datalog::QueryResult& r, const std::vector<datalog::Value>& row) {
-  nlohmann::json o = nlohmann::json::object();
-  for (std::size_t i = 0; i < row.size() && i < r.columns.size(); ++i) {
-    const datalog::Value& v = row[i];
-    if (v.kind == datalog::ValueKind::kNull)
-      o[r.columns[i]] = nullptr;
-    else if (v.kind == datalog::ValueKind::kNumber)
-      o[r.columns[i]] = v.number;
-    else
-      o[r.columns[i]] = valid_utf8(v.text);  // nlohmann throws on invalid UTF-8 (#14 item 9)
-  }
-  return o;
-}
-
-}  // namespace
 
 int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err) {
   const char* kPrefix = "cramq query: ";
@@ -187,6 +132,14 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
     err << "cramq query: " << r.rows.size() << (r.rows.size() == 1 ? " row" : " rows") << ", " << r.vm_steps
         << " SQLite VM steps\n";
   }
+  TableLayout layout;
+  layout.precision = options.precision;
+  layout.columns = options.wide ? 0 : options.columns;
+  auto print_table = [&layout](const datalog::QueryResult& answers, std::ostream& sink) {
+    print_answer_table(answers, layout, sink);
+    sink << "(" << answers.rows.size() << (answers.rows.size() == 1 ? " row" : " rows")
+         << (answers.truncated ? ", more not shown (--limit)" : "") << ")\n";
+  };
   std::optional<std::vector<datalog::Explanation>> explained;
   if (options.why) {
     datalog::WhyOptions why;
@@ -206,32 +159,10 @@ int run_query(const QueryOptions& options, std::ostream& out, std::ostream& err)
       }
       return Status::ok();
     }
-    switch (format) {
-      case RecordFormat::kTable:
-        print_table(r, sink);
-        break;
-      case RecordFormat::kCsv:
-        for (std::size_t i = 0; i < r.columns.size(); ++i)
-          sink << (i ? "," : "") << csv_field(valid_utf8(r.columns[i]));
-        sink << "\n";
-        for (const auto& row : r.rows) {
-          for (std::size_t i = 0; i < row.size(); ++i)
-            sink << (i ? "," : "") << csv_field(valid_utf8(row[i].text));
-          sink << "\n";
-        }
-        break;
-      case RecordFormat::kJson: {
-        nlohmann::json doc;
-        doc["columns"] = r.columns;
-        doc["rows"] = nlohmann::json::array();
-        for (const auto& row : r.rows) doc["rows"].push_back(row_object(r, row));
-        doc["truncated"] = r.truncated;
-        sink << doc.dump(2) << "\n";
-        break;
-      }
-      case RecordFormat::kJsonl:
-        for (const auto& row : r.rows) sink << row_object(r, row).dump() << "\n";
-        break;
+    if (format == RecordFormat::kTable) {
+      print_table(r, sink);
+    } else {
+      print_answer_records(format, r, options.time_text, sink);
     }
     return Status::ok();
   }));
@@ -270,11 +201,21 @@ Command setup_query(CLI::App& app) {
   sub->add_flag("--ids", options->task_ids, "print tasks as row ids (Task#12) instead of their paths");
   sub->add_flag("--no-warn-unknown", options->no_warn_unknown,
                 "do not warn about constants that occur in no episode");
+  sub->add_option("--precision", options->precision, "Decimals of pose positions in tables (default: 3)")
+      ->check(CLI::Range(0, 17));
+  sub->add_flag("--wide", options->wide, "Do not cut table cells to the terminal's width");
+  sub->add_flag("--time-text", options->time_text,
+                "csv/json/jsonl: add a formatted `<column>_text` after each time");
   add_verbosity(*sub, options->verbosity);
   command.app = sub;
   command.run = [options, why](std::ostream& out, std::ostream& err) {
     options->why = why->count() > 0;
-    options->colour_err = detect_terminal().colour_err;
+    const Terminal terminal = detect_terminal();
+    options->colour_err = terminal.colour_err;
+    // Tables are cut to the width of a terminal (COLUMNS, else the terminal's own), never in a file or a
+    // pipe.
+    const bool to_stdout = options->records.output.empty() || options->records.output == "-";
+    options->columns = to_stdout && terminal.stdout_tty ? terminal.columns : 0;
     return run_query(*options, out, err);
   };
   return command;

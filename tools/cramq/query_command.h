@@ -39,6 +39,10 @@ struct QueryOptions {
   std::string map;               // --map: behaviour-tree goals and effects for .btlog/.btdb inputs
   Verbosity verbosity;           // -q: no warnings; -v: rows, time and SQLite VM steps on `err`
   bool colour_err = false;       // colour the diagnostics on `err`
+  int precision = 3;             // --precision: decimals of pose positions in tables
+  bool wide = false;             // --wide: tables not cut to the terminal's width
+  bool time_text = false;        // --time-text: csv/json/jsonl add `<column>_text` (`12.345s`) after times
+  std::size_t columns = 0;       // the terminal's width for tables; 0: unlimited (not a terminal)
 };
 
 // Answers on `out` in the chosen format; diagnostics and errors on `err`. Exit: 0 answered (also with

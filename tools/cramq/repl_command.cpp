@@ -14,6 +14,7 @@
 #include <istream>
 #include <sstream>
 
+#include "answer_format.h"
 #include "commands.h"
 #include "conventions.h"
 #include "cramq/datalog/provenance.h"
@@ -116,6 +117,8 @@ Result<std::unique_ptr<ReplSession>> ReplSession::open(const ReplOptions& option
   // The session reads atoms and runs explanations through SQLite's C API.
   CRAMQ_RETURN_IF_ERROR(store::require_sqlite(*opened->db));
   session->database_ = std::move(opened->db);
+  session->precision_ = options.precision;
+  session->columns_ = options.columns;
   datalog::EngineOptions engine_options;
   engine_options.library_dirs = options.library_dirs;
   engine_options.load_library = !options.no_library;
@@ -198,32 +201,13 @@ void ReplSession::run_statement(const std::string& text, std::ostream& out, std:
   out << ")\n";
 }
 
-// The layout of `cramq query --format table`: columns two spaces apart, a dashed rule under the names.
+// The layout of `cramq query --format table`, the first `max_rows` rows.
 void ReplSession::print_result(const datalog::QueryResult& result, std::size_t max_rows, std::ostream& out) {
-  const std::size_t shown = std::min(max_rows, result.rows.size());
-  std::vector<std::size_t> width(result.columns.size(), 0);
-  for (std::size_t c = 0; c < result.columns.size(); ++c) width[c] = result.columns[c].size();
-  for (std::size_t r = 0; r < shown; ++r) {
-    const auto& row = result.rows[r];
-    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c)
-      width[c] = std::max(width[c], row[c].text.size());
-  }
-  auto print_row = [&](auto cell) {
-    for (std::size_t c = 0; c < width.size(); ++c) {
-      const std::string text = cell(c);
-      out << (c ? "  " : "") << text;
-      if (c + 1 < width.size()) out << std::string(width[c] - std::min(width[c], text.size()), ' ');
-    }
-    out << "\n";
-  };
-  print_row([&](std::size_t c) { return result.columns[c]; });
-  for (std::size_t c = 0; c < width.size(); ++c) out << (c ? "  " : "") << std::string(width[c], '-');
-  out << "\n";
-  for (std::size_t r = 0; r < shown; ++r) {
-    const auto& row = result.rows[r];
-    print_row([&](std::size_t c) { return c < row.size() ? row[c].text : ""; });
-  }
-  if (shown < result.rows.size()) out << "\xE2\x80\xA6 " << result.rows.size() - shown << " more (:all)\n";
+  TableLayout layout;
+  layout.precision = precision_;
+  layout.columns = columns_;
+  layout.max_rows = max_rows;
+  print_answer_table(result, layout, out);
 }
 
 void ReplSession::refresh_predicates() {
@@ -498,7 +482,14 @@ Command setup_repl(CLI::App& app) {
   command.app->add_option("--timeout", options->timeout_seconds, "Stop a query after this many seconds");
   command.app->add_option("--history", options->history_file,
                           "History file (default: $CRAMQ_HISTORY, else ~/.cramq_history)");
-  command.run = [options, db](std::ostream& out, std::ostream& err) {
+  command.app
+      ->add_option("--precision", options->precision, "Decimals of pose positions in results (default: 3)")
+      ->check(CLI::Range(0, 17));
+  auto wide = std::make_shared<bool>(false);
+  command.app->add_flag("--wide", *wide, "Do not cut result cells to the terminal's width");
+  command.run = [options, db, wide](std::ostream& out, std::ostream& err) {
+    const Terminal terminal = detect_terminal();
+    options->columns = terminal.stdout_tty && !*wide ? terminal.columns : 0;
     if (!db->empty()) options->inputs.insert(options->inputs.begin(), *db);
     if (options->inputs.empty()) {
       err << "cramq repl: give a database (-d DB) or logs\n";

@@ -26,6 +26,8 @@ struct ReplOptions {
   bool task_ids = false;  // --ids: tasks as Task#N row ids instead of their paths
   double timeout_seconds = 0.0;
   std::string history_file;  // empty: $CRAMQ_HISTORY, else ~/.cramq_history
+  int precision = 3;         // --precision: decimals of pose positions in results
+  std::size_t columns = 0;   // results cut to this width (the terminal's); 0: never cut
 };
 
 // One session: the engine, the rules loaded so far, the last query. Not thread-safe.
@@ -68,6 +70,8 @@ class ReplSession {
   std::optional<datalog::QueryResult> last_result_;  // for :why
   double last_ms_ = -1.0;
   std::size_t last_rows_ = 0;
+  int precision_ = 3;
+  std::size_t columns_ = 0;
   bool timing_ = false;                       // `:time on`: print the time after every query
   std::vector<std::string> predicate_words_;  // `Name(` of every predicate visible at open (and added since)
   std::vector<std::string> atom_words_;       // the database's atoms (terms of kind 1)
