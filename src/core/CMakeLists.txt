@@ -7,6 +7,7 @@ add_library(cramq_core
   text_file.cpp
   display_text.cpp
   readable.cpp
+  signal_cleanup.cpp
   time.cpp)
 add_library(cramq::core ALIAS cramq_core)
 target_include_directories(cramq_core PUBLIC

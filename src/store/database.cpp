@@ -5,6 +5,8 @@
 #include "postgres/schema.h"
 #include "postgres/url.h"
 
+#include <pthread.h>
+#include <signal.h>
 #include <sqlite3.h>
 #include <stdlib.h>  // mkstemps
 #include <unistd.h>  // close
@@ -275,7 +277,15 @@ Result<std::unique_ptr<Database>> Database::create_temporary() {
   std::filesystem::path dir = std::filesystem::temp_directory_path(ec);
   if (ec) dir = "/tmp";
   std::string pattern = (dir / "cramq-XXXXXX.db").string();
+  // Blocked until the file is registered for removal on signals, so that no signal finds it unlisted.
+  sigset_t ending, previous;
+  sigemptyset(&ending);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&ending, sig);
+  pthread_sigmask(SIG_BLOCK, &ending, &previous);
   int fd = mkstemps(pattern.data(), 3);
+  std::unique_ptr<SignalCleanup> cleanup;
+  if (fd >= 0) cleanup = std::make_unique<SignalCleanup>(pattern, true);
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   if (fd < 0) return Status::io_error(pattern + ": cannot create a temporary database file");
   ::close(fd);
   Result<std::unique_ptr<Database>> db = open(pattern, OpenMode::kCreate);
@@ -284,6 +294,7 @@ Result<std::unique_ptr<Database>> Database::create_temporary() {
     return db.status();
   }
   (*db)->delete_on_close_ = true;
+  (*db)->signal_cleanup_ = std::move(cleanup);
   return db;
 }
 

@@ -121,6 +121,25 @@ Status record_term_shapes(Database& database) {
       "WHERE t.kind = 5 GROUP BY 1, 2, 3, 4");
 }
 
+// sqlite_stat1, column_values and term_shapes of a SQLite database, in the caller's transaction.
+Status refresh_sqlite_statistics(Database& database) {
+  // Exact counts everywhere but the pose samples: sampled statistics read a prefix of each index, and
+  // a prefix is not a sample (the NULL parents of the top-level tasks sort first in tasks_by_parent,
+  // and made every task look like it had 500 children). Reading the other tables takes about a second
+  // for 1,000 episodes.
+  Result<std::vector<std::string>> tables =
+      column_strings(database.handle(),
+                     "SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE 'sqlite_%'", 0);
+  if (!tables) return tables.status();
+  CRAMQ_RETURN_IF_ERROR(database.exec("PRAGMA analysis_limit = 0"));
+  for (const std::string& t : *tables)
+    if (t != kSampledTable) CRAMQ_RETURN_IF_ERROR(database.exec("ANALYZE " + quoted(t)));
+  CRAMQ_RETURN_IF_ERROR(database.exec(std::string("PRAGMA analysis_limit = 1000; ANALYZE ") + kSampledTable +
+                                      "; PRAGMA analysis_limit = 0"));
+  CRAMQ_RETURN_IF_ERROR(record_value_shares(database));
+  return record_term_shapes(database);
+}
+
 }  // namespace
 
 Status Database::update_planner_statistics() {
@@ -136,20 +155,13 @@ Status Database::update_planner_statistics() {
     if (!status) (void)exec("ROLLBACK");
     return status;
   }
-  // Exact counts everywhere but the pose samples: sampled statistics read a prefix of each index, and
-  // a prefix is not a sample (the NULL parents of the top-level tasks sort first in tasks_by_parent,
-  // and made every task look like it had 500 children). Reading the other tables takes about a second
-  // for 1,000 episodes.
-  Result<std::vector<std::string>> tables = column_strings(
-      handle(), "SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE 'sqlite_%'", 0);
-  if (!tables) return tables.status();
-  CRAMQ_RETURN_IF_ERROR(exec("PRAGMA analysis_limit = 0"));
-  for (const std::string& t : *tables)
-    if (t != kSampledTable) CRAMQ_RETURN_IF_ERROR(exec("ANALYZE " + quoted(t)));
-  CRAMQ_RETURN_IF_ERROR(exec(std::string("PRAGMA analysis_limit = 1000; ANALYZE ") + kSampledTable +
-                             "; PRAGMA analysis_limit = 0"));
-  CRAMQ_RETURN_IF_ERROR(record_value_shares(*this));
-  return record_term_shapes(*this);
+  // One write transaction, taken at its start: two importers finishing at once would otherwise
+  // interleave their DELETE and INSERT of column_values and term_shapes (a UNIQUE violation).
+  CRAMQ_RETURN_IF_ERROR(exec("BEGIN IMMEDIATE"));
+  Status status = refresh_sqlite_statistics(*this);
+  if (status) status = exec("COMMIT");
+  if (!status) (void)exec("ROLLBACK");
+  return status;
 }
 
 Status Database::compact() {

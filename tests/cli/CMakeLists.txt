@@ -21,3 +21,6 @@ add_dependencies(cli_completion_tests cramq_man)
 # #16 item 2: readable values in tables, exact ones in CSV/JSON, through the real binary and run_query.
 cramq_add_test(NAME cli_readable_values_tests SOURCES readable_values_test.cpp
   LIBS cramq_cli nlohmann_json::nlohmann_json LABELS cli)
+
+# #14 item 15: no scratch database or spooled input left in $TMPDIR after SIGINT, SIGTERM or SIGHUP.
+cramq_add_test(NAME cli_signal_cleanup_tests SOURCES signal_cleanup_test.cpp LABELS cli)

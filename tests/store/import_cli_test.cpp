@@ -273,6 +273,40 @@ TEST(ImportCli, TwoConcurrentImportersIntoOneDatabaseBothSucceed) {
   EXPECT_EQ(count((*opened)->handle(), "SELECT count(DISTINCT task) FROM tasks"), 4 * 20 * 3);
 }
 
+// #14 item 16: both importers refresh the planner statistics when they finish; finishing at once, their
+// refreshes raced (`UNIQUE constraint failed: column_values`, exit 3, about one round in seven). Many
+// rounds of small imports, so that the refreshes overlap often.
+TEST(ImportCli, ConcurrentImportersRefreshStatisticsWithoutRacingOverManyRounds) {
+  TempDir dir;
+  std::vector<std::string> logs;
+  for (std::uint8_t i = 0; i < 2; ++i) {
+    logs.push_back(dir.file("e" + std::to_string(i) + ".cramlog"));
+    testing::write_pose_log(logs.back(), static_cast<std::uint8_t>(40 + i), 4, 200);
+  }
+  const std::string cli = std::string("'") + CRAMQ_CLI_PATH + "'";
+  constexpr int kRounds = 16;
+  for (int round = 0; round < kRounds; ++round) {
+    const std::string db = dir.file("r" + std::to_string(round) + ".db");
+    ASSERT_EQ(run_shell(cli + " import " + q(logs[0]) + " -d " + q(db) + " -q").exit_code, 0);  // schema made
+    const std::string script = "(" + cli + " import " + q(logs[0]) + " -d " + q(db) + " --replace -q >" +
+                               q(dir.file("o1")) + " 2>&1; echo $? >" + q(dir.file("rc1")) + ") & (" + cli +
+                               " import " + q(logs[1]) + " -d " + q(db) + " -q >" + q(dir.file("o2")) +
+                               " 2>&1; echo $? >" + q(dir.file("rc2")) + ") & wait";
+    ASSERT_EQ(run_shell(script).exit_code, 0);
+    ASSERT_EQ(slurp(dir.file("rc1")), "0\n") << "round " << round << ": " << slurp(dir.file("o1"));
+    ASSERT_EQ(slurp(dir.file("rc2")), "0\n") << "round " << round << ": " << slurp(dir.file("o2"));
+    ASSERT_EQ(episodes_in(db), 2) << "round " << round;
+    auto opened = Database::open(db, OpenMode::kReadOnly);
+    ASSERT_TRUE(opened);
+    // The statistics are whole and of both episodes: every task with a compound goal counted once.
+    EXPECT_GT(count((*opened)->handle(), "SELECT count(*) FROM sqlite_stat1"), 0) << "round " << round;
+    EXPECT_EQ(count((*opened)->handle(), "SELECT COALESCE(sum(goal_tasks), 0) FROM term_shapes"),
+              count((*opened)->handle(),
+                    "SELECT count(*) FROM tasks k JOIN terms t ON t.term = k.goal WHERE t.kind = 5"))
+        << "round " << round;
+  }
+}
+
 TEST(ImportCli, ProgressBarShowsRateWhenAskedFor) {
   TempDir dir;
   const std::string log = dir.file("a.cramlog");

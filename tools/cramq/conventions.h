@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cramq/core/signal_cleanup.h"
 #include "cramq/core/status.h"
 
 namespace cramq::cli {
@@ -84,8 +85,9 @@ class StdinFile {
   const std::string& path() const { return path_; }
 
  private:
-  explicit StdinFile(std::string path) : path_(std::move(path)) {}
+  explicit StdinFile(std::string path) : path_(std::move(path)), signal_cleanup_(path_) {}
   std::string path_;
+  SignalCleanup signal_cleanup_;  // removed on SIGINT, SIGTERM and SIGHUP too (a pipe that never ends)
 };
 
 // Replaces every occurrence of `from` in `text` by `to` (a temporary's path by "-" in messages).

@@ -72,6 +72,7 @@ Status check_written(std::ostream& out, const std::string& name) {
 OutputFile::OutputFile(std::string path, std::string temporary, int fd)
     : path_(std::move(path)),
       temporary_(std::move(temporary)),
+      signal_cleanup_(temporary_),
       fd_(fd),
       buffer_(fd, false),
       stream_(&buffer_) {}

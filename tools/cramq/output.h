@@ -8,6 +8,7 @@
 #include <streambuf>
 #include <string>
 
+#include "cramq/core/signal_cleanup.h"
 #include "cramq/core/status.h"
 
 namespace cramq::cli {
@@ -67,6 +68,7 @@ class OutputFile {
  private:
   OutputFile(std::string path, std::string temporary, int fd);  // temporary "" = in place
   std::string path_, temporary_;
+  SignalCleanup signal_cleanup_;  // the temporary, removed on SIGINT, SIGTERM and SIGHUP too
   int fd_;
   FdOutputBuffer buffer_;
   std::ostream stream_;

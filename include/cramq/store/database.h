@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cramq/core/signal_cleanup.h"
 #include "cramq/core/status.h"
 #include "cramq/store/statement.h"
 
@@ -138,6 +139,8 @@ class Database {
   std::string path_;
   bool read_only_ = false;
   bool delete_on_close_ = false;
+  // A scratch database (create_temporary) is removed on SIGINT, SIGTERM and SIGHUP too.
+  std::unique_ptr<SignalCleanup> signal_cleanup_;
 };
 
 }  // namespace cramq::store
