@@ -36,6 +36,13 @@ struct TimeSpec {
   std::string t, t1, t2;
 };
 
+// The end (exclusive) of the range of During(t1, t2) and Throughout(t1, t2) (docs/query-language.md,
+// "Occasions over a range"): [t1, t2) when t1 < t2; the instant t1 when t1 = t2, so that a task that took
+// no time asks about the moment it ran; a reversed range (t2 < t1) holds nothing, a condition of its own.
+std::string range_end(const TimeSpec& ts) {
+  return "(CASE WHEN " + ts.t2 + " > " + ts.t1 + " THEN " + ts.t2 + " ELSE " + ts.t1 + " + 1 END)";
+}
+
 }  // namespace
 
 int Lowerer::builtin_variants(const BuiltinInfo& b, const Atom& a) {
@@ -117,12 +124,14 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
         s.where.push_back(ts.t + " < " + end);
         break;
       case TimeSpec::kDuring:
-        s.where.push_back(begin + " < " + ts.t2);
+        s.where.push_back(ts.t1 + " <= " + ts.t2);
+        s.where.push_back(begin + " < " + range_end(ts));
         s.where.push_back(ts.t1 + " < " + end);
         break;
       case TimeSpec::kThroughout:
+        s.where.push_back(ts.t1 + " <= " + ts.t2);
         s.where.push_back(begin + " <= " + ts.t1);
-        s.where.push_back(ts.t2 + " <= " + end);
+        s.where.push_back(range_end(ts) + " <= " + end);
         break;
     }
   };
@@ -418,16 +427,18 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
           s.where.push_back(ts.t + " < " + ps + ".t_end");
           break;
         case TimeSpec::kThroughout:
+          s.where.push_back(ts.t1 + " <= " + ts.t2);
           s.where.push_back(ps + ".pose = " + latest(ts.t1));
-          s.where.push_back(ts.t2 + " <= " + ps + ".t_end");
+          s.where.push_back(range_end(ts) + " <= " + ps + ".t_end");
           break;
         case TimeSpec::kDuring:
+          s.where.push_back(ts.t1 + " <= " + ts.t2);
           s.where.push_back(ps + ".episode = " + ep->sql);
           s.where.push_back(ps + ".frame = " + f);
           s.where.push_back(ps + ".t >= COALESCE((SELECT t FROM poses WHERE episode = " + ep->sql +
                             " AND frame = " + f + " AND t <= " + ts.t1 + " ORDER BY t DESC LIMIT 1), " +
                             ts.t1 + ")");
-          s.where.push_back(ps + ".t < " + ts.t2);
+          s.where.push_back(ps + ".t < " + range_end(ts));
           s.where.push_back(ts.t1 + " < " + ps + ".t_end");
           break;
       }
@@ -512,18 +523,16 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       s.where.push_back(ts.t + " < " + latest("t_end", ts.t));
       break;
     case TimeSpec::kThroughout:
-      // The interval holding at t1 lasts to t2; an empty or reversed range (t2 <= t1) asks only for an
-      // interval that began by t1 and lasted to t2, as the join did.
-      s.where.push_back("(" + ts.t2 + " <= " + latest("t_end", ts.t1) + " OR (" + ts.t2 + " <= " + ts.t1 +
-                        " AND EXISTS (SELECT 1" + from + " AND " + l + ".t_begin <= " + ts.t1 + " AND " +
-                        ts.t2 + " <= " + l + ".t_end)))");
+      // The interval holding at t1 lasts to the range's end.
+      s.where.push_back(ts.t1 + " <= " + ts.t2);
+      s.where.push_back(range_end(ts) + " <= " + latest("t_end", ts.t1));
       break;
     case TimeSpec::kDuring:
-      // The interval holding at t1 (which began before t2, unless the range is reversed), or one that
-      // began within (t1, t2).
-      s.where.push_back("((" + ts.t1 + " < " + latest("t_end", ts.t1) + " AND (" + ts.t1 + " < " + ts.t2 +
-                        " OR " + latest("t_begin", ts.t1) + " < " + ts.t2 + ")) OR EXISTS (SELECT 1" + from +
-                        " AND " + l + ".t_begin > " + ts.t1 + " AND " + l + ".t_begin < " + ts.t2 + "))");
+      // The interval holding at t1, or one that began within (t1, end of the range).
+      s.where.push_back(ts.t1 + " <= " + ts.t2);
+      s.where.push_back("(" + ts.t1 + " < " + latest("t_end", ts.t1) + " OR EXISTS (SELECT 1" + from +
+                        " AND " + l + ".t_begin > " + ts.t1 + " AND " + l + ".t_begin < " + range_end(ts) +
+                        "))");
       break;
   }
 }

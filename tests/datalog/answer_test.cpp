@@ -102,6 +102,28 @@ TEST_F(AnswerTest, HoldsAtTimeDuringAndThroughout) {
   EXPECT_THAT(q("?- Holds(ObjectInHand(o), Throughout(19s, 44s))."), ElementsAre());
 }
 
+// #14 item 8: the edges of a range. An instant (t1 = t2, a task that took no time) asks what held at
+// that moment: During, Throughout and Holds at the time agree at every second of the episode, the
+// interval's first and last moments included; a reversed range holds nothing.
+TEST_F(AnswerTest, DuringAndThroughoutOfAnInstantAreHoldsAtItAndReversedRangesHoldNothing) {
+  std::size_t held = 0;
+  for (int second = 0; second <= 80; ++second) {
+    const std::string t = std::to_string(second) + "s";
+    const auto at = q("?- Holds(ObjectInHand(o), " + t + ").");
+    held += at.size();
+    EXPECT_EQ(q("?- Holds(ObjectInHand(o), During(" + t + ", " + t + "))."), at) << t;
+    EXPECT_EQ(q("?- Holds(ObjectInHand(o), Throughout(" + t + ", " + t + "))."), at) << t;
+  }
+  EXPECT_GT(held, 0u);
+  EXPECT_THAT(q("?- Holds(ObjectInHand(o), During(20s, 20s))."), ElementsAre("ep-1 | Cup1"));  // its start
+  EXPECT_THAT(q("?- Holds(ObjectInHand(o), During(19s, 19s))."), ElementsAre());
+  EXPECT_THAT(q("?- Holds(ObjectInHand(o), During(30s, 25s))."), ElementsAre());
+  EXPECT_THAT(q("?- Holds(ObjectInHand(o), Throughout(30s, 25s))."), ElementsAre());
+  // One nanosecond of range past the start is still inside; the interval's own end is not.
+  EXPECT_THAT(q("?- Holds(ObjectInHand(o), During(19999999999ns, 20000000001ns))."),
+              ElementsAre("ep-1 | Cup1"));
+}
+
 TEST_F(AnswerTest, HoldsTaskStatus) {
   EXPECT_THAT(q("?- TaskName(t, Navigate), Holds(TaskStatus(t, s), 8s)."),
               ElementsAre("ep-1 | " + task(kitchen_.navigate) + " | Active"));

@@ -445,7 +445,8 @@ TEST(HoldsSeekTest, ManyIntervalsPerOccasionAreOneSeek) {
   for (const char* q : {"?- TaskStart(t, s), Holds(ObjectInHand(o), s).",
                         "?- TaskStart(t, s), TaskEnd(t, e), Holds(ObjectInHand(o), During(s, e)).",
                         "?- TaskStart(t, s), TaskEnd(t, e), Holds(ObjectInHand(o), Throughout(s, e)).",
-                        "?- TaskStart(t, s), TaskEnd(t, e), Holds(ObjectInHand(o), Throughout(e, s))."}) {
+                        "?- TaskStart(t, s), Holds(ObjectInHand(o), Throughout(s, s)).",
+                        "?- TaskEnd(t, e), Holds(ObjectInHand(o), During(e, e))."}) {
     auto joined = plain->run(q, "<q>", RunOptions{});
     auto sought = analysed->run(q, "<q>", RunOptions{});
     ASSERT_TRUE(joined.is_ok()) << joined.status().message();
@@ -456,6 +457,15 @@ TEST(HoldsSeekTest, ManyIntervalsPerOccasionAreOneSeek) {
       for (std::size_t c = 0; c < joined->rows[i].size(); ++c)
         EXPECT_EQ(joined->rows[i][c].text, sought->rows[i][c].text) << q;
     EXPECT_LT(sought->vm_steps * 3, joined->vm_steps) << q;
+  }
+  // A reversed range holds nothing, sought or joined (docs/query-language.md).
+  for (const char* q : {"?- TaskStart(t, s), TaskEnd(t, e), Holds(ObjectInHand(o), Throughout(e, s)).",
+                        "?- TaskStart(t, s), TaskEnd(t, e), Holds(ObjectInHand(o), During(e, s))."}) {
+    for (auto* engine : {plain.get(), analysed.get()}) {
+      auto r = engine->run(q, "<q>", RunOptions{});
+      ASSERT_TRUE(r.is_ok()) << r.status().message();
+      EXPECT_EQ(r->rows.size(), 0u) << q;
+    }
   }
   auto sql = analysed->compile_sql("?- TaskStart(t, s), Holds(ObjectInHand(o), s).", "<q>", RunOptions{});
   ASSERT_TRUE(sql.is_ok());
