@@ -41,7 +41,8 @@ Status load_tasks(sqlite3* db, EpisodeData& data) {
       // A task's name as the log wrote it (`navigate`, not the quoted term text): it names bars and
       // diff paths, which are not read back as Datalog.
       "SELECT k.task, COALESCE(k.parent, 0), COALESCE(n.functor, n.text), COALESCE(g.text, ''), "
-      "k.t_start, k.t_end, COALESCE(o.text, '') FROM tasks k JOIN terms n ON n.term = k.name "
+      "k.t_start, k.t_end, COALESCE(o.text, ''), COALESCE(k.path, '') FROM tasks k JOIN terms n ON n.term = "
+      "k.name "
       "LEFT JOIN terms g ON g.term = k.goal LEFT JOIN terms o ON o.term = k.outcome "
       "WHERE k.episode = ? ORDER BY k.t_start, k.log_id");
   if (!stmt) return stmt.status();
@@ -56,6 +57,7 @@ Status load_tasks(sqlite3* db, EpisodeData& data) {
     t.t_start = s.column_int(4);
     t.t_end = s.column_is_null(5) ? kOpenEnd : s.column_int(5);
     t.outcome = s.column_text(6);
+    t.path = s.column_text(7);
     data.tasks.push_back(std::move(t));
   }
   CRAMQ_RETURN_IF_ERROR(s.status());

@@ -3,7 +3,9 @@
 // axis); the script (timeline_page_assets.cpp) adds folding, zoom/pan, the tick marks of the visible
 // range, hover details and the highlighting of failure routes and findings.
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <set>
 #include <sstream>
@@ -17,20 +19,31 @@
 namespace cramq::report {
 namespace {
 
-const char* fate_name(FailureFate fate) {
-  switch (fate) {
-    case FailureFate::kRecovered:
-      return "recovered";
-    case FailureFate::kFatal:
-      return "fatal";
-    case FailureFate::kUnresolved:
-      return "unresolved";
-  }
-  return "unresolved";
-}
-
 std::string label_of(const TaskRow& t) {
   return t.goal.empty() ? t.name : t.name + " " + t.goal;
+}
+
+// A task row's element id: its path, so that `page.html#task:set-table/transport#2/grasp` names a bar
+// that no re-import renumbers.
+std::string row_anchor(const TaskRow& t) {
+  return "task:" + (t.path.empty() ? std::to_string(t.id) : t.path);
+}
+
+// `id` as a URL fragment: the characters a fragment may hold kept, the rest (`#`, `%`, space, quotes,
+// non-ASCII bytes) percent-encoded, which browsers decode before they look the id up.
+std::string fragment(const std::string& id) {
+  static const char* kHex = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : id) {
+    if (std::isalnum(c) || std::strchr("-._~/:!$&'()*+,;=@?", c) != nullptr) {
+      out += static_cast<char>(c);
+    } else {
+      out += '%';
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
 }
 
 std::string join_ids(const std::vector<std::int64_t>& ids) {
@@ -242,9 +255,9 @@ class Page {
     const std::size_t kids = subtree_size(i);
     const std::string outcome = t.outcome.empty() ? "unknown" : t.outcome;
     const std::string tip = task_tip(t, kids);
-    s_ << "<div class=\"row\" data-task=\"" << t.id << "\" data-parent=\"" << t.parent << "\" data-depth=\""
-       << t.depth << "\" data-kids=\"" << kids << "\" data-open=\"" << (open_[i] ? 1 : 0)
-       << "\" data-open0=\"" << (open_[i] ? 1 : 0)
+    s_ << "<div class=\"row\" data-task=\"" << t.id << "\" id=\"" << xml_escape(row_anchor(t))
+       << "\" data-parent=\"" << t.parent << "\" data-depth=\"" << t.depth << "\" data-kids=\"" << kids
+       << "\" data-open=\"" << (open_[i] ? 1 : 0) << "\" data-open0=\"" << (open_[i] ? 1 : 0)
        << "\"><div class=\"label\" style=\"padding-left:" << 4 + 14 * t.depth << "px\" data-tip=\""
        << xml_escape(tip) << "\">";
     s_ << (kids > 0 ? "<span class=\"tog\"></span>" : "<span class=\"tog-none\"></span>");
@@ -350,6 +363,9 @@ class Page {
         s_ << "<li class=\"finding" << (f.accepted ? " accepted" : "") << "\" data-finding=\"" << k
            << "\" data-tasks=\"" << join_ids(f.tasks) << "\" data-failures=\"" << join_ids(f.failures)
            << "\" data-times=\"" << times << "\"><span class=\"ftext\">" << xml_escape(f.text) << "</span>";
+        if (const TaskRow* task = finding_task(f))
+          s_ << " <a class=\"to-bar\" href=\"#" << xml_escape(fragment(row_anchor(*task))) << "\">"
+             << xml_escape(row_anchor(*task).substr(5)) << "</a>";
         if (!f.why.empty())
           s_ << "<details><summary>why</summary><pre>" << xml_escape(f.why) << "</pre></details>";
         s_ << "</li>";
@@ -357,6 +373,20 @@ class Page {
       s_ << "</ul></td></tr>\n";
     }
     s_ << "</table>\n";
+  }
+
+  // The task a finding is about: the first task of its answer, else the task that raised its first
+  // failure; null when it names neither or they are not in this episode.
+  const TaskRow* finding_task(const TimelineFinding& f) const {
+    std::int64_t id = 0;
+    if (!f.tasks.empty()) {
+      id = f.tasks.front();
+    } else {
+      for (const FailureRow& row : e_.failures)
+        if (!f.failures.empty() && row.id == f.failures.front()) id = row.task;
+    }
+    auto it = index_.find(id);
+    return it == index_.end() ? nullptr : &e_.tasks[it->second];
   }
 
   const EpisodeData& e_;

@@ -49,6 +49,7 @@ h1 { font-size: 19px; margin: 0 0 4px 0; } h2 { font-size: 15px; margin: 18px 0 
 .row.on-route { background: #fde2e2 !important; } .row.on-route .label { font-weight: bold; }
 .row.retry-row { background: #dff3e4 !important; } .row.handler { background: #fff4d6 !important; }
 .row.evidence { background: #dde8fb !important; } .row.evidence .label { font-weight: bold; }
+.row.anchored { outline: 2px solid #1f4e9e; outline-offset: -2px; } a.to-bar { margin-left: 6px; font-size: 11px; }
 .fmark.evidence { outline: 2px solid #1f4e9e; }
 .row.section { height: 26px; border-top: 1px solid #bbb; margin-top: 6px; }
 .row.section .label { font-weight: bold; line-height: 26px; }
@@ -242,6 +243,24 @@ const char* const kTimelinePageScript = R"JS(
     if (first && first.scrollIntoView) first.scrollIntoView({ block: 'nearest' });
   }
 
+  // ---- anchors: #task:PATH (a finding's link, or a link from elsewhere) opens the way down to the
+  // bar, scrolls to it and marks it ---------------------------------------------------------------
+  function goToAnchor() {
+    var id;
+    try { id = decodeURIComponent(location.hash.slice(1)); } catch (e) { return null; }  // a stray %
+    if (id.indexOf('task:') !== 0) return null;
+    var row = document.getElementById(id);
+    if (!row || !row.classList.contains('row')) return null;
+    Array.prototype.forEach.call(document.querySelectorAll('.row.anchored'),
+                                 function (r) { r.classList.remove('anchored'); });
+    openTo(row.getAttribute('data-task'));
+    row.classList.add('anchored');
+    applyFold();
+    if (row.scrollIntoView) row.scrollIntoView({ block: 'center' });
+    return row;
+  }
+  window.addEventListener('hashchange', goToAnchor);
+
   // Fatal and unresolved failures first, then the recovered ones, each in time order.
   var failureOrder = Array.prototype.slice.call(document.querySelectorAll('.fmark.fatal, .fmark.unresolved'))
       .concat(Array.prototype.slice.call(document.querySelectorAll('.fmark.recovered')));
@@ -360,6 +379,7 @@ const char* const kTimelinePageScript = R"JS(
   // #first-failure in the URL opens the page on the first fatal failure's route, everything else
   // folded (the screenshot of tools/make-timeline-screenshot.sh).
   if (location.hash === '#first-failure') { foldAll('0'); nextFailure(); }
+  goToAnchor();
 
   // ---- self-test: #selftest in the URL runs the page's interactions and writes what they did into
   // #selftest as JSON (tests/report/timeline_browser_test.cpp reads it with --dump-dom) -------------
@@ -452,6 +472,29 @@ const char* const kTimelinePageScript = R"JS(
              allVisible: rows.every(function (r) { return !r.classList.contains('evidence') || !r.hidden; }),
              timeLines: grid.querySelectorAll('.evtime').length };
   });
+  out.anchors = Array.prototype.slice.call(document.querySelectorAll('a.to-bar'), 0, 12).map(function (a) {
+    foldAll('0');
+    var target = document.getElementById(decodeURIComponent(a.getAttribute('href').slice(1)));
+    var hiddenBefore = target ? target.hidden : null;
+    history.replaceState(null, '', a.getAttribute('href'));
+    var reached = goToAnchor();
+    return { href: a.getAttribute('href'), text: a.textContent, target: target ? target.id : null,
+             task: target ? Number(target.getAttribute('data-task')) : null, hiddenBefore: hiddenBefore,
+             reached: target !== null && reached === target, visible: target ? !target.hidden : false };
+  });
+  // The deepest bar whose path holds a `#` (a retry), reached by its anchor with everything folded.
+  var deep = rows.filter(function (r) { return r.id.indexOf('#') >= 0; }).sort(function (a, b) {
+    return Number(b.getAttribute('data-depth')) - Number(a.getAttribute('data-depth'));
+  })[0];
+  if (deep) {
+    foldAll('0');
+    var deepHidden = deep.hidden;
+    history.replaceState(null, '', '#' + encodeURIComponent(deep.id));
+    out.deepAnchor = { id: deep.id, depth: Number(deep.getAttribute('data-depth')), hiddenBefore: deepHidden,
+                       reached: goToAnchor() === deep, visible: !deep.hidden };
+  }
+  history.replaceState(null, '', '#selftest');
+  foldAll('default');
   out.logEnd = grid.querySelectorAll('.logend').length;
   out.places = Array.prototype.map.call(document.querySelectorAll('.place'), function (p) { return p.getAttribute('data-place'); });
   out.errors = errors.textContent;

@@ -88,7 +88,7 @@ json self_test(const fs::path& dir, const fs::path& page, std::string& console) 
 
 struct Task {
   std::int64_t id = 0, parent = 0;
-  std::string label, outcome;
+  std::string label, outcome, path;
   bool ended = true;
   std::vector<std::int64_t> children;
 };
@@ -103,7 +103,7 @@ std::map<std::int64_t, Task> read_tasks(const std::string& db_path,
   sqlite3_prepare_v2(
       db,
       "SELECT k.task, COALESCE(k.parent, 0), COALESCE(n.functor, n.text) || COALESCE(' ' || g.text, ''), "
-      "COALESCE(o.text, ''), k.t_end IS NOT NULL FROM tasks k JOIN terms n ON n.term = k.name "
+      "COALESCE(o.text, ''), k.t_end IS NOT NULL, k.path FROM tasks k JOIN terms n ON n.term = k.name "
       "LEFT JOIN terms g ON g.term = k.goal LEFT JOIN terms o ON o.term = k.outcome ORDER BY k.t_start, "
       "k.log_id",
       -1, &s, nullptr);
@@ -114,6 +114,7 @@ std::map<std::int64_t, Task> read_tasks(const std::string& db_path,
     t.label = reinterpret_cast<const char*>(sqlite3_column_text(s, 2));
     t.outcome = reinterpret_cast<const char*>(sqlite3_column_text(s, 3));
     t.ended = sqlite3_column_int(s, 4) != 0;
+    t.path = reinterpret_cast<const char*>(sqlite3_column_text(s, 5));
     tasks[t.id] = t;
   }
   sqlite3_finalize(s);
@@ -295,6 +296,26 @@ TEST_F(TimelineBrowser, ThousandTaskEpisodeFoldsZoomsPansAndShowsFailureRoutesAn
     }
   }
   EXPECT_TRUE(saw_unachieved);
+  // #15 item 3: every bar's anchor is its task's path (tasks.path, read here from the database), and
+  // every finding about a task links to its bar: following the link with everything folded opens the
+  // way down to the bar and shows it. Paths hold `#` (`transport#2`), so the links must be encoded.
+  ASSERT_FALSE(r["anchors"].empty()) << r.dump().substr(0, 2000);
+  for (const json& a : r["anchors"]) {
+    ASSERT_TRUE(a["task"].is_number()) << a.dump();
+    const Task& task = tasks.at(a["task"].get<std::int64_t>());
+    EXPECT_EQ(a["target"], "task:" + task.path) << a.dump();
+    EXPECT_EQ(a["text"], task.path) << a.dump();
+    EXPECT_EQ(a["href"].get<std::string>().find('#', 1), std::string::npos) << a.dump();  // encoded
+    EXPECT_TRUE(a["reached"].get<bool>()) << a.dump();
+    EXPECT_TRUE(a["visible"].get<bool>()) << a.dump();
+  }
+  // A retried task deep in the tree (its path holds `#2`), reached by its anchor with all folded.
+  ASSERT_TRUE(r["deepAnchor"].is_object()) << "no task path with a # in a 1,000-task episode with retries";
+  const json& deep = r["deepAnchor"];
+  EXPECT_GE(deep["depth"].get<int>(), 2) << deep.dump();
+  EXPECT_TRUE(deep["hiddenBefore"].get<bool>()) << deep.dump();
+  EXPECT_TRUE(deep["reached"].get<bool>()) << deep.dump();
+  EXPECT_TRUE(deep["visible"].get<bool>()) << deep.dump();
   // The path map names the places the robot went to.
   std::set<std::string> places(r["places"].begin(), r["places"].end());
   EXPECT_TRUE(places.count("Table")) << r["places"].dump();

@@ -193,3 +193,42 @@ TEST(TimelinePlaces, PlacesAreNamedWhereTheRobotWasWhileItsLocationHeld) {
 
 }  // namespace
 }  // namespace cramq::report
+
+namespace cramq::report {
+namespace {
+
+// #15 item 3: a bar's anchor is its task's path, and a finding's link to it is a URL fragment: the `#`
+// of a retry's path (and `%`, spaces, quotes) percent-encoded, the rest as written.
+TEST(TimelineAnchors, BarsAreAnchoredByPathAndFindingsLinkWithAnEncodedFragment) {
+  EpisodeData e;
+  e.info.name = "ep";
+  e.info.duration = 10 * kNanosPerSecond;
+  TaskRow top;
+  top.id = 7;
+  top.name = "set-table";
+  top.t_end = 10 * kNanosPerSecond;
+  top.outcome = "Done";
+  top.path = "set-table";
+  top.children = {1};
+  TaskRow retry = top;
+  retry.id = 9;
+  retry.parent = 7;
+  retry.name = "fetch";
+  retry.children = {};
+  retry.depth = 1;
+  retry.path = "set-table/fetch#2 \"50%\"";
+  e.tasks = {top, retry};
+  e.roots = {0};
+  TimelineFinding finding;
+  finding.text = "Slow(fetch)";
+  finding.tasks = {9};
+  const std::vector<TimelineCheck> checks = {TimelineCheck{"Slow", {finding}}};
+  const std::string page = render_timeline_html(e, checks);
+  EXPECT_NE(page.find("id=\"task:set-table\""), std::string::npos);
+  EXPECT_NE(page.find("id=\"task:set-table/fetch#2 &quot;50%&quot;\""), std::string::npos);
+  EXPECT_NE(page.find("href=\"#task:set-table/fetch%232%20%2250%25%22\""), std::string::npos)
+      << page.substr(0, 400);
+}
+
+}  // namespace
+}  // namespace cramq::report

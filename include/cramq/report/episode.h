@@ -60,6 +60,7 @@ struct TaskRow {
   std::vector<std::size_t> children;  // indices into EpisodeData::tasks, in start order
   std::vector<std::size_t> failures;  // indices into EpisodeData::failures raised by this task
   int depth = 0;                      // 0 for a top-level task
+  std::string path;                   // the task's stable name (tasks.path, `set-table/transport#2/grasp`)
 };
 
 struct OccasionInterval {
