@@ -17,12 +17,6 @@ constexpr double kRight = 150;
 constexpr double kRow = 22;
 constexpr double kTop = 34;
 
-std::string num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.1f", v);
-  return buffer;
-}
-
 std::string seconds_label(double s) {
   char buffer[32];
   if (s < 1e-3) {
@@ -81,17 +75,18 @@ std::string render_stats_html(const StatsReport& r) {
     };
     const double height = kTop + static_cast<double>(rows.size()) * kRow + 10;
     s << "<svg class=\"boxes\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << kWidth << " "
-      << num(height) << "\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"11\">\n";
+      << svg_number(height) << "\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"11\">\n";
     for (double dec = d0; dec <= d1 + 1e-9; dec += 1) {
       for (double m : {1.0, 2.0, 5.0}) {
         const double v = dec + std::log10(m);
         if (v > d1 + 1e-9) break;
         const double xx = kLabel + (v - d0) / (d1 - d0) * plot;
-        s << "<line x1=\"" << num(xx) << "\" y1=\"" << kTop - 6 << "\" x2=\"" << num(xx) << "\" y2=\""
-          << num(height - 10) << "\" stroke=\"" << (m == 1.0 ? "#ccc" : "#eee") << "\"/>";
+        s << "<line x1=\"" << svg_number(xx) << "\" y1=\"" << kTop - 6 << "\" x2=\"" << svg_number(xx)
+          << "\" y2=\"" << svg_number(height - 10) << "\" stroke=\"" << (m == 1.0 ? "#ccc" : "#eee")
+          << "\"/>";
         if (m == 1.0 || d1 - d0 <= 3)
-          s << "<text x=\"" << num(xx) << "\" y=\"" << kTop - 10 << "\" text-anchor=\"middle\" fill=\"#555\">"
-            << seconds_label(std::pow(10.0, v)) << "</text>";
+          s << "<text x=\"" << svg_number(xx) << "\" y=\"" << kTop - 10
+            << "\" text-anchor=\"middle\" fill=\"#555\">" << seconds_label(std::pow(10.0, v)) << "</text>";
       }
     }
     s << "\n<text x=\"" << kWidth - 8 << "\" y=\"" << kTop - 10
@@ -108,20 +103,21 @@ std::string render_stats_html(const StatsReport& r) {
                               format_time(d.median) + ", q3 " + format_time(d.q3) + ", max " +
                               format_time(d.max) + ", mean " + format_time(static_cast<TimeNs>(d.mean));
       s << "<g class=\"box\" data-name=\"" << xml_escape(d.name) << "\" data-median=\"" << d.median
-        << "\"><title>" << xml_escape(tip) << "</title><rect class=\"hit\" x=\"0\" y=\"" << num(y)
-        << "\" width=\"" << kWidth << "\" height=\"" << kRow << "\"/><text x=\"6\" y=\"" << num(mid + 4)
-        << "\">" << xml_escape(d.name) << "</text>";
-      s << "<line class=\"whisker\" x1=\"" << num(x(d.min)) << "\" y1=\"" << num(mid) << "\" x2=\""
-        << num(x(d.max)) << "\" y2=\"" << num(mid) << "\"/>";
+        << "\"><title>" << xml_escape(tip) << "</title><rect class=\"hit\" x=\"0\" y=\"" << svg_number(y)
+        << "\" width=\"" << kWidth << "\" height=\"" << kRow << "\"/><text x=\"6\" y=\""
+        << svg_number(mid + 4) << "\">" << xml_escape(d.name) << "</text>";
+      s << "<line class=\"whisker\" x1=\"" << svg_number(x(d.min)) << "\" y1=\"" << svg_number(mid)
+        << "\" x2=\"" << svg_number(x(d.max)) << "\" y2=\"" << svg_number(mid) << "\"/>";
       for (TimeNs t : {d.min, d.max})
-        s << "<line class=\"whisker\" x1=\"" << num(x(t)) << "\" y1=\"" << num(mid - 5) << "\" x2=\""
-          << num(x(t)) << "\" y2=\"" << num(mid + 5) << "\"/>";
-      s << "<rect class=\"iqr\" x=\"" << num(x(d.q1)) << "\" y=\"" << num(y + 4) << "\" width=\""
-        << num(std::max(1.0, x(d.q3) - x(d.q1))) << "\" height=\"" << kRow - 8 << "\"/>";
-      s << "<line class=\"median\" x1=\"" << num(x(d.median)) << "\" y1=\"" << num(y + 3) << "\" x2=\""
-        << num(x(d.median)) << "\" y2=\"" << num(y + kRow - 3) << "\"/>";
-      s << "<text x=\"" << kWidth - kRight + 8 << "\" y=\"" << num(mid + 4) << "\" fill=\"#555\">" << d.count
-        << ", " << d.failed << "</text></g>\n";
+        s << "<line class=\"whisker\" x1=\"" << svg_number(x(t)) << "\" y1=\"" << svg_number(mid - 5)
+          << "\" x2=\"" << svg_number(x(t)) << "\" y2=\"" << svg_number(mid + 5) << "\"/>";
+      s << "<rect class=\"iqr\" x=\"" << svg_number(x(d.q1)) << "\" y=\"" << svg_number(y + 4)
+        << "\" width=\"" << svg_number(std::max(1.0, x(d.q3) - x(d.q1))) << "\" height=\"" << kRow - 8
+        << "\"/>";
+      s << "<line class=\"median\" x1=\"" << svg_number(x(d.median)) << "\" y1=\"" << svg_number(y + 3)
+        << "\" x2=\"" << svg_number(x(d.median)) << "\" y2=\"" << svg_number(y + kRow - 3) << "\"/>";
+      s << "<text x=\"" << kWidth - kRight + 8 << "\" y=\"" << svg_number(mid + 4) << "\" fill=\"#555\">"
+        << d.count << ", " << d.failed << "</text></g>\n";
     }
     s << "</svg>\n";
   }

@@ -36,6 +36,18 @@ std::size_t successful_retry(const EpisodeData& e, const std::vector<std::size_t
 
 }  // namespace
 
+const char* fate_name(FailureFate fate) {
+  switch (fate) {
+    case FailureFate::kRecovered:
+      return "recovered";
+    case FailureFate::kFatal:
+      return "fatal";
+    case FailureFate::kUnresolved:
+      return "unresolved";
+  }
+  return "unresolved";
+}
+
 std::vector<FailureRoute> failure_routes(const EpisodeData& e) {
   const std::vector<std::size_t> parent = parent_indices(e);
   std::unordered_map<std::int64_t, std::size_t> index;

@@ -18,12 +18,6 @@ constexpr int kRowHeight = 18;
 constexpr int kBarHeight = 12;
 constexpr int kPathPanel = 420;
 
-std::string num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.1f", v);
-  return buffer;
-}
-
 std::string shorten(const std::string& s, std::size_t max) {
   return s.size() <= max ? s : s.substr(0, max - 3) + "...";
 }
@@ -60,10 +54,10 @@ void axis(std::ostringstream& s, const Canvas& c, int y_top, int y_bottom) {
   s << "<g class=\"axis\" font-size=\"10\" fill=\"#555\">\n";
   for (double t = 0; t <= span + 1e-9; t += step) {
     const double xx = c.x(static_cast<TimeNs>(t * 1e9));
-    s << "<line x1=\"" << num(xx) << "\" y1=\"" << y_top << "\" x2=\"" << num(xx) << "\" y2=\"" << y_bottom
-      << "\" stroke=\"#e4e4e4\"/>";
-    s << "<text x=\"" << num(xx) << "\" y=\"" << y_top - 4 << "\" text-anchor=\"middle\">" << num(t)
-      << "s</text>\n";
+    s << "<line x1=\"" << svg_number(xx) << "\" y1=\"" << y_top << "\" x2=\"" << svg_number(xx) << "\" y2=\""
+      << y_bottom << "\" stroke=\"#e4e4e4\"/>";
+    s << "<text x=\"" << svg_number(xx) << "\" y=\"" << y_top - 4 << "\" text-anchor=\"middle\">"
+      << svg_number(t) << "s</text>\n";
   }
   s << "</g>\n";
 }
@@ -167,9 +161,10 @@ std::string render_timeline_svg(const EpisodeData& e, const TimelineOptions& opt
     const std::string outcome = t.outcome.empty() ? "unknown" : t.outcome;
     const std::string tip = task_tip(e, t);
     s << "<rect class=\"task\" data-task=\"" << t.id << "\" data-outcome=\"" << outcome << "\" data-tip=\""
-      << xml_escape(tip) << "\" x=\"" << num(x0) << "\" y=\"" << y + (kRowHeight - kBarHeight) / 2
-      << "\" width=\"" << num(std::max(1.0, x1 - x0)) << "\" height=\"" << kBarHeight << "\" rx=\"2\" fill=\""
-      << outcome_colour(outcome) << "\"><title>" << xml_escape(tip) << "</title></rect>\n";
+      << xml_escape(tip) << "\" x=\"" << svg_number(x0) << "\" y=\"" << y + (kRowHeight - kBarHeight) / 2
+      << "\" width=\"" << svg_number(std::max(1.0, x1 - x0)) << "\" height=\"" << kBarHeight
+      << "\" rx=\"2\" fill=\"" << outcome_colour(outcome) << "\"><title>" << xml_escape(tip)
+      << "</title></rect>\n";
   }
   std::map<std::int64_t, std::size_t> index_of;
   for (std::size_t i = 0; i < e.tasks.size(); ++i) index_of.emplace(e.tasks[i].id, i);
@@ -182,9 +177,9 @@ std::string render_timeline_svg(const EpisodeData& e, const TimelineOptions& opt
     const int y = row_y[index] + kRowHeight / 2;
     const std::string tip = f.failure_class + " at " + format_time(f.t) + " in " + task->name;
     s << "<g class=\"failure\" data-class=\"" << xml_escape(f.failure_class) << "\" data-tip=\""
-      << xml_escape(tip) << "\"><title>" << xml_escape(tip) << "</title><path d=\"M" << num(xx - 5) << " "
-      << y - 5 << " l10 10 m0 -10 l-10 10\" stroke=\"#8b0000\" stroke-width=\"2.5\"/>"
-      << "<text x=\"" << num(xx + 8) << "\" y=\"" << y + 4 << "\" fill=\"#8b0000\" font-size=\"10\">"
+      << xml_escape(tip) << "\"><title>" << xml_escape(tip) << "</title><path d=\"M" << svg_number(xx - 5)
+      << " " << y - 5 << " l10 10 m0 -10 l-10 10\" stroke=\"#8b0000\" stroke-width=\"2.5\"/>"
+      << "<text x=\"" << svg_number(xx + 8) << "\" y=\"" << y + 4 << "\" fill=\"#8b0000\" font-size=\"10\">"
       << xml_escape(f.failure_class) << "</text></g>\n";
   }
   s << "</g>\n";
@@ -205,8 +200,8 @@ std::string render_timeline_svg(const EpisodeData& e, const TimelineOptions& opt
     const double x1 = c.x(o.t_end == kOpenEnd ? c.end() : o.t_end);
     const std::string tip = o.term + "\n" + format_time(o.t_begin) + " - " +
                             (o.t_end == kOpenEnd ? std::string("end") : format_time(o.t_end));
-    s << "<rect class=\"occasion\" data-tip=\"" << xml_escape(tip) << "\" x=\"" << num(x0) << "\" y=\"" << y
-      << "\" width=\"" << num(std::max(1.0, x1 - x0)) << "\" height=\"" << kBarHeight
+    s << "<rect class=\"occasion\" data-tip=\"" << xml_escape(tip) << "\" x=\"" << svg_number(x0) << "\" y=\""
+      << y << "\" width=\"" << svg_number(std::max(1.0, x1 - x0)) << "\" height=\"" << kBarHeight
       << "\" fill=\"#4682b4\" fill-opacity=\"0.8\"><title>" << xml_escape(tip) << "</title></rect>\n";
   }
   if (lanes.size() > shown_lanes) {
@@ -228,26 +223,27 @@ std::string render_timeline_svg(const EpisodeData& e, const TimelineOptions& opt
     auto px = [&](double v) { return ox + (v - min_x) * scale; };
     auto py = [&](double v) { return oy + (kPathPanel - 40) - (v - min_y) * scale; };  // y up
     s << "<text x=\"6\" y=\"" << path_top - 12 << "\" font-weight=\"bold\">Robot path (x/y, m)</text>\n";
-    s << "<g class=\"path-panel\"><rect x=\"" << num(ox - 10) << "\" y=\"" << num(oy - 10) << "\" width=\""
-      << kPathPanel - 20 << "\" height=\"" << kPathPanel - 20 << "\" fill=\"none\" stroke=\"#ccc\"/>";
-    s << "<text x=\"" << num(ox - 10) << "\" y=\"" << num(oy + kPathPanel - 14)
-      << "\" fill=\"#555\" font-size=\"10\">x " << num(min_x) << " .. " << num(max_x) << ", y " << num(min_y)
-      << " .. " << num(max_y) << "</text>\n";
+    s << "<g class=\"path-panel\"><rect x=\"" << svg_number(ox - 10) << "\" y=\"" << svg_number(oy - 10)
+      << "\" width=\"" << kPathPanel - 20 << "\" height=\"" << kPathPanel - 20
+      << "\" fill=\"none\" stroke=\"#ccc\"/>";
+    s << "<text x=\"" << svg_number(ox - 10) << "\" y=\"" << svg_number(oy + kPathPanel - 14)
+      << "\" fill=\"#555\" font-size=\"10\">x " << svg_number(min_x) << " .. " << svg_number(max_x) << ", y "
+      << svg_number(min_y) << " .. " << svg_number(max_y) << "</text>\n";
     s << "<polyline class=\"robot-path\" fill=\"none\" stroke=\"#333\" stroke-width=\"1.5\" points=\"";
-    for (const PathPoint& p : e.robot_path) s << num(px(p.x)) << "," << num(py(p.y)) << " ";
+    for (const PathPoint& p : e.robot_path) s << svg_number(px(p.x)) << "," << svg_number(py(p.y)) << " ";
     s << "\"/>\n";
     const PathPoint& first = e.robot_path.front();
     const PathPoint& last = e.robot_path.back();
-    s << "<circle cx=\"" << num(px(first.x)) << "\" cy=\"" << num(py(first.y))
+    s << "<circle cx=\"" << svg_number(px(first.x)) << "\" cy=\"" << svg_number(py(first.y))
       << "\" r=\"5\" fill=\"#2e8b57\"><title>start</title></circle>";
-    s << "<rect x=\"" << num(px(last.x) - 5) << "\" y=\"" << num(py(last.y) - 5)
+    s << "<rect x=\"" << svg_number(px(last.x) - 5) << "\" y=\"" << svg_number(py(last.y) - 5)
       << "\" width=\"10\" height=\"10\" fill=\"#333\"><title>end</title></rect>\n";
     for (const FailureRow& f : e.failures) {
       const PathPoint* p = position_at(e.robot_path, f.t);
       if (p == nullptr) continue;
       const std::string tip = f.failure_class + " at " + format_time(f.t);
       s << "<g class=\"path-failure\"><title>" << xml_escape(tip) << "</title><path d=\"M"
-        << num(px(p->x) - 5) << " " << num(py(p->y) - 5)
+        << svg_number(px(p->x) - 5) << " " << svg_number(py(p->y) - 5)
         << " l10 10 m0 -10 l-10 10\" stroke=\"#d62728\" stroke-width=\"2.5\"/></g>\n";
     }
     s << "</g>\n";

@@ -1,6 +1,7 @@
 // Escaping for text and attribute values in the SVG/HTML/JUnit writers.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <string_view>
 
@@ -36,6 +37,13 @@ inline std::string xml_escape(std::string_view text) {
     }
   }
   return out;
+}
+
+// A coordinate or length in SVG, to a tenth of a pixel (finer is invisible and only makes pages larger).
+inline std::string svg_number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f", v);
+  return buffer;
 }
 
 }  // namespace cramq::report

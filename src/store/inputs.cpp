@@ -61,17 +61,9 @@ Result<OpenedInput> open_inputs(const std::vector<std::string>& paths, const Imp
   std::vector<std::string> logs;
   OpenedInput input;
   for (const std::string& path : paths) {
-    if (is_postgres_url(path)) {
-      if (paths.size() != 1)
-        return Status::invalid_argument(path +
-                                        ": a database cannot be mixed with log files or other databases");
-      auto db = Database::open(path, OpenMode::kReadOnly);
-      if (!db) return db.status();
-      input.db = std::move(*db);
-      input.collection = true;
-      return input;
-    }
-    Result<InputKind> kind = classify_input(path);
+    // A PostgreSQL URL names a database too (and no file to classify).
+    Result<InputKind> kind =
+        is_postgres_url(path) ? Result<InputKind>(InputKind::kDatabase) : classify_input(path);
     if (!kind) return kind.status();
     if (*kind == InputKind::kDatabase) {
       if (paths.size() != 1)

@@ -125,6 +125,25 @@ std::string describe_non_log(const std::string& path) {
   return "";
 }
 
+Result<log::LogInfo> inspect_named_log(const std::string& log, std::istream& in) {
+  std::unique_ptr<StdinFile> spooled;
+  std::string path = log;
+  if (log == "-") {
+    auto read = StdinFile::read(in);
+    if (!read) return read.status();
+    spooled = std::move(*read);
+    path = spooled->path();
+  }
+  auto info = log::inspect_log(path);
+  if (info.is_ok()) return info;
+  const std::string shown = spooled ? "standard input" : log;
+  std::string message = spooled ? replace_all(info.status().message(), path, shown) : info.status().message();
+  if (info.status().code() == StatusCode::kCorruption) {
+    if (const std::string what = describe_non_log(path); !what.empty()) message = shown + ": " + what;
+  }
+  return Status(info.status().code(), message);
+}
+
 int run_info(const InfoOptions& options, std::ostream& out, std::ostream& err) {
   auto format = resolve_record_format(options.records);
   if (!format) {
@@ -136,26 +155,9 @@ int run_info(const InfoOptions& options, std::ostream& out, std::ostream& err) {
   std::vector<Record> records;
   std::ostringstream tables;
   for (const std::string& log : options.logs) {
-    std::unique_ptr<StdinFile> spooled;
-    std::string path = log;
-    if (log == "-") {
-      auto read = StdinFile::read(options.in != nullptr ? *options.in : std::cin);
-      if (!read) {
-        err << "cramq info: " << read.status().message() << "\n";
-        exit = std::max(exit, exit_code_for(read.status()));
-        continue;
-      }
-      spooled = std::move(*read);
-      path = spooled->path();
-    }
-    auto info = log::inspect_log(path);
+    auto info = inspect_named_log(log, options.in != nullptr ? *options.in : std::cin);
     if (!info.is_ok()) {
-      std::string message = replace_all(info.status().message(), path, log == "-" ? "standard input" : log);
-      if (info.status().code() == StatusCode::kCorruption) {
-        if (const std::string what = describe_non_log(path); !what.empty())
-          message = (log == "-" ? std::string("standard input") : log) + ": " + what;
-      }
-      err << "cramq info: " << message << "\n";
+      err << "cramq info: " << info.status().message() << "\n";
       exit = std::max(exit, exit_code_for(info.status()));
       continue;
     }

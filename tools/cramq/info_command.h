@@ -9,6 +9,8 @@
 
 #include "command.h"
 #include "conventions.h"
+#include "cramq/core/status.h"
+#include "cramq/log/inspect.h"
 
 namespace cramq::cli {
 
@@ -28,5 +30,9 @@ int run_info(const InfoOptions& options, std::ostream& out, std::ostream& err);
 // What a file that is not a cramq log is, for messages ("an SQLite database (cramq query reads it)"),
 // or "" when its first bytes say nothing known.
 std::string describe_non_log(const std::string& path);
+
+// inspect_log of a log as the command line names it: `-` is read from `in` first. An error's message
+// names the log as given ("standard input" for `-`) and says what a file that is no log is instead.
+Result<log::LogInfo> inspect_named_log(const std::string& log, std::istream& in);
 
 }  // namespace cramq::cli

@@ -23,27 +23,9 @@ int run_verify(const VerifyOptions& options, std::ostream& out, std::ostream& er
   std::vector<Record> records;
   std::ostringstream text;
   for (const std::string& log : options.logs) {
-    std::unique_ptr<StdinFile> spooled;
-    std::string path = log;
-    if (log == "-") {
-      auto read = StdinFile::read(options.in != nullptr ? *options.in : std::cin);
-      if (!read) {
-        err << "cramq verify: " << read.status().message() << "\n";
-        exit = std::max(exit, exit_code_for(read.status()));
-        continue;
-      }
-      spooled = std::move(*read);
-      path = spooled->path();
-    }
-    const std::string shown = log == "-" ? "standard input" : log;
-    auto info = log::inspect_log(path);
+    auto info = inspect_named_log(log, options.in != nullptr ? *options.in : std::cin);
     if (!info.is_ok()) {
-      std::string message =
-          spooled ? replace_all(info.status().message(), path, shown) : info.status().message();
-      if (info.status().code() == StatusCode::kCorruption) {
-        if (const std::string what = describe_non_log(path); !what.empty()) message = shown + ": " + what;
-      }
-      err << "cramq verify: " << message << "\n";
+      err << "cramq verify: " << info.status().message() << "\n";
       exit = std::max(exit, exit_code_for(info.status()));
       continue;
     }

@@ -55,6 +55,8 @@ inline constexpr std::size_t kNoTask = static_cast<std::size_t>(-1);
 // fatal when it reaches a top-level task that failed with no later successful attempt; unresolved when
 // the way up meets a task that never ended (a truncated log).
 enum class FailureFate { kRecovered, kFatal, kUnresolved };
+// "recovered", "fatal" or "unresolved": the pages' CSS class and legend word for a fate.
+const char* fate_name(FailureFate fate);
 
 struct FailureRoute {
   std::size_t failure = 0;         // index into EpisodeData::failures
