@@ -185,7 +185,9 @@ Command setup_query(CLI::App& app) {
                   "stop a query whose memory passes MIB mebibytes (default 1024; 0: no ceiling)")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
   sub->add_flag("--sql", options->sql, "print the generated SQL instead of answers");
-  sub->add_flag("--explain", options->explain, "print SQLite's query plan instead of answers");
+  sub->add_flag("--explain", options->explain,
+                "print the database's query plan (SQLite's EXPLAIN QUERY PLAN or PostgreSQL's EXPLAIN) "
+                "instead of answers");
   sub->add_option("--dump-after", options->dump_after,
                   "print what a compiler pass produced (lex, parse, resolve, check, plan, lower)");
   sub->add_option("--map", options->map,
