@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <cctype>
+#include <cstdint>
 #include <map>
 
 #include "connection.h"
@@ -52,7 +53,12 @@ class SqliteStatement final : public SqlStatement {
     first_ = false;
   }
   std::int64_t changes() const override { return changes_; }
-  std::int64_t work() const override { return sqlite3_stmt_status(st_, SQLITE_STMTSTATUS_VM_STEP, 0); }
+  // SQLite keeps the count as an unsigned 32-bit number and returns it as an int: read back as signed,
+  // a statement past 2^31 steps counted negative and the growth test could not see it grow. Exact up
+  // to 2^32 steps per statement.
+  std::int64_t work() const override {
+    return static_cast<std::uint32_t>(sqlite3_stmt_status(st_, SQLITE_STMTSTATUS_VM_STEP, 0));
+  }
   bool is_null(int col) const override { return sqlite3_column_type(st_, col) == SQLITE_NULL; }
   bool is_integer(int col) const override { return sqlite3_column_type(st_, col) == SQLITE_INTEGER; }
   std::int64_t integer(int col) const override { return sqlite3_column_int64(st_, col); }

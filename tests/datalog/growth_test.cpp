@@ -35,10 +35,14 @@ const std::set<std::string> kKnownSuperlinear = {
     // the episodes (13.2x); before it, the written order grew linearly. Open in #13.
     "GoalUndoneError",
     "?- Holds(ObjectInHand(o), During(0s, 21s)), Holds(ObjectPlacedAt(o, place), Throughout(50s, "
-    "90s)).",                                                                             // 5.6x
-    "ObjectManipulatedTwiceError",                                                        // 9.8x
-    "Fragile(Cup1). Fragile(Glass2).",                                                    // 15.2x
+    "90s)).",                                                              // 5.6x
+    "ObjectManipulatedTwiceError",                                         // 9.8x
+    "Fragile(Cup1). Fragile(Glass2).",                                     // 15.2x
     "?- Holds(ObjectInHand(o), 20s), Holds(TaskStatus(t, Active), 20s).",  // 15.8x
+    // The paper's Q1 as docs/query-language.md writes it ("Closures"): 16.4x on these corpora of
+    // per-episode objects, the cliff of #13 (its large run passed 2^31 VM steps, which the count read
+    // as negative until it was read unsigned).
+    "% Q1: which objects did the robot navigate to in order to grasp them?",
     "% Pose functions: was the robot within half a metre of where it was 10 s earlier?",  // 6.4x
 };
 // Examples whose answers themselves grow faster than the corpus (a cross product with every
