@@ -42,6 +42,7 @@ std::vector<std::string> unique(const std::vector<std::string>& parts) {
 }
 
 std::string from_sql(const Scope& s, const std::string& terms, const std::string& term_args);
+std::string union_of(const std::vector<std::string>& selects);
 bool is_pattern_table(const std::string& from_item, const std::string& terms, const std::string& term_args);
 void vars_in(const Expr& e, std::set<std::string>& out);
 
@@ -188,6 +189,7 @@ void Lowerer::bind_pattern_once(Scope& s, const Expr& e, const std::string& sql)
     columns += ", " + b.sql + " AS " + column;
     s.vars[name] = Binding{p + "." + column, Type::kTerm};
   }
+  check_join_width(inner.from.size());
   s.from.push_back("(SELECT DISTINCT " + columns + from_sql(inner, terms_src_, term_args_src_) + " WHERE " +
                    join(unique(inner.where), " AND ") + ") AS " + p);
   s.where.push_back(p + ".term = " + sql);
@@ -327,6 +329,22 @@ bool is_pattern_table(const std::string& from_item, const std::string& terms, co
 // column of the first literal's rows (TaskGoal(t, Achieve(ObjectInHand(o))) after Task(t)), hold each
 // term once for all episodes, and starting from them (the goal terms that match, then their tasks) is
 // often the best order.
+// `selects` joined by UNION, nested so that no compound SELECT has more terms than SQLite allows
+// (SQLITE_MAX_COMPOUND_SELECT, 500 by default): the rules of a predicate with 600 rules are a UNION of
+// two subqueries of at most 500.
+std::string union_of(const std::vector<std::string>& selects) {
+  constexpr std::size_t kMaxTerms = 500;
+  if (selects.size() <= kMaxTerms) return join(selects, "\n    UNION ");
+  std::vector<std::string> groups;
+  for (std::size_t i = 0; i < selects.size(); i += kMaxTerms) {
+    const auto end = selects.begin() + static_cast<std::ptrdiff_t>(std::min(selects.size(), i + kMaxTerms));
+    const std::vector<std::string> part(selects.begin() + static_cast<std::ptrdiff_t>(i), end);
+    groups.push_back("SELECT * FROM (" + join(part, "\n    UNION ") + ") AS cramq_u" +
+                     std::to_string(i / kMaxTerms));
+  }
+  return union_of(groups);
+}
+
 std::string from_sql(const Scope& s, const std::string& terms, const std::string& term_args) {
   if (s.from.empty()) return "";
   std::string out = " FROM " + s.from[0];
@@ -567,6 +585,16 @@ std::string Lowerer::relation_asked_for(const PredicateDef& query) const {
   return recursive_keys_.count(key) ? "" : key;
 }
 
+void Lowerer::check_join_width(std::size_t tables) {
+  const std::size_t limit = d_.max_join_tables();
+  if (limit == 0 || tables <= limit || current_ == nullptr || !too_wide_.insert(current_).second) return;
+  sink_.error("E071", current_->span,
+              "this rule needs " + std::to_string(tables) + " tables in one join; SQLite joins at most " +
+                  std::to_string(limit),
+              {"help: nest its term patterns less deeply, or move part of the body into a rule of its own "
+               "and use that rule here"});
+}
+
 std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int mask, bool distinct) {
   current_ = &c;
   if (c.kind == ClauseKind::kFact) {
@@ -606,6 +634,7 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
     sub.free_tables = 0;
     for (std::size_t index : inner) lower_literal(sub, c, c.body[index], index, mask);
     flush_deferred(sub);
+    check_join_width(sub.from.size());
     if (!sub.from.empty()) {
       s.where.push_back("EXISTS (" + exists_sql(sub, terms_src_, term_args_src_) + ")");
     } else {
@@ -628,6 +657,7 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
   }
   bool aggregate = false;
   for (const Expr& a : c.head.args) aggregate |= a.kind == ExprKind::kAggregate;
+  check_join_width(s.from.size());
   std::string from = from_sql(s, terms_src_, term_args_src_);
   std::string where = s.where.empty() ? "" : " WHERE " + join(unique(s.where), " AND ");
   if (!aggregate) {
@@ -877,9 +907,15 @@ LoweredProgram Lowerer::run() {
       }
       if (def.csv_path) base.push_back(every_episode(def, d_.temp_table(csv_table_name(def.key())), false));
       if (base.empty()) base.push_back(empty_select(def));
-      std::vector<std::string> all = base;
+      // The recursive SELECTs stay at the top of the CTE's compound, as a recursive CTE requires; the
+      // others are nested where there are too many for one compound.
+      std::vector<std::string> all;
+      if (base.size() + rec.size() <= 500 || rec.empty())
+        all = base;
+      else
+        all.push_back("SELECT * FROM (" + union_of(base) + ") AS cramq_ub");
       all.insert(all.end(), rec.begin(), rec.end());
-      std::string body = join(all, "\n    UNION ");
+      std::string body = rec.empty() ? union_of(all) : join(all, "\n    UNION ");
       std::string name = "r_" + key_identifier(comp[0]);
       rel_[comp[0]] = materialized;
       std::string cte = name + "(" + columns_list(def) + ") AS (\n    " + body + ")";
@@ -926,8 +962,7 @@ LoweredProgram Lowerer::run() {
         for (std::string& s : rule_selects(def, *c, false)) base.push_back(s);
       }
       if (def.csv_path) base.push_back(every_episode(def, d_.temp_table(csv_table_name(def.key())), false));
-      if (!base.empty())
-        init.statements.push_back("INSERT INTO " + rel_[k] + " " + join(base, "\n    UNION "));
+      if (!base.empty()) init.statements.push_back("INSERT INTO " + rel_[k] + " " + union_of(base));
       init.statements.push_back("INSERT INTO " + delta_rel_[k] + " SELECT * FROM " + rel_[k]);
     }
     for (const std::string& k : comp)
@@ -974,7 +1009,6 @@ LoweredProgram Lowerer::run() {
   out.column_types = query->types;
   out.columns = p_.query_columns;
   out.episodic = query->episodic;
-  (void)sink_;
   return out;
 }
 

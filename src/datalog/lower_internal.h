@@ -149,6 +149,9 @@ class Lowerer {
   std::size_t delta_literal_ = static_cast<std::size_t>(-1);
   std::map<std::string, std::string> delta_rel_;
   const Clause* current_ = nullptr;
+  // A join wider than the dialect allows (SQLite: 64 tables) is E071 at its rule, once per rule.
+  void check_join_width(std::size_t tables);
+  std::set<const Clause*> too_wide_;
 };
 
 }  // namespace cramq::datalog

@@ -59,6 +59,7 @@ class PostgresDialect final : public SqlDialect {
     return "percentile_cont(0.5) WITHIN GROUP (ORDER BY CAST(" + e + " AS double precision))";
   }
   // PostgreSQL's planner takes no hint; its own statistics (pg_stats) estimate the condition.
+  std::size_t max_join_tables() const override { return 0; }
   std::string with_share(const std::string& condition, double) const override { return condition; }
 };
 

@@ -41,6 +41,8 @@ class SqlDialect {
   virtual std::string median(const std::string& e) const = 0;
   // `condition`, with a hint to the planner that it holds for `share` (0..1) of the rows it is tested on.
   virtual std::string with_share(const std::string& condition, double share) const = 0;
+  // The most tables one SELECT may join (SQLite: 64); 0 when the server sets no limit.
+  virtual std::size_t max_join_tables() const = 0;
 };
 
 std::unique_ptr<SqlDialect> make_sqlite_dialect();

@@ -51,6 +51,7 @@ class SqliteDialect final : public SqlDialect {
   }
   std::string median(const std::string& e) const override { return "cramq_median(" + e + ")"; }
   // likelihood() takes a constant; SQLite still uses the comparison inside for an index.
+  std::size_t max_join_tables() const override { return 64; }  // SQLite's fixed limit (BMS)
   std::string with_share(const std::string& condition, double share) const override {
     char number[32];
     std::snprintf(number, sizeof number, "%.6f", share);

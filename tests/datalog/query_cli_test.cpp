@@ -17,6 +17,7 @@ namespace {
 using cramq::testing::ProcessResult;
 using cramq::testing::run_cramq_shell;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // One database per test: ctest runs the tests of this suite as parallel processes, and a shared file
 // rebuilt by each process's setup would be rewritten under another's query.
@@ -171,6 +172,42 @@ TEST_F(QueryCliTest, InProcessRunCli) {
       cramq::cli::run_cli({"cramq", "query", db(), "--no-lib", "-e", "?- Occurs(PickUp(o), t)."}, out, err);
   EXPECT_EQ(code, 0) << err.str();
   EXPECT_THAT(out.str(), HasSubstr("ep-1     Cup1  20.000s"));
+}
+
+}  // namespace
+}  // namespace cramq::datalog::testing
+
+namespace cramq::datalog::testing {
+namespace {
+
+// #14 item 19: SQLite's limits are lowered around or reported at the rule, never a raw SQLite error.
+// 600 rules for one predicate exceed SQLite's 500 terms of one compound SELECT: the union is nested,
+// and the answers are those of the one rule that implies all the others.
+TEST_F(QueryCliTest, SixHundredRulesForOnePredicateAnswerAsTheirUnion) {
+  const std::string file = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + "-many.dl";
+  {
+    std::ofstream out(file);
+    for (int i = 0; i < 600; ++i) out << "P(t) :- TaskStart(t, s), s >= " << i << "ns.\n";
+    out << "?- P(t).\n";
+  }
+  const ProcessResult many = run_cramq_shell("query " + db() + " --no-lib --format csv -f " + file);
+  ASSERT_EQ(many.exit_code, 0) << many.describe().substr(0, 2000);
+  const ProcessResult one = run_cramq_shell("query " + db() + " --no-lib --format csv -e '?- Task(t).'");
+  ASSERT_EQ(one.exit_code, 0) << one.describe();
+  EXPECT_EQ(many.out, one.out);  // every task starts at or after 0 ns
+  EXPECT_GT(std::count(one.out.begin(), one.out.end(), '\n'), 2);
+}
+
+// A goal pattern nested 40 deep needs more than 64 tables in one join: E071 at the rule, exit 2.
+TEST_F(QueryCliTest, AJoinWiderThanSqliteAllowsIsADiagnosticAtItsRule) {
+  std::string pattern = "x";
+  for (int i = 0; i < 40; ++i) pattern = "A(" + pattern + ")";
+  const ProcessResult r =
+      run_cramq_shell("query " + db() + " --no-lib -e 'Deep(t) :- TaskGoal(t, " + pattern + "). Deep.'");
+  EXPECT_EQ(r.exit_code, 2) << r.describe().substr(0, 2000);
+  EXPECT_THAT(r.err, HasSubstr("<query>:1:1: error[E071]: this rule needs ")) << r.err.substr(0, 2000);
+  EXPECT_THAT(r.err, HasSubstr("SQLite joins at most 64"));
+  EXPECT_THAT(r.err, Not(HasSubstr("SQLite: at most 64 tables")));
 }
 
 }  // namespace
