@@ -1,5 +1,7 @@
 #include "parser.h"
 
+#include <algorithm>
+
 #include "cramq/core/quote.h"
 #include "cramq/core/term.h"
 
@@ -294,13 +296,32 @@ class Parser {
     }
     return lhs;
   }
-  static Expr arith(char op, Expr a, Expr b) {
+  // How deeply the lowered SQL of an arithmetic tree nests: a parenthesis per operator, and a division
+  // two (`CAST(a AS REAL) / NULLIF(b, 0)`). Every tree built here was bounded when it was built, so
+  // this recursion is bounded too.
+  static int arith_depth(const Expr& e) {
+    if (e.kind != ExprKind::kArith) return 0;
+    int depth = 0;
+    for (const Expr& a : e.args) depth = std::max(depth, arith_depth(a));
+    return depth + (e.op == '/' ? 2 : 1);
+  }
+  // Arithmetic at most kMaxArithmeticDepth deep as arith_depth counts it (#14 item 19): SQLite's parser
+  // refuses the lowered SQL from about 30 nested parentheses (`parser stack overflow`), and every pass
+  // after this one recurses over the tree (20,000 chained `+` overflowed the stack).
+  Expr arith(char op, Expr a, Expr b) {
     Expr e;
     e.kind = ExprKind::kArith;
     e.op = op;
     e.span = join(a.span, b.span);
     e.args.push_back(std::move(a));
     e.args.push_back(std::move(b));
+    if (arith_depth(e) > kMaxArithmeticDepth) {
+      sink_.error("E013", e.args[1].span, "arithmetic nested too deeply",
+                  {"an expression takes at most " + std::to_string(kMaxArithmeticDepth) +
+                   " operators in a row, chained or nested (a division counts two); compute part of it in "
+                   "a rule of its own"});
+      throw SyntaxError{};
+    }
     return e;
   }
   // Every nesting of terms, parentheses and unary minus passes through here once, so the depth
@@ -407,6 +428,7 @@ class Parser {
 
   // Room for a pattern of any term a log can hold (log-format.md: depth <= 256), inside an atom.
   static constexpr int kMaxNesting = 300;
+  static constexpr int kMaxArithmeticDepth = 24;
 
   const std::vector<Token>& t_;
   DiagnosticSink& sink_;

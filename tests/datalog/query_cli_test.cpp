@@ -198,6 +198,37 @@ TEST_F(QueryCliTest, SixHundredRulesForOnePredicateAnswerAsTheirUnion) {
   EXPECT_GT(std::count(one.out.begin(), one.out.end(), '\n'), 2);
 }
 
+// Arithmetic deeper than SQLite's parser takes is E013 at the operator, exit 2: 20,000 chained `+` crashed
+// cramq (a recursive pass overflowed the stack) and 90 were a raw `parser stack overflow`.
+TEST_F(QueryCliTest, ArithmeticNestedTooDeeplyIsADiagnosticNotACrash) {
+  auto sum = [](int terms) {
+    std::string e = "1";
+    for (int i = 1; i < terms; ++i) e += " + 1";
+    return e;
+  };
+  const std::string file = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/" + name_ + "-sum.dl";
+  std::ofstream(file) << "?- x = " << sum(20000) << ".\n";
+  const ProcessResult crash = run_cramq_shell("query " + db() + " --no-lib -f " + file);
+  EXPECT_EQ(crash.exit_code, 2) << crash.describe().substr(0, 2000);
+  EXPECT_THAT(crash.err, HasSubstr(":1:108: error[E013]: arithmetic nested too deeply"))
+      << crash.err.substr(0, 500);
+  // At the limit the answer is computed: 25 terms (24 operators), 12 nested divisions.
+  const ProcessResult sum25 =
+      run_cramq_shell("query " + db() + " --no-lib --format csv -e '?- x = " + sum(25) + ".'");
+  EXPECT_EQ(sum25.exit_code, 0) << sum25.describe();
+  EXPECT_THAT(sum25.out, HasSubstr(",25\n"));
+  std::string divided = "4096";
+  for (int i = 0; i < 12; ++i) divided = "(" + divided + " / 2)";
+  const ProcessResult half =
+      run_cramq_shell("query " + db() + " --no-lib --format csv -e '?- x = " + divided + ".'");
+  EXPECT_EQ(half.exit_code, 0) << half.describe();
+  EXPECT_THAT(half.out, HasSubstr(",1.0\n"));
+  const ProcessResult deeper =
+      run_cramq_shell("query " + db() + " --no-lib -e '?- x = (" + divided + " / 2).'");
+  EXPECT_EQ(deeper.exit_code, 2) << deeper.describe();
+  EXPECT_THAT(deeper.err, HasSubstr("error[E013]: arithmetic nested too deeply"));
+}
+
 // A goal pattern nested 40 deep needs more than 64 tables in one join: E071 at the rule, exit 2.
 TEST_F(QueryCliTest, AJoinWiderThanSqliteAllowsIsADiagnosticAtItsRule) {
   std::string pattern = "x";
