@@ -24,6 +24,7 @@ add_library(cramq_datalog
   provenance_terms.cpp
   provenance_witness.cpp
   resolve.cpp
+  sql_dialect.cpp
   sqlite_dialect.cpp
   sqlite_session.cpp
   statistics_catalog.cpp

@@ -39,21 +39,6 @@ class PostgresDialect final : public SqlDialect {
   bool one_recursive_select() const override { return true; }
   std::string with_recursive() const override { return "WITH RECURSIVE"; }
   std::string to_real(const std::string& e) const override { return "CAST(" + e + " AS double precision)"; }
-  std::string pose_function(PoseFunction f, const std::string& p, const std::string& q) const override {
-    switch (f) {
-      case PoseFunction::kDistance:
-        return "cramq_distance(" + p + ", " + q + ")";
-      case PoseFunction::kPositionX:
-        return "cramq_position(" + p + ", 0)";
-      case PoseFunction::kPositionY:
-        return "cramq_position(" + p + ", 1)";
-      case PoseFunction::kPositionZ:
-        return "cramq_position(" + p + ", 2)";
-      case PoseFunction::kYaw:
-        return "cramq_yaw(" + p + ")";
-    }
-    return "NULL";
-  }
   // The mean of the two middle values for an even count, as SQLite's cramq_median.
   std::string median(const std::string& e) const override {
     return "percentile_cont(0.5) WITHIN GROUP (ORDER BY CAST(" + e + " AS double precision))";

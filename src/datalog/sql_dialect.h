@@ -35,9 +35,11 @@ class SqlDialect {
   // `e` as a floating-point value (for `/`).
   virtual std::string to_real(const std::string& e) const = 0;
   // A pose function over pose values (a -poses.pose or a pose term id); NULL for a non-pose.
-  virtual std::string pose_function(PoseFunction f, const std::string& p, const std::string& q) const = 0;
-  // The median of `e` over a group (standard SQL has none: SQLite gets cramq_median, PostgreSQL would
-  // use percentile_cont(0.5)).
+  // The same SQL on every backend: cramq_distance, cramq_position and cramq_yaw are cramq's own functions,
+  // registered on each SQLite connection and installed with the PostgreSQL schema.
+  std::string pose_function(PoseFunction f, const std::string& p, const std::string& q) const;
+  // The median of `e` over a group (standard SQL has none: SQLite gets cramq_median, PostgreSQL
+  // percentile_cont(0.5)).
   virtual std::string median(const std::string& e) const = 0;
   // `condition`, with a hint to the planner that it holds for `share` (0..1) of the rows it is tested on.
   virtual std::string with_share(const std::string& condition, double share) const = 0;

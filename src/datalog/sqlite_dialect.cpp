@@ -34,24 +34,9 @@ class SqliteDialect final : public SqlDialect {
   bool one_recursive_select() const override { return false; }
   std::string with_recursive() const override { return "WITH RECURSIVE"; }
   std::string to_real(const std::string& e) const override { return "CAST(" + e + " AS REAL)"; }
-  std::string pose_function(PoseFunction f, const std::string& p, const std::string& q) const override {
-    switch (f) {
-      case PoseFunction::kDistance:
-        return "cramq_distance(" + p + ", " + q + ")";
-      case PoseFunction::kPositionX:
-        return "cramq_position(" + p + ", 0)";
-      case PoseFunction::kPositionY:
-        return "cramq_position(" + p + ", 1)";
-      case PoseFunction::kPositionZ:
-        return "cramq_position(" + p + ", 2)";
-      case PoseFunction::kYaw:
-        return "cramq_yaw(" + p + ")";
-    }
-    return "NULL";
-  }
   std::string median(const std::string& e) const override { return "cramq_median(" + e + ")"; }
-  // likelihood() takes a constant; SQLite still uses the comparison inside for an index.
   std::size_t max_join_tables() const override { return 64; }  // SQLite's fixed limit (BMS)
+  // likelihood() takes a constant; SQLite still uses the comparison inside for an index.
   std::string with_share(const std::string& condition, double share) const override {
     char number[32];
     std::snprintf(number, sizeof number, "%.6f", share);

@@ -153,27 +153,23 @@ Record answer_record(const datalog::QueryResult& result, const std::vector<datal
 
 void print_answer_records(RecordFormat format, const datalog::QueryResult& result, bool time_text,
                           std::ostream& out) {
+  if (format == RecordFormat::kTable) return;
+  if (format == RecordFormat::kCsv) {
+    print_answer_csv(result, time_text, out);  // columns from the answer, not from records
+    return;
+  }
   std::vector<Record> records;
   records.reserve(result.rows.size());
   for (const auto& row : result.rows) records.push_back(answer_record(result, row, time_text));
-  switch (format) {
-    case RecordFormat::kTable:
-      return;
-    case RecordFormat::kJson: {
-      Record doc = Record::object();
-      doc["columns"] = result.columns;
-      doc["rows"] = std::move(records);
-      doc["truncated"] = result.truncated;
-      out << doc.dump(2, ' ', false, Record::error_handler_t::replace) << "\n";
-      return;
-    }
-    case RecordFormat::kCsv:
-      print_answer_csv(result, time_text, out);
-      return;
-    case RecordFormat::kJsonl:
-      write_records(format, records, out);
-      return;
+  if (format == RecordFormat::kJsonl) {
+    write_records(format, records, out);
+    return;
   }
+  Record doc = Record::object();
+  doc["columns"] = result.columns;
+  doc["rows"] = std::move(records);
+  doc["truncated"] = result.truncated;
+  out << doc.dump(2, ' ', false, Record::error_handler_t::replace) << "\n";
 }
 
 }  // namespace cramq::cli
