@@ -11,6 +11,7 @@ add_library(cramq_log
   jsonl_dump.cpp
   jsonl_terms.cpp
   reader.cpp
+  record_codec.cpp
   records.cpp
   threaded_reader.cpp
   writer.cpp)

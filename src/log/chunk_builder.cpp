@@ -7,6 +7,7 @@
 
 #include "bytes.h"
 #include "crc32c.h"
+#include "record_codec.h"
 
 namespace cramq::log::detail {
 
@@ -33,10 +34,7 @@ Status ChunkBuilder::make_room() {
 }
 
 void ChunkBuilder::append(format::RecordType type, bool is_event, TimeNs t) {
-  ByteWriter w(payload_);
-  w.varint(static_cast<std::uint8_t>(type));
-  w.varint(body_.size());
-  w.bytes(body_.data(), body_.size());
+  append_record(payload_, type, body_.data(), body_.size());
   ++records_;
   (void)is_event;
   (void)t;

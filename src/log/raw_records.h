@@ -1,6 +1,8 @@
 // The writer's in-memory record layout: what a producer copies into its ThreadBuffer on the hot path
-// and the background thread decodes again to encode the file format. Not part of the file format;
-// fixed-size structs so that the hot path is a handful of stores and one memcpy. Internal to cramq_log.
+// and the background thread reads back to encode the file format (record_codec.h). Not part of the
+// file format; fixed-size structs so that the hot path is a handful of stores and one memcpy. A record
+// of records.h that is trivially copyable is its own raw form; the structs below are for those that
+// are not (a list or text follows the struct, or a Pose made of Eigen types). Internal to cramq_log.
 #pragma once
 
 #include <cstdint>
@@ -20,24 +22,6 @@ struct RawHeader {
   std::uint64_t defs;
 };
 
-struct RawTaskBegin {
-  TaskId task;
-  TaskId parent;
-  TimeNs t;
-  SymbolId name;
-  TermId goal;
-};
-struct RawTaskStatus {
-  TaskId task;
-  TimeNs t;
-  std::uint8_t status;
-};
-struct RawTaskEnd {
-  TaskId task;
-  TimeNs t;
-  TermId result;
-  std::uint8_t outcome;
-};
 struct RawFailure {  // followed by `count` FailureAttribute
   FailureId failure;
   TaskId task;
@@ -45,40 +29,15 @@ struct RawFailure {  // followed by `count` FailureAttribute
   SymbolId class_name;
   std::uint32_t count;
 };
-struct RawFluent {
-  TimeNs t;
-  SymbolId fluent;
-  TermId value;
-};
 struct RawDesignatorCreate {  // followed by `count` TermId
   DesignatorId designator;
   TimeNs t;
   std::uint32_t count;
   std::uint8_t type;
 };
-struct RawDesignatorProperty {
-  DesignatorId designator;
+struct RawPose {  // encoded as it is: the fields of PoseSample, the pose as its components
   TimeNs t;
-  TermId property;
-  std::uint8_t asserted;
-};
-struct RawDesignatorEquate {
-  DesignatorId designator;
-  DesignatorId previous;
-  TimeNs t;
-};
-struct RawDesignatorResolve {
-  DesignatorId designator;
-  TimeNs t;
-  TermId value;
-};
-struct RawTermEvent {  // occasion begin / end, event
-  TimeNs t;
-  TermId term;
-};
-struct RawPose {
-  TimeNs t;
-  double v[format::kPoseComponents];  // x y z qw qx qy qz
+  double pose[format::kPoseComponents];  // x y z qw qx qy qz
   SymbolId frame;
 };
 struct RawAnnotation {  // followed by `length` bytes of text

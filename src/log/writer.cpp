@@ -21,6 +21,8 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -30,6 +32,7 @@
 #include "file_sink.h"
 #include "json_scan.h"
 #include "raw_records.h"
+#include "record_codec.h"
 #include "thread_buffer.h"
 #include "utf8_cut.h"
 #include "writer_testing.h"
@@ -37,7 +40,6 @@
 namespace cramq::log {
 namespace {
 
-using detail::ByteWriter;
 using detail::RawHeader;
 using format::RecordType;
 
@@ -136,37 +138,19 @@ class WriterImpl final : public Writer {
   }
   TermId atom(std::string_view name) override {
     std::lock_guard lock(intern_mu_);
-    SymbolId s = symbol_locked(name);
-    key_.clear();
-    ByteWriter w(key_);
-    w.u8(static_cast<std::uint8_t>(TermKind::kAtom));
-    w.varint(s);
-    return term_locked({1, 1});
+    return atom_locked(name);
   }
   TermId integer(std::int64_t value) override {
     std::lock_guard lock(intern_mu_);
-    key_.clear();
-    ByteWriter w(key_);
-    w.u8(static_cast<std::uint8_t>(TermKind::kInteger));
-    w.svarint(value);
-    return term_locked({1, 1});
+    return integer_locked(value);
   }
   TermId real(double value) override {
     std::lock_guard lock(intern_mu_);
-    key_.clear();
-    ByteWriter w(key_);
-    w.u8(static_cast<std::uint8_t>(TermKind::kFloat));
-    w.f64(value);
-    return term_locked({1, 1});
+    return real_locked(value);
   }
   TermId string(std::string_view value) override {
     std::lock_guard lock(intern_mu_);
-    key_.clear();
-    ByteWriter w(key_);
-    w.u8(static_cast<std::uint8_t>(TermKind::kString));
-    value = detail::utf8_prefix(value, format::kMaxSymbolBytes);
-    w.bytes(value.data(), value.size());
-    return term_locked({1, 1});
+    return string_locked(value);
   }
   TermId compound(std::string_view functor, std::span<const TermId> args) override {
     std::lock_guard lock(intern_mu_);
@@ -174,11 +158,7 @@ class WriterImpl final : public Writer {
   }
   TermId designator_ref(DesignatorId designator) override {
     std::lock_guard lock(intern_mu_);
-    key_.clear();
-    ByteWriter w(key_);
-    w.u8(static_cast<std::uint8_t>(TermKind::kDesignator));
-    w.varint(designator);
-    return term_locked({1, 1});
+    return designator_locked(designator);
   }
   TermId pose_term(const Pose& pose) override {
     std::lock_guard lock(intern_mu_);
@@ -196,13 +176,13 @@ class WriterImpl final : public Writer {
 
   // ---------------- hot path ----------------
   void task_begin(TaskId task, TaskId parent, SymbolId name, TermId goal, TimeNs t) override {
-    emit(RecordType::kTaskBegin, detail::RawTaskBegin{task, parent, t, name, goal});
+    emit(TaskBegin{task, parent, name, goal, t});
   }
   void task_status(TaskId task, TaskStatus status, TimeNs t) override {
-    emit(RecordType::kTaskStatus, detail::RawTaskStatus{task, t, static_cast<std::uint8_t>(status)});
+    emit(TaskStatusChange{task, status, t});
   }
   void task_end(TaskId task, TaskStatus outcome, TermId result, TimeNs t) override {
-    emit(RecordType::kTaskEnd, detail::RawTaskEnd{task, t, result, static_cast<std::uint8_t>(outcome)});
+    emit(TaskEnd{task, outcome, result, t});
   }
   void failure(FailureId failure, TaskId task, SymbolId class_name,
                std::span<const FailureAttribute> attributes, TimeNs t) override {
@@ -210,9 +190,7 @@ class WriterImpl final : public Writer {
     emit(RecordType::kFailure, detail::RawFailure{failure, task, t, class_name, n}, attributes.data(),
          n * sizeof(FailureAttribute));
   }
-  void fluent(SymbolId fluent, TermId value, TimeNs t) override {
-    emit(RecordType::kFluentChange, detail::RawFluent{t, fluent, value});
-  }
+  void fluent(SymbolId fluent, TermId value, TimeNs t) override { emit(FluentChange{fluent, value, t}); }
   void designator_create(DesignatorId designator, DesignatorType type, std::span<const TermId> properties,
                          TimeNs t) override {
     auto n = static_cast<std::uint32_t>(std::min(properties.size(), format::kMaxListItems));
@@ -221,22 +199,17 @@ class WriterImpl final : public Writer {
          n * sizeof(TermId));
   }
   void designator_property(DesignatorId designator, TermId property, bool asserted, TimeNs t) override {
-    emit(RecordType::kDesignatorProperty,
-         detail::RawDesignatorProperty{designator, t, property, static_cast<std::uint8_t>(asserted ? 1 : 0)});
+    emit(DesignatorProperty{designator, property, asserted, t});
   }
   void designator_equate(DesignatorId designator, DesignatorId previous, TimeNs t) override {
-    emit(RecordType::kDesignatorEquate, detail::RawDesignatorEquate{designator, previous, t});
+    emit(DesignatorEquate{designator, previous, t});
   }
   void designator_resolve(DesignatorId designator, TermId value, TimeNs t) override {
-    emit(RecordType::kDesignatorResolve, detail::RawDesignatorResolve{designator, t, value});
+    emit(DesignatorResolve{designator, value, t});
   }
-  void occasion_begin(TermId occasion, TimeNs t) override {
-    emit(RecordType::kOccasionBegin, detail::RawTermEvent{t, occasion});
-  }
-  void occasion_end(TermId occasion, TimeNs t) override {
-    emit(RecordType::kOccasionEnd, detail::RawTermEvent{t, occasion});
-  }
-  void event(TermId event, TimeNs t) override { emit(RecordType::kEvent, detail::RawTermEvent{t, event}); }
+  void occasion_begin(TermId occasion, TimeNs t) override { emit(OccasionBegin{occasion, t}); }
+  void occasion_end(TermId occasion, TimeNs t) override { emit(OccasionEnd{occasion, t}); }
+  void event(TermId event, TimeNs t) override { emit(EventOccurred{event, t}); }
   void pose(SymbolId frame, TimeNs t, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) override {
     // #14 item 3: a NaN or infinite component cannot be stored or compared downstream; the sample is
     // not logged and is counted (WriterStats::values_rejected), the log goes on.
@@ -330,6 +303,13 @@ class WriterImpl final : public Writer {
 
  private:
   // ---------- hot path ----------
+  // A record that is trivially copyable is its own raw form (the others have one in raw_records.h).
+  template <typename T>
+  void emit(const T& record) {
+    static_assert(std::is_trivially_copyable_v<T> && detail::kIsEvent<T>);
+    emit(detail::kRecordType<T>, record);
+  }
+
   template <typename Raw>
   void emit(RecordType type, const Raw& raw, const void* extra = nullptr, std::size_t extra_bytes = 0) {
     if (state_.load(std::memory_order_relaxed) != static_cast<int>(State::kRunning)) return;
@@ -450,14 +430,12 @@ class WriterImpl final : public Writer {
   // records (type, length, body) in interning order, from defs_cursor_ on.
   Status encode_definitions(std::uint64_t count) {
     detail::ByteReader r(defs_.data() + defs_cursor_, defs_.size() - defs_cursor_);
-    while (defs_written_ < count && !r.at_end()) {
-      auto type = static_cast<RecordType>(r.u8());
-      std::uint64_t len = r.varint();
+    detail::RecordFrame frame;
+    while (defs_written_ < count && !r.at_end() && detail::read_record_frame(r, frame)) {
       CRAMQ_RETURN_IF_ERROR(chunks_.make_room());
       std::vector<std::uint8_t>& body = chunks_.body();
-      body.insert(body.end(), r.position(), r.position() + len);
-      r.skip(len);
-      chunks_.append(type, false, 0);
+      body.insert(body.end(), frame.body, frame.body + frame.size);
+      chunks_.append(static_cast<RecordType>(frame.type), false, 0);
       ++defs_written_;
     }
     defs_cursor_ = static_cast<std::size_t>(r.position() - defs_.data());
@@ -486,134 +464,66 @@ class WriterImpl final : public Writer {
     return r;
   }
 
-  void encode_event(RecordType type, const std::uint8_t* raw) {
-    ByteWriter w(chunks_.body());
-    TimeNs t = 0;
-    switch (type) {
-      case RecordType::kTaskBegin: {
-        auto r = load<detail::RawTaskBegin>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.task);
-        w.varint(r.parent);
-        w.varint(r.name);
-        w.varint(r.goal);
-        break;
+  // The records with a raw form of their own (raw_records.h), rebuilt in reused scratch records so
+  // that encoding does not allocate once warm.
+  const Failure& from_raw(const std::uint8_t* raw, Failure& e) {
+    auto r = load<detail::RawFailure>(raw);
+    e.failure = r.failure;
+    e.task = r.task;
+    e.class_name = r.class_name;
+    e.t = r.t;
+    e.attributes.resize(r.count);
+    std::memcpy(e.attributes.data(), raw + sizeof r, r.count * sizeof(FailureAttribute));
+    return e;
+  }
+  const DesignatorCreate& from_raw(const std::uint8_t* raw, DesignatorCreate& e) {
+    auto r = load<detail::RawDesignatorCreate>(raw);
+    e.designator = r.designator;
+    e.type = static_cast<DesignatorType>(r.type);
+    e.t = r.t;
+    e.properties.resize(r.count);
+    std::memcpy(e.properties.data(), raw + sizeof r, r.count * sizeof(TermId));
+    return e;
+  }
+  const Annotation& from_raw(const std::uint8_t* raw, Annotation& e) {
+    auto r = load<detail::RawAnnotation>(raw);
+    e.key = r.key;
+    e.t = r.t;
+    e.text.assign(reinterpret_cast<const char*>(raw + sizeof r), r.length);
+    return e;
+  }
+
+  template <typename T>
+  void encode_as(const std::uint8_t* raw) {
+    if constexpr (detail::kIsEvent<T>) {
+      if constexpr (std::is_trivially_copyable_v<T>) {
+        encode<T>(load<T>(raw));
+      } else if constexpr (std::is_same_v<T, PoseSample>) {
+        encode<T>(load<detail::RawPose>(raw));  // the bulk of a log: no conversion
+      } else {
+        encode<T>(from_raw(raw, std::get<T>(scratch_)));
       }
-      case RecordType::kTaskStatus: {
-        auto r = load<detail::RawTaskStatus>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.task);
-        w.u8(r.status);
-        break;
-      }
-      case RecordType::kTaskEnd: {
-        auto r = load<detail::RawTaskEnd>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.task);
-        w.u8(r.outcome);
-        w.varint(r.result);
-        break;
-      }
-      case RecordType::kFailure: {
-        auto r = load<detail::RawFailure>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.failure);
-        w.varint(r.task);
-        w.varint(r.class_name);
-        w.varint(r.count);
-        const std::uint8_t* a = raw + sizeof r;
-        for (std::uint32_t i = 0; i < r.count; ++i) {
-          auto attr = load<FailureAttribute>(a + i * sizeof(FailureAttribute));
-          w.varint(attr.name);
-          w.varint(attr.value);
-        }
-        break;
-      }
-      case RecordType::kFluentChange: {
-        auto r = load<detail::RawFluent>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.fluent);
-        w.varint(r.value);
-        break;
-      }
-      case RecordType::kDesignatorCreate: {
-        auto r = load<detail::RawDesignatorCreate>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.designator);
-        w.u8(r.type);
-        w.varint(r.count);
-        const std::uint8_t* a = raw + sizeof r;
-        for (std::uint32_t i = 0; i < r.count; ++i) w.varint(load<TermId>(a + i * sizeof(TermId)));
-        break;
-      }
-      case RecordType::kDesignatorProperty: {
-        auto r = load<detail::RawDesignatorProperty>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.designator);
-        w.varint(r.property);
-        w.u8(r.asserted);
-        break;
-      }
-      case RecordType::kDesignatorEquate: {
-        auto r = load<detail::RawDesignatorEquate>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.designator);
-        w.varint(r.previous);
-        break;
-      }
-      case RecordType::kDesignatorResolve: {
-        auto r = load<detail::RawDesignatorResolve>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.designator);
-        w.varint(r.value);
-        break;
-      }
-      case RecordType::kOccasionBegin:
-      case RecordType::kOccasionEnd:
-      case RecordType::kEvent: {
-        auto r = load<detail::RawTermEvent>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.term);
-        break;
-      }
-      case RecordType::kPoseSample: {
-        auto r = load<detail::RawPose>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.frame);
-        detail::PoseHistory& history = chunks_.poses()[r.frame];
-        std::array<std::uint64_t, format::kPoseComponents> bits;
-        for (std::size_t i = 0; i < bits.size(); ++i) {
-          bits[i] = detail::double_bits(r.v[i]);
-          w.svarint(static_cast<std::int64_t>(bits[i] - history.predict(i)));
-        }
-        history.push(bits);
-        break;
-      }
-      case RecordType::kAnnotation: {
-        auto r = load<detail::RawAnnotation>(raw);
-        t = r.t;
-        w.svarint(chunks_.event_delta(t));
-        w.varint(r.key);
-        w.bytes(raw + sizeof r, r.length);
-        break;
-      }
-      default:
-        return;  // not produced by emit()
     }
-    chunks_.append(type, true, t);
-    ++type_counts_[static_cast<std::size_t>(type)];
+  }
+
+  template <typename T, typename R>
+  void encode(const R& e) {
+    detail::encode_event<T>(chunks_.body(), chunks_.event_delta(e.t), chunks_.poses(), e);
+    chunks_.append(detail::kRecordType<T>, true, e.t);
+    ++type_counts_[static_cast<std::size_t>(detail::kRecordType<T>)];
     events_.fetch_add(1, std::memory_order_relaxed);
+  }
+
+  using EncodeFn = void (WriterImpl::*)(const std::uint8_t*);
+  template <std::size_t... I>
+  static constexpr std::array<EncodeFn, sizeof...(I)> encoders(std::index_sequence<I...>) {
+    return {&WriterImpl::encode_as<std::variant_alternative_t<I, Record>>...};
+  }
+
+  void encode_event(RecordType type, const std::uint8_t* raw) {
+    static constexpr auto kEncoders = encoders(std::make_index_sequence<std::variant_size_v<Record>>{});
+    const std::size_t index = static_cast<std::size_t>(type) - format::kRecordTypeOfVariantIndexOffset;
+    if (index < kEncoders.size()) (this->*kEncoders[index])(raw);
   }
 
   // ---------- interning (intern_mu_ held) ----------
@@ -624,19 +534,14 @@ class WriterImpl final : public Writer {
     auto id = static_cast<SymbolId>(symbols_.size() + 1);
     symbols_.emplace(std::string(text), id);
     defs_interned_.store(defs_interned_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-    ByteWriter w(pending_defs_);
-    w.u8(static_cast<std::uint8_t>(RecordType::kSymbolDef));
-    ByteWriter idw(scratch_);
-    scratch_.clear();
-    idw.varint(id);
-    w.varint(scratch_.size() + text.size());
-    w.bytes(scratch_.data(), scratch_.size());
-    w.bytes(text.data(), text.size());
+    detail::append_symbol_def(pending_defs_, id, text);
     return id;
   }
 
-  // Interns the term whose kind and fields are in key_.
+  // Interns the term whose kind and fields are in key_def_ (the fields its kind uses).
   TermId term_locked(TermInfo info) {
+    key_.clear();
+    detail::encode_term_key(key_, key_def_);
     std::string key(reinterpret_cast<const char*>(key_.data()), key_.size());
     auto it = terms_.find(key);
     if (it != terms_.end()) return it->second;
@@ -644,15 +549,35 @@ class WriterImpl final : public Writer {
     terms_.emplace(std::move(key), id);
     term_info_.push_back(info);
     defs_interned_.store(defs_interned_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-    scratch_.clear();
-    ByteWriter idw(scratch_);
-    idw.varint(id);
-    ByteWriter w(pending_defs_);
-    w.u8(static_cast<std::uint8_t>(RecordType::kTermDef));
-    w.varint(scratch_.size() + key_.size());
-    w.bytes(scratch_.data(), scratch_.size());
-    w.bytes(key_.data(), key_.size());
+    detail::append_term_def(pending_defs_, id, key_);
     return id;
+  }
+
+  TermId atom_locked(std::string_view name) {
+    SymbolId s = symbol_locked(name);
+    key_def_.kind = TermKind::kAtom;
+    key_def_.symbol = s;
+    return term_locked({1, 1});
+  }
+  TermId integer_locked(std::int64_t value) {
+    key_def_.kind = TermKind::kInteger;
+    key_def_.int_value = value;
+    return term_locked({1, 1});
+  }
+  TermId real_locked(double value) {
+    key_def_.kind = TermKind::kFloat;
+    key_def_.float_value = value;
+    return term_locked({1, 1});
+  }
+  TermId string_locked(std::string_view value) {
+    key_def_.kind = TermKind::kString;
+    key_def_.text.assign(detail::utf8_prefix(value, format::kMaxSymbolBytes));
+    return term_locked({1, 1});
+  }
+  TermId designator_locked(DesignatorId designator) {
+    key_def_.kind = TermKind::kDesignator;
+    key_def_.int_value = static_cast<std::int64_t>(designator);
+    return term_locked({1, 1});
   }
 
   TermId compound_locked(std::string_view functor, std::span<const TermId> args) {
@@ -665,12 +590,9 @@ class WriterImpl final : public Writer {
     }
     if (info.depth > format::kMaxTermDepth || info.nodes > format::kMaxTermNodes) return kNoTerm;
     SymbolId f = symbol_locked(functor);
-    key_.clear();
-    ByteWriter w(key_);
-    w.u8(static_cast<std::uint8_t>(TermKind::kCompound));
-    w.varint(f);
-    w.varint(args.size());
-    for (TermId a : args) w.varint(a);
+    key_def_.kind = TermKind::kCompound;
+    key_def_.symbol = f;
+    key_def_.args.assign(args.begin(), args.end());
     return term_locked(info);
   }
 
@@ -679,45 +601,24 @@ class WriterImpl final : public Writer {
       values_rejected_.fetch_add(1, std::memory_order_relaxed);
       return kNoTerm;
     }
-    key_.clear();
-    ByteWriter w(key_);
-    w.u8(static_cast<std::uint8_t>(TermKind::kPose));
-    const Eigen::Quaterniond& q = pose.orientation;
-    for (double v : {pose.position.x(), pose.position.y(), pose.position.z(), q.w(), q.x(), q.y(), q.z()})
-      w.f64(v);
+    key_def_.kind = TermKind::kPose;
+    key_def_.pose = pose;
     return term_locked({1, 1});
   }
 
   TermId term_tree_locked(const Term& t, std::uint32_t depth) {
     if (depth > format::kMaxTermDepth) return kNoTerm;
-    key_.clear();
-    ByteWriter w(key_);
     switch (t.kind()) {
-      case TermKind::kAtom: {
-        SymbolId s = symbol_locked(t.name());
-        key_.clear();
-        w.u8(static_cast<std::uint8_t>(TermKind::kAtom));
-        w.varint(s);
-        return term_locked({1, 1});
-      }
+      case TermKind::kAtom:
+        return atom_locked(t.name());
       case TermKind::kInteger:
-        w.u8(static_cast<std::uint8_t>(TermKind::kInteger));
-        w.svarint(t.int_value());
-        return term_locked({1, 1});
+        return integer_locked(t.int_value());
       case TermKind::kFloat:
-        w.u8(static_cast<std::uint8_t>(TermKind::kFloat));
-        w.f64(t.float_value());
-        return term_locked({1, 1});
-      case TermKind::kString: {
-        w.u8(static_cast<std::uint8_t>(TermKind::kString));
-        std::string_view text = detail::utf8_prefix(t.name(), format::kMaxSymbolBytes);
-        w.bytes(text.data(), text.size());
-        return term_locked({1, 1});
-      }
+        return real_locked(t.float_value());
+      case TermKind::kString:
+        return string_locked(t.name());
       case TermKind::kDesignator:
-        w.u8(static_cast<std::uint8_t>(TermKind::kDesignator));
-        w.varint(t.designator_id());
-        return term_locked({1, 1});
+        return designator_locked(t.designator_id());
       case TermKind::kPose:
         return pose_locked(t.pose_value());
       case TermKind::kCompound: {
@@ -765,9 +666,9 @@ class WriterImpl final : public Writer {
   std::unordered_map<std::string, SymbolId, StringHash, std::equal_to<>> symbols_;
   std::unordered_map<std::string, TermId> terms_;
   std::vector<TermInfo> term_info_;
-  std::vector<std::uint8_t> pending_defs_;
-  std::vector<std::uint8_t> key_;
-  std::vector<std::uint8_t> scratch_;
+  std::vector<std::uint8_t> pending_defs_;  // framed definition records, in interning order
+  TermDef key_def_{};                       // the term being interned
+  std::vector<std::uint8_t> key_;           // key_def_'s key (encode_term_key)
 
   mutable std::mutex mu_;  // guards the fields below, and the condition variables
   std::condition_variable cv_;
@@ -788,6 +689,8 @@ class WriterImpl final : public Writer {
   std::size_t defs_cursor_ = 0;     // defs_ before this is written
   std::uint64_t defs_written_ = 0;  // definitions encoded so far
   std::array<std::uint64_t, format::kLastKnownType + 1> type_counts_{};
+  // The records rebuilt from their raw forms (from_raw), reused.
+  std::tuple<Failure, DesignatorCreate, Annotation> scratch_{};
   bool status_ok_cached_ = true;
 
   std::atomic<std::uint64_t> events_{0};
