@@ -14,6 +14,7 @@
 #include "bytes.h"
 #include "crc32c.h"
 #include "json_scan.h"
+#include "record_codec.h"
 
 namespace cramq::log::detail {
 namespace {
@@ -380,12 +381,10 @@ Status ChunkReader::use_chunk(const ChunkHeader& h, Chunk& chunk, bool& got) {
 void ChunkReader::count_records(const ChunkHeader& h, const std::uint8_t* data, std::size_t len) {
   ByteReader r(data, len);
   std::uint64_t n = 0;
+  RecordFrame frame;
   while (r.remaining() > 0) {
-    std::uint64_t type = r.varint();
-    std::uint64_t body = r.varint();
-    if (!r.ok() || body > r.remaining()) return;  // malformed: the record decoder reports it
-    r.skip(static_cast<std::size_t>(body));
-    if (type < type_counts_.size()) ++type_counts_[type];
+    if (!read_record_frame(r, frame)) return;  // malformed: the record decoder reports it
+    if (frame.type < type_counts_.size()) ++type_counts_[frame.type];
     ++n;
   }
   if (n != h.records) {

@@ -14,6 +14,7 @@
 #include "cramq/log/format.h"
 #include "cramq/log/reader.h"
 #include "crc32c.h"
+#include "record_codec.h"
 
 namespace {
 
@@ -37,13 +38,8 @@ void append_chunk(std::vector<std::uint8_t>& file, const std::uint8_t* payload, 
   // The record count is left to the framing walk: count varint pairs as the writer would have.
   detail::ByteReader r(payload, n);
   std::uint32_t records = 0;
-  while (r.remaining() > 0) {
-    (void)r.varint();
-    std::uint64_t len = r.varint();
-    if (!r.ok() || len > r.remaining()) break;
-    r.skip(static_cast<std::size_t>(len));
-    ++records;
-  }
+  detail::RecordFrame frame;
+  while (r.remaining() > 0 && detail::read_record_frame(r, frame)) ++records;
   detail::store_u32(h + format::kChunkRecordCountOffset, records);
   detail::store_u64(h + format::kChunkSequenceOffset, seq);
   detail::store_u32(h + format::kChunkPayloadCrcOffset, detail::crc32c(payload, n));

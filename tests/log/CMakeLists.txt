@@ -1,6 +1,6 @@
 cramq_add_test(NAME log_tests
   SOURCES round_trip_test.cpp damage_test.cpp crash_test.cpp jsonl_test.cpp reliability_test.cpp fault_injection_test.cpp
-    content_chunks_test.cpp threaded_reader_test.cpp episode_clock_test.cpp
+    content_chunks_test.cpp threaded_reader_test.cpp episode_clock_test.cpp record_codec_test.cpp
   LIBS cramq_log
   LABELS log)
 # The damage tests build bytes with the library's own CRC and field helpers.
