@@ -1,12 +1,17 @@
-// Scans of JSON text before (or instead of) a parser: how deeply it nests, and integer literals that
-// no 64-bit integer holds. nlohmann's parser is iterative but dump() and the tree walks are recursive,
-// so a text nested 200,000 deep (400 KB, well under the metadata limit) would overflow the stack; and
-// the parser silently makes a float of -9223372036854775809. Internal to cramq_log; used by the reader
-// (header metadata), the writer and `convert` (every line).
+// Scans of JSON text before (or instead of) a parser: how deeply it nests, integer literals that no
+// 64-bit integer holds, and where in a line a value is (for messages: the parser keeps no positions).
+// nlohmann's parser is iterative but dump() and the tree walks are recursive, so a text nested 200,000 deep
+// (400 KB, well under the metadata limit) would overflow the stack; and the parser silently makes a float of
+// -9223372036854775809. Internal to cramq_log; used by the reader (header metadata), the writer and `convert`
+// (every line).
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace cramq::log::detail {
 
@@ -81,6 +86,109 @@ inline std::size_t json_integer_out_of_range(std::string_view text) {
     return end == i ? i : end - 1;
   });
   return column;
+}
+
+// The message for an integer literal that the field it is in cannot hold (times and term integers are
+// int64, ids uint64; a literal outside both is refused before parsing), the same wherever it is found.
+inline std::string integer_out_of_range(std::string_view literal) {
+  return "integer " + std::string(literal) + " is out of range";
+}
+
+// One step of a path into a JSON value: an object key or an array index.
+struct JsonStep {
+  std::string key;
+  std::size_t index = 0;
+  bool is_index = false;
+};
+
+namespace json_scan_internal {
+
+inline std::size_t skip_space(std::string_view t, std::size_t i) {
+  while (i < t.size() && (t[i] == ' ' || t[i] == '\t' || t[i] == '\r' || t[i] == '\n')) ++i;
+  return i;
+}
+// `i` at an opening quote: the index after the closing one.
+inline std::size_t skip_string(std::string_view t, std::size_t i) {
+  for (++i; i < t.size(); ++i) {
+    if (t[i] == '\\') {
+      ++i;
+    } else if (t[i] == '"') {
+      return i + 1;
+    }
+  }
+  return t.size();
+}
+// `i` at the start of a value: the index after it. Iterative, whatever the nesting.
+inline std::size_t skip_value(std::string_view t, std::size_t i) {
+  if (i >= t.size()) return i;
+  if (t[i] == '"') return skip_string(t, i);
+  if (t[i] != '{' && t[i] != '[') {
+    while (i < t.size() && t[i] != ',' && t[i] != '}' && t[i] != ']' && t[i] != ' ' && t[i] != '\t' &&
+           t[i] != '\r' && t[i] != '\n') {
+      ++i;
+    }
+    return i;
+  }
+  std::size_t depth = 0;
+  while (i < t.size()) {
+    char c = t[i];
+    if (c == '"') {
+      i = skip_string(t, i);
+      continue;
+    }
+    if (c == '{' || c == '[') ++depth;
+    if ((c == '}' || c == ']') && --depth == 0) return i + 1;
+    ++i;
+  }
+  return i;
+}
+// The text of the key string at [begin, end), escapes decoded.
+inline std::string key_text(std::string_view t, std::size_t begin, std::size_t end) {
+  std::string_view raw = t.substr(begin + 1, end - begin - 2);
+  if (raw.find('\\') == std::string_view::npos) return std::string(raw);
+  auto j = nlohmann::json::parse(t.substr(begin, end - begin), nullptr, /*allow_exceptions=*/false);
+  return j.is_string() ? j.get<std::string>() : std::string(raw);
+}
+
+}  // namespace json_scan_internal
+
+// The 1-based byte column in `text` (one line of valid JSON) of the value at `path`, or of its last
+// key itself when `key_column`; a key that occurs more than once in its object is taken at its
+// `occurrence`-th time in the last step, its first elsewhere. 0 when the path is not in the text.
+inline std::size_t json_column(std::string_view text, const std::vector<JsonStep>& path,
+                               std::size_t occurrence = 1, bool key_column = false) {
+  using namespace json_scan_internal;
+  std::size_t pos = skip_space(text, 0);
+  for (std::size_t s = 0; s < path.size(); ++s) {
+    const JsonStep& step = path[s];
+    const bool last = s + 1 == path.size();
+    const char open = step.is_index ? '[' : '{';
+    if (pos >= text.size() || text[pos] != open) return 0;
+    ++pos;
+    std::size_t seen = 0;
+    for (std::size_t k = 0;; ++k) {
+      pos = skip_space(text, pos);
+      if (pos >= text.size() || text[pos] == ']' || text[pos] == '}') return 0;
+      std::size_t key_at = pos;
+      bool match;
+      if (step.is_index) {
+        match = k == step.index;
+      } else {
+        std::size_t key_end = skip_string(text, pos);
+        match = key_text(text, pos, key_end) == step.key && (!last || ++seen == occurrence);
+        pos = skip_space(text, key_end);
+        if (pos >= text.size() || text[pos] != ':') return 0;
+        pos = skip_space(text, pos + 1);
+      }
+      if (match) {
+        if (last) return (key_column && !step.is_index ? key_at : pos) + 1;
+        break;
+      }
+      pos = skip_space(text, skip_value(text, pos));
+      if (pos < text.size() && text[pos] == ',') ++pos;
+    }
+  }
+  return pos + 1;
 }
 
 }  // namespace cramq::log::detail

@@ -4,129 +4,260 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 #include <optional>
 #include <random>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "cramq/log/format.h"
 #include "cramq/log/jsonl.h"
 #include "json_scan.h"
+#include "record_codec.h"
 
 namespace cramq::log {
 namespace {
 
 using Json = nlohmann::ordered_json;
 
-// Field access with messages that name the field; the first failure is kept in error_.
-class Fields {
- public:
-  Fields(const Json& j, Writer& w) : j_(j), w_(w) {}
-  bool ok() const { return error_.empty(); }
-  const std::string& error() const { return error_; }
+// A bad line: what is wrong, and where (the field it is about, to give its column).
+struct LineError {
+  std::string message;
+  std::vector<detail::JsonStep> path;  // empty: the line as a whole (no column)
+  bool at_key = false;                 // the column of the last key itself, its `occurrence`-th
+  std::size_t occurrence = 1;
+};
 
-  const Json* get(const char* name) {
-    if (!ok()) return nullptr;
-    auto it = j_.find(name);
-    if (it == j_.end()) {
-      fail(std::string("missing field \"") + name + "\"");
-      return nullptr;
-    }
-    return &*it;
+// The JSON Lines side of record_codec.h's layouts: reads each field of an event by the name its layout
+// gives it, interning symbols and terms through the writer, and keeps the first error with the field's
+// path. `path` is where the object this reads is in the line; a field named nullptr is that value
+// itself (a list element).
+class JsonDecoder {
+ public:
+  JsonDecoder(const Json& j, Writer& w, LineError& error, std::vector<detail::JsonStep> path = {})
+      : j_(j), w_(w), error_(error), path_(std::move(path)) {}
+  bool ok() const { return error_.message.empty(); }
+
+  void id(const char* name, std::uint64_t& v) {
+    v = unsigned_id(name);
+    if (ok() && v == 0) fail(name, shown(name) + " must not be 0 (0 means none)");
   }
-  std::uint64_t id(const char* name) {
-    const Json* v = get(name);
-    if (v == nullptr) return 0;
-    if (!v->is_number_unsigned())
-      return fail(std::string("\"") + name + "\" must be a non-negative integer"), 0;
-    return v->get<std::uint64_t>();
+  void id_or_none(const char* name, std::uint64_t& v) { v = unsigned_id(name); }
+  void symbol(const char* name, SymbolId& v) {
+    const Json* x = string_field(name);
+    if (x != nullptr) v = w_.symbol(x->get_ref<const std::string&>());
   }
-  // #14 item 21: an entity's own id; 0 means "none" in the format (docs/log-format.md, "Ids").
-  std::uint64_t nonzero_id(const char* name) {
-    std::uint64_t id_value = id(name);
-    if (ok() && id_value == 0) fail(std::string("\"") + name + "\" must not be 0 (0 means none)");
-    return id_value;
-  }
-  TimeNs time() {
-    const Json* v = get("t");
-    if (v == nullptr) return 0;
-    if (!v->is_number_integer() ||
-        (v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX))) {
-      return fail("\"t\" must be an integer (nanoseconds)"), 0;
-    }
-    return v->get<std::int64_t>();
-  }
-  SymbolId symbol(const char* name) {
-    const Json* v = get(name);
-    if (v == nullptr) return 0;
-    if (!v->is_string()) return fail(std::string("\"") + name + "\" must be a string"), 0;
-    return w_.symbol(v->get_ref<const std::string&>());
-  }
-  std::string text(const char* name) {
-    const Json* v = get(name);
-    if (v == nullptr) return {};
-    if (!v->is_string()) return fail(std::string("\"") + name + "\" must be a string"), std::string();
-    return v->get<std::string>();
-  }
-  bool boolean(const char* name) {
-    const Json* v = get(name);
-    if (v == nullptr) return false;
-    if (!v->is_boolean()) return fail(std::string("\"") + name + "\" must be true or false"), false;
-    return v->get<bool>();
-  }
-  TermId term_json(const Json& v, const std::string& what, bool nullable) {
-    if (v.is_null()) {
-      if (!nullable) fail(what + " must not be null");
-      return kNoTerm;
-    }
-    auto t = term_from_json(v);
-    if (!t.is_ok()) return fail(what + ": " + t.status().message()), kNoTerm;
-    TermId id = w_.term(*t);
-    if (id == kNoTerm) {
-      fail(what +
-           ": term too deep or too large for the log format, or a pose with a NaN or infinite component");
-    }
-    return id;
-  }
-  TermId term(const char* name, bool nullable = false) {
-    const Json* v = get(name);
-    if (v == nullptr) return kNoTerm;
-    return term_json(*v, std::string("\"") + name + "\"", nullable);
-  }
-  TaskStatus status(const char* name, bool final_only) {
-    std::string s = text(name);
-    if (!ok()) return TaskStatus::kDone;
-    for (int k = 1; k <= 5; ++k) {
-      auto st = static_cast<TaskStatus>(k);
-      if (s == task_status_name(st)) {
-        if (final_only && k < 3) break;
-        return st;
+  void term(const char* name, TermId& v) { v = term_field(name, false); }
+  void term_or_none(const char* name, TermId& v) { v = term_field(name, true); }
+  void status(const char* name, TaskStatus& v) { v = status_field(name, false); }
+  void outcome(const char* name, TaskStatus& v) { v = status_field(name, true); }
+  void designator_type(const char* name, DesignatorType& v) {
+    const Json* x = string_field(name);
+    if (x == nullptr) return;
+    const std::string& text = x->get_ref<const std::string&>();
+    for (auto type : {DesignatorType::kObject, DesignatorType::kLocation, DesignatorType::kAction}) {
+      if (text == designator_type_name(type)) {
+        v = type;
+        return;
       }
     }
-    fail(std::string("\"") + name + "\" must be one of " +
-         (final_only ? "Done, Failed, Evaporated" : "Created, Active, Done, Failed, Evaporated") +
-         ", not \"" + s + "\"");
-    return TaskStatus::kDone;
+    fail(name, shown(name) + " must be object, location or action, not \"" + text + "\"");
   }
-  const Json* array(const char* name) {
-    const Json* v = get(name);
-    if (v != nullptr && !v->is_array()) {
-      fail(std::string("\"") + name + "\" must be an array");
-      return nullptr;
+  void flag(const char* name, bool& v) {
+    const Json* x = get(name);
+    if (x == nullptr) return;
+    if (!x->is_boolean()) return fail(name, shown(name) + " must be true or false");
+    v = x->get<bool>();
+  }
+  template <typename Item, typename F>
+  void list(const char* name, std::vector<Item>& items, F item) {
+    const Json* a = get(name);
+    if (a == nullptr) return;
+    if (!a->is_array()) return fail(name, shown(name) + " must be an array");
+    items.clear();
+    std::size_t i = 0;
+    for (const Json& x : *a) {
+      std::vector<detail::JsonStep> element = path_;
+      element.push_back({name, 0, false});
+      element.push_back({"", i++, true});
+      JsonDecoder sub(x, w_, error_, std::move(element));
+      item(sub, items.emplace_back());
+      if (!ok()) return;
     }
-    return v;
   }
-  void fail(std::string message) {
-    if (error_.empty()) error_ = std::move(message);
+  void pose_residuals(const char* name, SymbolId, Pose& pose) {
+    const Json* x = get(name);
+    if (x == nullptr) return;
+    auto term = term_from_json(Json{{"pose", *x}});
+    if (!term.is_ok()) return fail(name, shown(name) + ": " + term.status().message());
+    if (!detail::pose_is_finite(term->pose_value())) {  // #14 item 3
+      return fail(name, shown(name) + ": a component is NaN or infinite; a pose sample must be finite");
+    }
+    pose = term->pose_value();
+  }
+  void text(const char* name, std::string& v) {
+    const Json* x = string_field(name);
+    if (x != nullptr) v = x->get<std::string>();
+  }
+
+  // The fields every event has: its type name and its time.
+  std::string type() {
+    const Json* x = string_field("type");
+    return x != nullptr ? x->get<std::string>() : std::string();
+  }
+  TimeNs time() {
+    const Json* x = get("t");
+    if (x == nullptr) return 0;
+    if (!x->is_number_integer()) return fail("t", "\"t\" must be an integer (nanoseconds)"), 0;
+    if (x->is_number_unsigned() && x->get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) {
+      return fail("t", "\"t\": " + detail::integer_out_of_range(x->dump())), 0;  // #14 item 21
+    }
+    return x->get<std::int64_t>();
+  }
+
+  // The first error wins; `name` is the field it is about (nullptr: this value itself).
+  void fail(const char* name, std::string message) {
+    if (!ok()) return;
+    error_.message = std::move(message);
+    error_.path = path_;
+    if (name != nullptr) error_.path.push_back({name, 0, false});
+  }
+  void fail_line(std::string message) {
+    if (ok()) error_ = {std::move(message), {}, false, 1};
   }
 
  private:
+  // The field as messages show it: "task", or "attributes"[0]."name" inside a list.
+  std::string shown(const char* name) const {
+    std::string out;
+    for (const detail::JsonStep& step : path_) {
+      if (step.is_index) {
+        out += "[" + std::to_string(step.index) + "]";
+      } else {
+        out += (out.empty() ? "\"" : ".\"") + step.key + "\"";
+      }
+    }
+    if (name != nullptr) out += (out.empty() ? "\"" : ".\"") + std::string(name) + "\"";
+    return out;
+  }
+  const Json* get(const char* name) {
+    if (!ok()) return nullptr;
+    if (name == nullptr) return &j_;
+    if (!j_.is_object()) return fail(nullptr, shown(nullptr) + " must be an object"), nullptr;
+    auto it = j_.find(name);
+    if (it == j_.end()) return fail_line("missing field " + shown(name)), nullptr;
+    return &*it;
+  }
+  const Json* string_field(const char* name) {
+    const Json* x = get(name);
+    if (x != nullptr && !x->is_string()) return fail(name, shown(name) + " must be a string"), nullptr;
+    return x;
+  }
+  std::uint64_t unsigned_id(const char* name) {
+    const Json* x = get(name);
+    if (x == nullptr) return 0;
+    if (!x->is_number_unsigned()) return fail(name, shown(name) + " must be a non-negative integer"), 0;
+    return x->get<std::uint64_t>();
+  }
+  TermId term_field(const char* name, bool nullable) {
+    const Json* x = get(name);
+    if (x == nullptr) return kNoTerm;
+    if (x->is_null()) {
+      if (!nullable) fail(name, shown(name) + " must not be null");
+      return kNoTerm;
+    }
+    auto t = term_from_json(*x);
+    if (!t.is_ok()) return fail(name, shown(name) + ": " + t.status().message()), kNoTerm;
+    TermId id = w_.term(*t);
+    if (id == kNoTerm) {
+      fail(name, shown(name) +
+                     ": term too deep or too large for the log format, or a pose with a NaN or infinite "
+                     "component");
+    }
+    return id;
+  }
+  TaskStatus status_field(const char* name, bool final_only) {
+    const Json* x = string_field(name);
+    if (x == nullptr) return TaskStatus::kDone;
+    const std::string& s = x->get_ref<const std::string&>();
+    for (int k = final_only ? 3 : 1; k <= 5; ++k) {
+      if (s == task_status_name(static_cast<TaskStatus>(k))) return static_cast<TaskStatus>(k);
+    }
+    fail(name, shown(name) + " must be one of " +
+                   (final_only ? "Done, Failed, Evaporated" : "Created, Active, Done, Failed, Evaporated") +
+                   ", not \"" + s + "\"");
+    return TaskStatus::kDone;
+  }
+
   const Json& j_;
   Writer& w_;
-  std::string error_;
+  LineError& error_;
+  std::vector<detail::JsonStep> path_;
 };
+
+// What convert hands the writer: one call of its API per record type.
+void log_event(Writer& w, const TaskBegin& e) {
+  w.task_begin(e.task, e.parent, e.name, e.goal, e.t);
+}
+void log_event(Writer& w, const TaskStatusChange& e) {
+  w.task_status(e.task, e.status, e.t);
+}
+void log_event(Writer& w, const TaskEnd& e) {
+  w.task_end(e.task, e.outcome, e.result, e.t);
+}
+void log_event(Writer& w, const Failure& e) {
+  w.failure(e.failure, e.task, e.class_name, e.attributes, e.t);
+}
+void log_event(Writer& w, const FluentChange& e) {
+  w.fluent(e.fluent, e.value, e.t);
+}
+void log_event(Writer& w, const DesignatorCreate& e) {
+  w.designator_create(e.designator, e.type, e.properties, e.t);
+}
+void log_event(Writer& w, const DesignatorProperty& e) {
+  w.designator_property(e.designator, e.property, e.asserted, e.t);
+}
+void log_event(Writer& w, const DesignatorEquate& e) {
+  w.designator_equate(e.designator, e.previous, e.t);
+}
+void log_event(Writer& w, const DesignatorResolve& e) {
+  w.designator_resolve(e.designator, e.value, e.t);
+}
+void log_event(Writer& w, const OccasionBegin& e) {
+  w.occasion_begin(e.occasion, e.t);
+}
+void log_event(Writer& w, const OccasionEnd& e) {
+  w.occasion_end(e.occasion, e.t);
+}
+void log_event(Writer& w, const EventOccurred& e) {
+  w.event(e.event, e.t);
+}
+void log_event(Writer& w, const PoseSample& e) {
+  w.pose(e.frame, e.t, e.pose.position, e.pose.orientation);
+}
+void log_event(Writer& w, const Annotation& e) {
+  w.annotation(e.key, e.text, e.t);
+}
+
+template <typename T>
+void convert_as(JsonDecoder& io, Writer& w, TimeNs t) {
+  if constexpr (detail::kIsEvent<T>) {
+    T e{};
+    e.t = t;
+    detail::Layout<T>::fields(io, e);
+    if (io.ok()) log_event(w, e);
+  }
+}
+
+using ConvertFn = void (*)(JsonDecoder&, Writer&, TimeNs);
+template <std::size_t... I>
+constexpr std::array<ConvertFn, sizeof...(I)> converters(std::index_sequence<I...>) {
+  return {&convert_as<std::variant_alternative_t<I, Record>>...};
+}
 
 std::optional<Uuid> parse_uuid(const std::string& s) {
   Uuid u{};
@@ -152,113 +283,26 @@ std::optional<Uuid> parse_uuid(const std::string& s) {
   return u;
 }
 
-// Emits the event `j` through `w`; returns an error message, or "" when it was written.
-std::string emit_event(const Json& j, Writer& w) {
-  Fields f(j, w);
-  std::string type = f.text("type");
-  if (!f.ok()) return f.error();
-  if (type == "header") return "a header line is only allowed as the first line";
-  TimeNs t = f.time();
-  if (type == "task_begin") {
-    TaskId task = f.nonzero_id("task"), parent = f.id("parent");
-    SymbolId name = f.symbol("name");
-    TermId goal = f.term("goal", true);
-    if (f.ok()) w.task_begin(task, parent, name, goal, t);
-  } else if (type == "task_status") {
-    TaskId task = f.nonzero_id("task");
-    TaskStatus s = f.status("status", false);
-    if (f.ok()) w.task_status(task, s, t);
-  } else if (type == "task_end") {
-    TaskId task = f.nonzero_id("task");
-    TaskStatus s = f.status("outcome", true);
-    TermId result = f.term("result", true);
-    if (f.ok()) w.task_end(task, s, result, t);
-  } else if (type == "failure") {
-    FailureId failure = f.nonzero_id("failure");
-    TaskId task = f.id("task");
-    SymbolId cls = f.symbol("class");
-    std::vector<FailureAttribute> attrs;
-    if (const Json* a = f.array("attributes")) {
-      for (const Json& item : *a) {
-        if (!item.is_object()) {
-          f.fail("\"attributes\" entries must be objects {\"name\": ..., \"value\": ...}");
-          break;
-        }
-        Fields af(item, w);
-        SymbolId n = af.symbol("name");
-        TermId v = af.term("value");
-        if (!af.ok()) {
-          f.fail("attribute: " + af.error());
-          break;
-        }
-        attrs.push_back({n, v});
-      }
-    }
-    if (f.ok()) w.failure(failure, task, cls, attrs, t);
-  } else if (type == "fluent") {
-    SymbolId fluent = f.symbol("fluent");
-    TermId value = f.term("value");
-    if (f.ok()) w.fluent(fluent, value, t);
-  } else if (type == "designator_create") {
-    DesignatorId d = f.nonzero_id("designator");
-    std::string dt = f.text("designator_type");
-    DesignatorType dtype = DesignatorType::kObject;
-    if (dt == "location") {
-      dtype = DesignatorType::kLocation;
-    } else if (dt == "action") {
-      dtype = DesignatorType::kAction;
-    } else if (dt != "object" && f.ok()) {
-      f.fail("\"designator_type\" must be object, location or action, not \"" + dt + "\"");
-    }
-    std::vector<TermId> props;
-    if (const Json* a = f.array("properties")) {
-      for (const Json& item : *a) {
-        TermId p = f.term_json(item, "\"properties\" entry", false);
-        if (!f.ok()) break;
-        props.push_back(p);
-      }
-    }
-    if (f.ok()) w.designator_create(d, dtype, props, t);
-  } else if (type == "designator_property") {
-    DesignatorId d = f.nonzero_id("designator");
-    TermId p = f.term("property");
-    bool asserted = f.boolean("asserted");
-    if (f.ok()) w.designator_property(d, p, asserted, t);
-  } else if (type == "designator_equate") {
-    DesignatorId d = f.nonzero_id("designator"), prev = f.nonzero_id("previous");
-    if (f.ok()) w.designator_equate(d, prev, t);
-  } else if (type == "designator_resolve") {
-    DesignatorId d = f.nonzero_id("designator");
-    TermId v = f.term("value");
-    if (f.ok()) w.designator_resolve(d, v, t);
-  } else if (type == "occasion_begin" || type == "occasion_end") {
-    TermId o = f.term("occasion");
-    if (f.ok()) type == "occasion_begin" ? w.occasion_begin(o, t) : w.occasion_end(o, t);
-  } else if (type == "event") {
-    TermId e = f.term("event");
-    if (f.ok()) w.event(e, t);
-  } else if (type == "pose") {
-    SymbolId frame = f.symbol("frame");
-    const Json* p = f.get("pose");
-    if (p != nullptr) {
-      auto term = term_from_json(Json{{"pose", *p}});
-      if (!term.is_ok()) {
-        f.fail("\"pose\": " + term.status().message());
-      } else if (const Pose& pose = term->pose_value();
-                 !pose.position.allFinite() || !pose.orientation.coeffs().allFinite()) {
-        f.fail("\"pose\": a component is NaN or infinite; a pose sample must be finite");  // #14 item 3
-      } else if (f.ok()) {
-        w.pose(frame, t, pose.position, pose.orientation);
-      }
-    }
-  } else if (type == "annotation") {
-    SymbolId key = f.symbol("key");
-    std::string text = f.text("text");
-    if (f.ok()) w.annotation(key, text, t);
-  } else {
-    f.fail("unknown event type \"" + type + "\"");
+// Emits the event `j` through `w`; false (and `error` says why) when the line is not one.
+bool emit_event(const Json& j, Writer& w, LineError& error) {
+  JsonDecoder io(j, w, error);
+  const std::string type = io.type();
+  if (!io.ok()) return false;
+  if (type == "header") {
+    io.fail("type", "a header line is only allowed as the first line");
+    return false;
   }
-  return f.error();
+  const TimeNs t = io.time();
+  static constexpr auto kConverters = converters(std::make_index_sequence<std::variant_size_v<Record>>{});
+  for (std::size_t i = format::kFirstEventType - format::kRecordTypeOfVariantIndexOffset;
+       i < kConverters.size(); ++i) {
+    if (type == record_type_name(i)) {
+      kConverters[i](io, w, t);
+      return io.ok();
+    }
+  }
+  io.fail("type", "unknown event type \"" + type + "\"");
+  return false;
 }
 
 std::string temp_path_for(const std::string& out_path) {
@@ -273,46 +317,109 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
   ConvertStats stats;
   std::string line;
   std::uint64_t line_no = 0;
-  auto where = [&](const std::string& what) {
-    return Status::invalid_argument(in_name + ":" + std::to_string(line_no) + ": " + what);
+  // `file:line:column: what` (byte column, 1-based), or `file:line: what` for the line as a whole.
+  auto where = [&](const std::string& what, std::size_t column = 0) {
+    return Status::invalid_argument(in_name + ":" + std::to_string(line_no) + ":" +
+                                    (column != 0 ? std::to_string(column) + ":" : std::string()) + " " +
+                                    what);
+  };
+  auto located = [&](const LineError& e) {
+    return where(e.message, e.path.empty() ? 0 : detail::json_column(line, e.path, e.occurrence, e.at_key));
+  };
+  auto at_field = [&](const char* name, const std::string& what) {
+    return where(what, detail::json_column(line, {{name, 0, false}}));
   };
   std::uint64_t first_line = 0;  // the first non-empty line, the only one that may be a header
   auto parse = [&](const std::string& text) -> Result<Json> {
     // #14 items 1 and 21: bounded nesting (the term and metadata walks recurse), integers that fit 64
     // bits (the parser would make a float of them), each key once per object (the parser keeps the last).
     if (std::size_t col = detail::json_integer_out_of_range(text); col != 0) {
-      return where("column " + std::to_string(col) + ": integer out of the 64-bit range");
+      std::size_t end = text.find_first_not_of("-0123456789", col);
+      return where(
+          detail::integer_out_of_range(text.substr(col - 1, end == std::string::npos ? end : end - col + 1)),
+          col);
     }
     bool too_deep = false;
-    std::string duplicate;
-    std::vector<std::vector<std::string>> keys;
+    std::optional<LineError> duplicate;
+    // Where the parser is, to locate a duplicate key: the open objects and arrays, and the path to
+    // the innermost one.
+    struct Open {
+      bool object;
+      std::vector<std::string> keys;  // an object's keys so far
+      std::size_t next = 0;           // an array's next element index
+    };
+    std::vector<Open> open;
+    std::vector<detail::JsonStep> path;
     auto callback = [&](int depth, nlohmann::json::parse_event_t event, Json& parsed) {
       using Event = nlohmann::json::parse_event_t;
-      if (static_cast<std::size_t>(depth) > detail::kMaxJsonLineDepth) {
+      if (too_deep || static_cast<std::size_t>(depth) > detail::kMaxJsonLineDepth) {
         too_deep = true;
         return false;
       }
-      if (event == Event::object_start) {
-        keys.emplace_back();
-      } else if (event == Event::object_end && !keys.empty()) {
-        keys.pop_back();
-      } else if (event == Event::key && !keys.empty()) {
-        const auto& key = parsed.get_ref<const std::string&>();
-        auto& seen = keys.back();
-        if (duplicate.empty() && std::find(seen.begin(), seen.end(), key) != seen.end()) duplicate = key;
-        seen.push_back(key);
+      auto enter = [&](bool object) {
+        if (!open.empty()) {
+          Open& top = open.back();
+          if (top.object) {
+            path.push_back({top.keys.empty() ? std::string() : top.keys.back(), 0, false});
+          } else {
+            path.push_back({std::string(), top.next++, true});
+          }
+        }
+        open.push_back({object, {}, 0});
+      };
+      switch (event) {
+        case Event::object_start:
+          enter(true);
+          break;
+        case Event::array_start:
+          enter(false);
+          break;
+        case Event::object_end:
+        case Event::array_end:
+          if (!open.empty()) open.pop_back();
+          if (!open.empty() && !path.empty()) path.pop_back();
+          break;
+        case Event::key:
+          if (!open.empty()) {
+            const auto& key = parsed.get_ref<const std::string&>();
+            auto& keys = open.back().keys;
+            auto times = static_cast<std::size_t>(std::count(keys.begin(), keys.end(), key));
+            if (!duplicate && times > 0) {
+              std::vector<detail::JsonStep> at = path;
+              at.push_back({key, 0, false});
+              duplicate = LineError{"duplicate key \"" + key + "\"", std::move(at), true, times + 1};
+            }
+            keys.push_back(key);
+          }
+          break;
+        case Event::value:
+          if (!open.empty() && !open.back().object) ++open.back().next;
+          break;
       }
       return true;
     };
-    Json j = Json::parse(text, callback, /*allow_exceptions=*/false);
+    Json j;
+    std::size_t syntax_error_at = 0;
+    bool syntax_error = false;
+    try {
+      j = Json::parse(text, callback, /*allow_exceptions=*/true);
+    } catch (const nlohmann::json::parse_error& e) {
+      syntax_error = true;
+      syntax_error_at = e.byte;
+    } catch (const nlohmann::json::exception&) {
+      syntax_error = true;
+    }
     if (too_deep) {
       bool header = line_no == first_line && text.find("\"header\"") != std::string::npos;
       return where(std::string(header ? "metadata" : "line") + " nested too deeply (more than " +
                    std::to_string(header ? detail::kMaxMetadataDepth : detail::kMaxJsonLineDepth) +
                    " levels)");
     }
-    if (j.is_discarded()) return where("not valid JSON");
-    if (!duplicate.empty()) return where("duplicate key \"" + duplicate + "\"");
+    if (syntax_error || j.is_discarded()) return where("not valid JSON", syntax_error_at);
+    if (duplicate) {
+      return where(duplicate->message,
+                   detail::json_column(text, duplicate->path, duplicate->occurrence, true));
+    }
     if (!j.is_object()) return where("a line must be a JSON object");
     return j;
   };
@@ -328,18 +435,18 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
     if (!j.is_ok()) return j.status();
     if (j->value("type", "") == "header") {
       if (j->contains("uuid")) {
-        if (!(*j)["uuid"].is_string()) return where("\"uuid\" must be a string");
+        if (!(*j)["uuid"].is_string()) return at_field("uuid", "\"uuid\" must be a string");
         auto u = parse_uuid((*j)["uuid"].get<std::string>());
-        if (!u) return where("\"uuid\" is not a UUID (8-4-4-4-12 hex digits)");
+        if (!u) return at_field("uuid", "\"uuid\" is not a UUID (8-4-4-4-12 hex digits)");
         info.uuid = *u;
       }
       if (j->contains("wall_clock_start_ns")) {
         if (!(*j)["wall_clock_start_ns"].is_number_integer())
-          return where("\"wall_clock_start_ns\" must be an integer");
+          return at_field("wall_clock_start_ns", "\"wall_clock_start_ns\" must be an integer");
         info.wall_clock_start_ns = (*j)["wall_clock_start_ns"].get<std::int64_t>();
       }
       if (j->contains("metadata")) {
-        if (!(*j)["metadata"].is_object()) return where("\"metadata\" must be a JSON object");
+        if (!(*j)["metadata"].is_object()) return at_field("metadata", "\"metadata\" must be a JSON object");
         info.metadata_json = (*j)["metadata"].dump();
         if (detail::json_depth(info.metadata_json, detail::kMaxMetadataDepth) > detail::kMaxMetadataDepth) {
           return where("metadata nested too deeply (more than " + std::to_string(detail::kMaxMetadataDepth) +
@@ -348,10 +455,10 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
       }
       if (j->contains("format")) {
         const Json& fv = (*j)["format"];
-        if (!fv.is_string()) return where("\"format\" must be a string like \"1.0\"");
+        if (!fv.is_string()) return at_field("format", "\"format\" must be a string like \"1.0\"");
         int major = std::atoi(fv.get<std::string>().c_str());
         if (major > static_cast<int>(format::kMajorVersion)) {
-          return where("format " + fv.get<std::string>() + " is newer than this cramq supports");
+          return at_field("format", "format " + fv.get<std::string>() + " is newer than this cramq supports");
         }
       }
     } else {
@@ -377,8 +484,8 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
     return s;
   };
   if (first_event) {
-    std::string err = emit_event(*first_event, w);
-    if (!err.empty()) return fail(where(err));
+    LineError error;
+    if (!emit_event(*first_event, w, error)) return fail(located(error));
     ++stats.events;
   }
   while (std::getline(in, line)) {
@@ -387,8 +494,8 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
     ++stats.lines;
     auto j = parse(line);
     if (!j.is_ok()) return fail(j.status());
-    std::string err = emit_event(*j, w);
-    if (!err.empty()) return fail(where(err));
+    LineError error;
+    if (!emit_event(*j, w, error)) return fail(located(error));
     ++stats.events;
   }
   if (in.bad()) return fail(Status::io_error(in_name + ": read error"));

@@ -1,8 +1,10 @@
-// Log -> JSON Lines (jsonl.h). Field names and order are the schema of docs/log-format.md.
+// Log -> JSON Lines (jsonl.h). Field names and order are the schema of docs/log-format.md: those of
+// the record layouts (record_codec.h), the type and the time first.
 #include <type_traits>
 
 #include "cramq/log/format.h"
 #include "cramq/log/jsonl.h"
+#include "record_codec.h"
 
 namespace cramq::log {
 namespace {
@@ -14,11 +16,51 @@ Json term_or_null(const Reader& reader, TermId id) {
   return term_to_json(reader.term(id));
 }
 
-Json pose_array(const Pose& p) {
-  // The same encoding as a pose term's components.
-  Json t = term_to_json(Term::pose(p));
-  return t["pose"];
-}
+// The JSON Lines side of record_codec.h's layouts: writes each field under the name its layout gives
+// it, ids resolved through the reader's tables. A field named nullptr is the value itself (a list
+// element).
+class JsonEncoder {
+ public:
+  JsonEncoder(Json& j, const Reader& reader) : j_(j), reader_(reader) {}
+
+  void id(const char* name, std::uint64_t v) { set(name, v); }
+  void id_or_none(const char* name, std::uint64_t v) { set(name, v); }
+  void symbol(const char* name, SymbolId v) { set(name, std::string(reader_.symbol(v))); }
+  void term(const char* name, TermId v) { set(name, term_or_null(reader_, v)); }
+  void term_or_none(const char* name, TermId v) { set(name, term_or_null(reader_, v)); }
+  void status(const char* name, TaskStatus v) { set(name, task_status_name(v)); }
+  void outcome(const char* name, TaskStatus v) { set(name, task_status_name(v)); }
+  void designator_type(const char* name, DesignatorType v) { set(name, designator_type_name(v)); }
+  void flag(const char* name, bool v) { set(name, v); }
+  template <typename Items, typename F>
+  void list(const char* name, const Items& items, F item) {
+    Json array = Json::array();
+    for (const auto& x : items) {
+      Json element;
+      JsonEncoder sub(element, reader_);
+      item(sub, x);
+      array.push_back(std::move(element));
+    }
+    set(name, std::move(array));
+  }
+  void pose_residuals(const char* name, SymbolId, const Pose& pose) {
+    // The same encoding as a pose term's components.
+    set(name, term_to_json(Term::pose(pose))["pose"]);
+  }
+  void text(const char* name, const std::string& v) { set(name, v); }
+
+ private:
+  void set(const char* name, Json value) {
+    if (name == nullptr) {
+      j_ = std::move(value);
+    } else {
+      j_[name] = std::move(value);
+    }
+  }
+
+  Json& j_;
+  const Reader& reader_;
+};
 
 }  // namespace
 
@@ -39,63 +81,11 @@ Json event_to_json(const Reader& reader, const Record& record) {
   std::visit(
       [&](const auto& r) {
         using T = std::decay_t<decltype(r)>;
-        if constexpr (std::is_same_v<T, SymbolDef> || std::is_same_v<T, TermDef>) {
-          return;
-        } else {
+        if constexpr (detail::kIsEvent<T>) {
           j["type"] = record_type_name(record);
           j["t"] = r.t;
-          auto sym = [&](SymbolId id) { return std::string(reader.symbol(id)); };
-          if constexpr (std::is_same_v<T, TaskBegin>) {
-            j["task"] = r.task;
-            j["parent"] = r.parent;
-            j["name"] = sym(r.name);
-            j["goal"] = term_or_null(reader, r.goal);
-          } else if constexpr (std::is_same_v<T, TaskStatusChange>) {
-            j["task"] = r.task;
-            j["status"] = task_status_name(r.status);
-          } else if constexpr (std::is_same_v<T, TaskEnd>) {
-            j["task"] = r.task;
-            j["outcome"] = task_status_name(r.outcome);
-            j["result"] = term_or_null(reader, r.result);
-          } else if constexpr (std::is_same_v<T, Failure>) {
-            j["failure"] = r.failure;
-            j["task"] = r.task;
-            j["class"] = sym(r.class_name);
-            Json attrs = Json::array();
-            for (const FailureAttribute& a : r.attributes) {
-              attrs.push_back(Json{{"name", sym(a.name)}, {"value", term_or_null(reader, a.value)}});
-            }
-            j["attributes"] = std::move(attrs);
-          } else if constexpr (std::is_same_v<T, FluentChange>) {
-            j["fluent"] = sym(r.fluent);
-            j["value"] = term_or_null(reader, r.value);
-          } else if constexpr (std::is_same_v<T, DesignatorCreate>) {
-            j["designator"] = r.designator;
-            j["designator_type"] = designator_type_name(r.type);
-            Json props = Json::array();
-            for (TermId p : r.properties) props.push_back(term_or_null(reader, p));
-            j["properties"] = std::move(props);
-          } else if constexpr (std::is_same_v<T, DesignatorProperty>) {
-            j["designator"] = r.designator;
-            j["property"] = term_or_null(reader, r.property);
-            j["asserted"] = r.asserted;
-          } else if constexpr (std::is_same_v<T, DesignatorEquate>) {
-            j["designator"] = r.designator;
-            j["previous"] = r.previous;
-          } else if constexpr (std::is_same_v<T, DesignatorResolve>) {
-            j["designator"] = r.designator;
-            j["value"] = term_or_null(reader, r.value);
-          } else if constexpr (std::is_same_v<T, OccasionBegin> || std::is_same_v<T, OccasionEnd>) {
-            j["occasion"] = term_or_null(reader, r.occasion);
-          } else if constexpr (std::is_same_v<T, EventOccurred>) {
-            j["event"] = term_or_null(reader, r.event);
-          } else if constexpr (std::is_same_v<T, PoseSample>) {
-            j["frame"] = sym(r.frame);
-            j["pose"] = pose_array(r.pose);
-          } else if constexpr (std::is_same_v<T, Annotation>) {
-            j["key"] = sym(r.key);
-            j["text"] = r.text;
-          }
+          JsonEncoder io(j, reader);
+          detail::Layout<T>::fields(io, r);
         }
       },
       record);

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "cramq/log/jsonl.h"
+#include "json_scan.h"
 
 namespace cramq::log {
 namespace {
@@ -33,7 +34,7 @@ Result<Term> from_json(const Json& j, int depth) {
   if (j.is_string()) return Term::atom(j.get_ref<const std::string&>());
   if (j.is_number_integer()) {
     if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) {
-      return Status::invalid_argument("integer term out of int64 range");
+      return Status::invalid_argument(detail::integer_out_of_range(j.dump()));  // #14 item 21
     }
     return Term::integer(j.get<std::int64_t>());
   }

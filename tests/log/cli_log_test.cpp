@@ -105,6 +105,18 @@ TEST(LogCli, ConvertRejectsABadLineWithFileAndLineAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// One line, file:line:column, exit 2 (README, "Exit codes"), and no output file.
+TEST(LogCli, ConvertRejectsTaskIdZeroWithItsColumn) {  // #14 item 21
+  TempDir dir;
+  std::string jsonl = dir.file("zero.jsonl");
+  std::ofstream(jsonl) << "{\"type\":\"task_status\",\"t\":5,\"task\":0,\"status\":\"Active\"}\n";
+  std::string out = dir.file("zero.cramlog");
+  ProcessResult c = run_cramq_shell("convert " + jsonl + " " + out);
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_EQ(c.err, "cramq convert: " + jsonl + ":1:36: \"task\" must not be 0 (0 means none)\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 TEST(LogCli, DumpOfATruncatedLogWarnsAndPrintsWhatIsIntact) {
   TempDir dir;
   std::string log = make_log(dir, "a.cramlog");

@@ -123,7 +123,7 @@ TEST_P(LogJsonlBadLine, IsReportedWithFileAndLineAndNothingIsWritten) {
   auto r = convert_jsonl_file(in, out);
   ASSERT_FALSE(r.is_ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_EQ(r.status().message().rfind(in + ":4: ", 0), 0u) << r.status().message();
+  EXPECT_EQ(r.status().message().rfind(in + ":4:", 0), 0u) << r.status().message();
   EXPECT_NE(r.status().message().find(GetParam().message), std::string::npos) << r.status().message();
   EXPECT_FALSE(std::filesystem::exists(out));
   for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(out).parent_path())) {

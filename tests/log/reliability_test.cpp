@@ -135,7 +135,7 @@ TEST(LogReliability, ConvertRejectsNanPoseWithItsLine) {  // #14 item 3
   auto c = convert_jsonl(in, "nan.jsonl", dir.file("out.cramlog"), {});
   ASSERT_FALSE(c.is_ok());
   EXPECT_EQ(c.status().message(),
-            "nan.jsonl:2: \"pose\": a component is NaN or infinite; a pose sample must be finite");
+            "nan.jsonl:2:45: \"pose\": a component is NaN or infinite; a pose sample must be finite");
 }
 
 TEST(LogReliability, ReaderDropsANanPoseSampleAndCountsIt) {  // #14 item 3
@@ -366,12 +366,30 @@ std::string convert_error(const std::string& jsonl) {
 }
 
 TEST(LogReliability, ConvertRejectsIdZeroOverflowAndDuplicateKeys) {  // #14 item 21
+  // Each is file:line:column, the column of the value (or of the repeated key), 1-based.
   EXPECT_EQ(convert_error(
                 "{\"type\":\"task_begin\",\"t\":1,\"task\":0,\"parent\":0,\"name\":\"a\",\"goal\":null}\n"),
-            "in.jsonl:1: \"task\" must not be 0 (0 means none)");
+            "in.jsonl:1:35: \"task\" must not be 0 (0 means none)");
+  EXPECT_EQ(convert_error("{\"type\":\"designator_equate\",\"t\":1,\"designator\":2,\"previous\":0}\n"),
+            "in.jsonl:1:61: \"previous\" must not be 0 (0 means none)");
+  // Out of range below and above are refused alike: below -2^63 (no field holds it) before parsing,
+  // above 2^63-1 where the field is an int64 (a term integer, a time).
   EXPECT_EQ(convert_error("{\"type\":\"fluent\",\"t\":1,\"fluent\":\"f\",\"value\":-9223372036854775809}\n"),
-            "in.jsonl:1: column 45: integer out of the 64-bit range");
+            "in.jsonl:1:45: integer -9223372036854775809 is out of range");
+  EXPECT_EQ(convert_error("{\"type\":\"fluent\",\"t\":1,\"fluent\":\"f\",\"value\":9223372036854775808}\n"),
+            "in.jsonl:1:45: \"value\": integer 9223372036854775808 is out of range");
+  EXPECT_EQ(convert_error("{\"type\":\"fluent\",\"t\":1,\"fluent\":\"f\",\"value\":18446744073709551616}\n"),
+            "in.jsonl:1:45: integer 18446744073709551616 is out of range");
+  EXPECT_EQ(convert_error("{\"type\":\"event\",\"t\":9223372036854775808,\"event\":\"E\"}\n"),
+            "in.jsonl:1:21: \"t\": integer 9223372036854775808 is out of range");
+  EXPECT_EQ(convert_error("{\"type\":\"event\",\"t\":-9223372036854775809,\"event\":\"E\"}\n"),
+            "in.jsonl:1:21: integer -9223372036854775809 is out of range");
   EXPECT_EQ(convert_error("{\"type\":\"fluent\",\"t\":1,\"fluent\":\"f\",\"value\":-9223372036854775808}\n"),
+            "ok");
+  EXPECT_EQ(convert_error("{\"type\":\"fluent\",\"t\":1,\"fluent\":\"f\",\"value\":9223372036854775807}\n"),
+            "ok");
+  EXPECT_EQ(convert_error(
+                "{\"type\":\"task_status\",\"t\":1,\"task\":18446744073709551615,\"status\":\"Active\"}\n"),
             "ok");
   // Long fractions and exponents are floats, not integers out of range.
   EXPECT_EQ(
@@ -381,10 +399,23 @@ TEST(LogReliability, ConvertRejectsIdZeroOverflowAndDuplicateKeys) {  // #14 ite
       convert_error("{\"type\":\"fluent\",\"t\":1,\"fluent\":\"f\",\"value\":1e-00000000000000000000030}\n"),
       "ok");
   EXPECT_EQ(convert_error("\n{\"type\":\"fluent\",\"t\":1,\"t\":2,\"fluent\":\"f\",\"value\":1}\n"),
-            "in.jsonl:2: duplicate key \"t\"");
+            "in.jsonl:2:24: duplicate key \"t\"");
   EXPECT_EQ(
       convert_error("{\"type\":\"event\",\"t\":1,\"event\":{\"functor\":\"F\",\"args\":[],\"args\":[1]}}\n"),
-      "in.jsonl:1: duplicate key \"args\"");
+      "in.jsonl:1:56: duplicate key \"args\"");
+  // A key escaped differently is the same key; inside a list, the element's own object counts.
+  EXPECT_EQ(convert_error("{\"type\":\"event\",\"t\":1,\"\\u0074\":2,\"event\":\"E\"}\n"),
+            "in.jsonl:1:23: duplicate key \"t\"");
+  EXPECT_EQ(
+      convert_error("{\"type\":\"failure\",\"t\":1,\"failure\":1,\"task\":0,\"class\":\"C\",\"attributes\":"
+                    "[{\"name\":\"a\",\"value\":1},{\"name\":\"b\",\"name\":\"c\",\"value\":2}]}\n"),
+      "in.jsonl:1:107: duplicate key \"name\"");
+  EXPECT_EQ(
+      convert_error("{\"type\":\"failure\",\"t\":1,\"failure\":1,\"task\":0,\"class\":\"C\",\"attributes\":"
+                    "[{\"name\":\"a\",\"value\":1},{\"name\":7,\"value\":2}]}\n"),
+      "in.jsonl:1:103: \"attributes\"[1].\"name\" must be a string");
+  EXPECT_EQ(convert_error("{\"type\":\"event\",\"t\":1,\"event\":\"E\",}\n"),
+            "in.jsonl:1:35: not valid JSON");
 }
 
 }  // namespace
