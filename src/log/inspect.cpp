@@ -23,12 +23,10 @@ class CollectingReporter final : public Reporter {
 
 }  // namespace
 
-TimeNs LogInfo::duration() const {
+std::uint64_t LogInfo::duration() const {
   if (stats.events == 0 || stats.last_time <= stats.first_time) return 0;
-  // Both are int64 and last > first, so the difference fits uint64.
-  std::uint64_t d =
-      static_cast<std::uint64_t>(stats.last_time) - static_cast<std::uint64_t>(stats.first_time);
-  return d > static_cast<std::uint64_t>(INT64_MAX) ? INT64_MAX : static_cast<TimeNs>(d);
+  // Both are int64 and last > first, so the difference fits uint64 (computed modulo 2^64).
+  return static_cast<std::uint64_t>(stats.last_time) - static_cast<std::uint64_t>(stats.first_time);
 }
 
 double LogInfo::compression_ratio() const {

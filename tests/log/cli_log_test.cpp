@@ -2,6 +2,7 @@
 // checking output and exit codes (tools/cramq/exit_codes.h).
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -103,6 +104,36 @@ TEST(LogCli, ConvertRejectsABadLineWithFileAndLineAndWritesNothing) {
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_EQ(c.err, "cramq convert: " + jsonl + ":2: missing field \"event\"\n");
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Times at the ends of int64 print as the numbers they are, and so does their span (#14 item 21:
+// `inf` for a time at INT64_MAX, `-0.000s` for the overflowing duration).
+TEST(LogCli, ExtremeTimesPrintExactlyInInfoAndQuery) {
+  TempDir dir;
+  std::string jsonl = dir.file("extreme.jsonl");
+  std::ofstream(jsonl)
+      << "{\"type\":\"header\",\"uuid\":\"12345678-1234-4234-8234-123456789abc\",\"wall_clock_start_ns\":1,"
+         "\"metadata\":{\"name\":\"extreme\"}}\n"
+         "{\"type\":\"task_begin\",\"t\":-9223372036854775808,\"task\":1,\"parent\":0,\"name\":\"a\","
+         "\"goal\":null}\n"
+         "{\"type\":\"task_end\",\"t\":9223372036854775807,\"task\":1,\"outcome\":\"Done\",\"result\":null}"
+         "\n";
+  std::string log = dir.file("extreme.cramlog");
+  ProcessResult c = run_cramq_shell("convert " + jsonl + " " + log);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+
+  ProcessResult info = run_cramq_shell("info " + log);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("duration    18446744073.710s\n"), std::string::npos) << info.out;
+  ProcessResult info_json = run_cramq_shell("info --json " + log);
+  ASSERT_EQ(info_json.exit_code, 0) << info_json.err;
+  auto j = nlohmann::json::parse(info_json.out);
+  EXPECT_EQ(j["duration_ns"].get<std::uint64_t>(), std::numeric_limits<std::uint64_t>::max());
+
+  ProcessResult q = run_cramq_shell("query " + log + " -e 'TaskEnd(task, t)'");
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_NE(q.out.find("9223372036.855s"), std::string::npos) << q.out;
+  EXPECT_EQ(q.out.find("inf"), std::string::npos) << q.out;
 }
 
 // One line, file:line:column, exit 2 (README, "Exit codes"), and no output file.

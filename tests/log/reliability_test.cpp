@@ -352,10 +352,10 @@ TEST(LogReliability, DurationOfExtremeTimesDoesNotOverflow) {  // #14 item 21
   info.stats.events = 2;
   info.stats.first_time = std::numeric_limits<TimeNs>::min();
   info.stats.last_time = std::numeric_limits<TimeNs>::max();
-  EXPECT_EQ(info.duration(), std::numeric_limits<TimeNs>::max());
+  EXPECT_EQ(info.duration(), std::numeric_limits<std::uint64_t>::max());
   info.stats.first_time = -7;
   info.stats.last_time = 0;
-  EXPECT_EQ(info.duration(), 7);
+  EXPECT_EQ(info.duration(), 7u);
 }
 
 std::string convert_error(const std::string& jsonl) {

@@ -83,7 +83,7 @@ void print_info_table(const std::string& name, const log::LogInfo& i, std::ostre
   if (!i.scenario.empty()) row("scenario", i.scenario);
   row("started", iso_time(i.header.wall_clock_start_ns));
   row("format", std::to_string(i.header.format_major) + "." + std::to_string(i.header.format_minor));
-  row("duration", format_time(i.duration()));
+  row("duration", format_duration(i.duration()));
   row("events", std::to_string(i.stats.events));
   for (std::size_t k = 2; k < i.counts.size(); ++k) {
     if (i.counts[k] == 0) continue;

@@ -28,9 +28,9 @@ struct LogInfo {
   std::array<std::uint64_t, std::variant_size_v<Record>> counts{};
   ReadStats stats;
   std::vector<DamageReport> reports;
-  // last_time - first_time, saturated at INT64_MAX: the times are any int64, so the difference can
-  // exceed int64 (#14 item 21).
-  TimeNs duration() const;
+  // last_time - first_time in ns, exact: the times are any int64, so the span can exceed INT64_MAX
+  // (up to 2^64 - 1; #14 item 21). 0 without events.
+  std::uint64_t duration() const;
   // Uncompressed record bytes per byte of file (0 for an empty log).
   double compression_ratio() const;
 };
