@@ -1,12 +1,14 @@
 #include "lower.h"
 
 #include <algorithm>
+#include <cctype>
 #include <functional>
 
 #include "cramq/core/term.h"
 #include "dependency_graph.h"
 #include "lower_internal.h"
 #include "parser.h"
+#include "plan.h"
 #include "table_names.h"
 
 namespace cramq::datalog {
@@ -133,7 +135,7 @@ void Lowerer::bind(Scope& s, const Expr& e, const std::string& sql, Type column)
     case ExprKind::kCompound:
       if (!e.is_ground()) {
         std::string t = alias("t");
-        match_compound(s, e, t);
+        match_compound(s, e, t, stored_value(sql));
         s.where.push_back(t + ".term = " + sql);
         return;
       }
@@ -144,19 +146,76 @@ void Lowerer::bind(Scope& s, const Expr& e, const std::string& sql, Type column)
   }
 }
 
-void Lowerer::match_compound(Scope& s, const Expr& e, const std::string& t) {
-  s.from.push_back(terms_src_ + " AS " + t);
+bool Lowerer::stored_value(const std::string& sql) const {
+  if (terms_src_ == "terms") return true;  // no program terms: every source is the database's
+  const std::size_t dot = sql.find('.');
+  if (dot == std::string::npos) return false;
+  for (char c : sql)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.')) return false;
+  return stored_aliases_.count(sql.substr(0, dot)) > 0;
+}
+
+std::string Lowerer::stored_alias(const char* prefix) {
+  std::string a = alias(prefix);
+  stored_aliases_.insert(a);
+  return a;
+}
+
+bool Lowerer::holds_known_value(const Scope& s, const Expr& e, bool variables_only) const {
+  if (e.kind == ExprKind::kVar) {
+    const Binding* b = s.lookup(e.name);
+    return b && b->type == Type::kTerm;
+  }
+  if (e.kind == ExprKind::kAnon) return false;
+  if (e.kind != ExprKind::kCompound) return !variables_only;
+  if (e.is_ground()) return !variables_only;
+  for (const Expr& a : e.args)
+    if (holds_known_value(s, a, variables_only)) return true;
+  return false;
+}
+
+void Lowerer::match_compound(Scope& s, const Expr& e, const std::string& t, bool stored) {
+  // A term read from the database's own tables is one of its terms, and so are its arguments: only a
+  // value that may be the program's own term needs the view that adds the program's terms, which
+  // SQLite can only materialise, without an index, once per use.
+  const std::string terms = stored ? "terms" : terms_src_;
+  const std::string term_args = stored ? "term_args" : term_args_src_;
+  if (stored) stored_aliases_.insert(t);
+  // An argument that holds a known value (a variable bound by an earlier literal, or a ground term) is
+  // matched first, bottom-up: its terms are found through term_args' (arg, pos) index, and from them
+  // the terms that hold them, each by key. Terms first would list every term of the functor for each
+  // row (Fragile(o), Holds(ObjectInHand(o), t) walked every ObjectInHand term per object; a second
+  // TaskGoal(b, Achieve(ObjectInHand(obj))) every Achieve term per first task). Where the known value
+  // is a variable of an earlier literal, the pattern's tables keep this order (pinned, see from_sql).
+  std::size_t first = e.args.size();
+  for (std::size_t i = 0; i < e.args.size() && first == e.args.size(); ++i)
+    if (holds_known_value(s, e.args[i], false)) first = i;
+  const bool pin = holds_known_value(s, e, true);
+  auto match_argument = [&](std::size_t i) {
+    std::string a = stored ? stored_alias("a") : alias("a");
+    if (pin) s.pinned_patterns.insert(a);
+    const Expr& arg = e.args[i];
+    if (i == first && arg.kind == ExprKind::kCompound && !arg.is_ground()) {
+      // The argument's own terms first, then the rows of term_args that hold them.
+      std::string inner = alias("t");
+      match_compound(s, arg, inner, stored);
+      s.from.push_back(term_args + " AS " + a);
+      s.where.push_back(a + ".arg = " + inner + ".term");
+    } else {
+      s.from.push_back(term_args + " AS " + a);
+      bind(s, arg, a + ".arg", Type::kTerm);
+    }
+    s.where.push_back(a + ".term = " + t + ".term");
+    s.where.push_back(a + ".pos = " + std::to_string(i));
+  };
+  if (first < e.args.size()) match_argument(first);
+  s.from.push_back(terms + " AS " + t);
   s.where.push_back(t + ".functor = " + text_param(e.name));
   s.where.push_back(t + ".arity = " + std::to_string(e.args.size()));
   s.where.push_back(t + ".kind = 5");
-  for (std::size_t i = 0; i < e.args.size(); ++i) {
-    if (e.args[i].kind == ExprKind::kAnon) continue;
-    std::string a = alias("a");
-    s.from.push_back(term_args_src_ + " AS " + a);
-    s.where.push_back(a + ".term = " + t + ".term");
-    s.where.push_back(a + ".pos = " + std::to_string(i));
-    bind(s, e.args[i], a + ".arg", Type::kTerm);
-  }
+  for (std::size_t i = 0; i < e.args.size(); ++i)
+    if (i != first && e.args[i].kind != ExprKind::kAnon) match_argument(i);
+  if (pin) s.pinned_patterns.insert(t);
 }
 
 void Lowerer::bind_pattern_once(Scope& s, const Expr& e, const std::string& sql) {
@@ -180,8 +239,9 @@ void Lowerer::bind_pattern_once(Scope& s, const Expr& e, const std::string& sql)
   // task where a lookup in the listed terms is one).
   Scope inner;
   std::string t = alias("t");
-  match_compound(inner, e, t);
-  std::string p = alias("p");
+  const bool stored = stored_value(sql);
+  match_compound(inner, e, t, stored);
+  std::string p = stored ? stored_alias("p") : alias("p");
   std::string columns = t + ".term AS term";
   int k = 0;
   for (const auto& [name, b] : inner.vars) {
@@ -190,8 +250,36 @@ void Lowerer::bind_pattern_once(Scope& s, const Expr& e, const std::string& sql)
     s.vars[name] = Binding{p + "." + column, Type::kTerm};
   }
   check_join_width(inner.from.size());
-  s.from.push_back("(SELECT DISTINCT " + columns + from_sql(inner, terms_src_, term_args_src_) + " WHERE " +
+  s.from.push_back("(SELECT DISTINCT " + columns +
+                   from_sql(inner, stored ? "terms" : terms_src_, stored ? "term_args" : term_args_src_) +
+                   " WHERE " + join(unique(inner.where), " AND ") + ") AS " + p);
+  s.where.push_back(p + ".term = " + sql);
+}
+
+void Lowerer::episode_pattern_terms(Scope& s, const Expr& pattern, const std::string& episode,
+                                    const std::string& sql) {
+  // Per episode, the pattern's terms that have an occasion in it, listed once per statement (DISTINCT
+  // keeps SQLite from flattening it; it indexes the list on the episode). A row then tries only its
+  // episode's few terms (Loc(Robot, p): the places this episode's robot was at), where a list of the
+  // pattern's terms over all episodes would be tried whole for each row, and grow with the corpus.
+  Scope inner;
+  std::string t = alias("t");
+  match_compound(inner, pattern, t, true);
+  std::string o = stored_alias("oc");
+  inner.from.push_back("occasions AS " + o);
+  inner.where.push_back(o + ".term = " + t + ".term");
+  std::string p = stored_alias("pe");
+  std::string columns = o + ".episode AS episode, " + t + ".term AS term";
+  int k = 0;
+  for (const auto& [name, b] : inner.vars) {
+    std::string column = "v" + std::to_string(k++);
+    columns += ", " + b.sql + " AS " + column;
+    s.vars[name] = Binding{p + "." + column, Type::kTerm};
+  }
+  check_join_width(inner.from.size());
+  s.from.push_back("(SELECT DISTINCT " + columns + from_sql(inner, "terms", "term_args") + " WHERE " +
                    join(unique(inner.where), " AND ") + ") AS " + p);
+  s.where.push_back(p + ".episode = " + episode);
   s.where.push_back(p + ".term = " + sql);
 }
 
@@ -320,8 +408,12 @@ void Lowerer::lower_atom(Scope& s, const Atom& a, int variant, std::size_t liter
 
 namespace {
 // A FROM item that takes a term pattern apart (terms or term_args).
+// A pattern's tables are the database's terms tables or, where the value may be a program term, `terms`
+// and `term_args` (the views that add the program's terms).
 bool is_pattern_table(const std::string& from_item, const std::string& terms, const std::string& term_args) {
-  return from_item.rfind(terms + " AS ", 0) == 0 || from_item.rfind(term_args + " AS ", 0) == 0;
+  for (const std::string& table : {std::string("terms"), std::string("term_args"), terms, term_args})
+    if (from_item.rfind(table + " AS ", 0) == 0) return true;
+  return false;
 }
 
 // ` FROM a, b CROSS JOIN c ...` (see Scope::free_tables), or "" without tables. Tables that take a
@@ -350,7 +442,9 @@ std::string from_sql(const Scope& s, const std::string& terms, const std::string
   std::string out = " FROM " + s.from[0];
   bool pinned = false;
   for (std::size_t i = 1; i < s.from.size(); ++i) {
-    pinned = pinned || (i >= s.free_tables && !is_pattern_table(s.from[i], terms, term_args));
+    pinned = pinned || (i >= s.free_tables &&
+                        (!is_pattern_table(s.from[i], terms, term_args) ||
+                         s.pinned_patterns.count(s.from[i].substr(s.from[i].rfind(' ') + 1)) > 0));
     out += (pinned ? " CROSS JOIN " : ", ") + s.from[i];
   }
   return out;
@@ -517,7 +611,12 @@ bool Lowerer::inline_negation(Scope& s, const Atom& a) {
     }
     const Clause* saved = current_;
     current_ = c;
-    for (std::size_t index : p_.schedule.at(c)) lower_literal(sub, *c, c->body[index], index, 0);
+    // Planned again with the head's variables bound: the rule's own order assumed nothing known
+    // (GoalBelowGoal(task) listed every task with a goal for each caller row).
+    std::set<std::string> bound;
+    for (const auto& v : sub.vars) bound.insert(v.first);
+    for (std::size_t index : plan_body(p_, statistics_, *c, bound))
+      lower_literal(sub, *c, c->body[index], index, 0);
     flush_deferred(sub);
     current_ = saved;
     sub.where.insert(sub.where.end(), conditions.begin(), conditions.end());
@@ -650,7 +749,7 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
       ep = b->sql;
     } else {
       // A rule without trace atoms in a predicate tied to episodes: it holds in every episode.
-      std::string e = alias("e");
+      std::string e = stored_alias("e");
       s.from.push_back("episodes AS " + e);
       ep = e + ".episode";
     }

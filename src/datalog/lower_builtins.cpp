@@ -74,7 +74,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     const bool task_known = x[0].kind != ExprKind::kVar || s.lookup(x[0].name) != nullptr;
     std::size_t task_table = s.from.size();
     if (tk.empty()) {
-      tk = alias("tk");
+      tk = stored_alias("tk");
       s.from.push_back("tasks AS " + tk);
       bind(s, x[0], tk + ".task", Type::kTask);
     }
@@ -173,7 +173,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     case BuiltinId::kSubtask: {
       std::string tk = reuse(x[1], "tk", "task");
       if (tk.empty()) {
-        tk = alias("tk");
+        tk = stored_alias("tk");
         s.from.push_back("tasks AS " + tk);
         bind(s, x[1], tk + ".task", Type::kTask);
       }
@@ -185,7 +185,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       return;
     }
     case BuiltinId::kSubtaskPlus: {
-      std::string tc = alias("tc");
+      std::string tc = stored_alias("tc");
       s.from.push_back("task_closure AS " + tc);
       bind(s, x[0], tc + ".ancestor", Type::kTask);
       bind(s, x[1], tc + ".descendant", Type::kTask);
@@ -199,7 +199,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       return;
     }
     case BuiltinId::kTaskFailureDescription: {
-      std::string f = alias("f");
+      std::string f = stored_alias("f");
       s.from.push_back("failures AS " + f);
       bind(s, x[0], f + ".task", Type::kTask);
       bind(s, x[1], f + ".failure", Type::kFailure);
@@ -211,7 +211,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     case BuiltinId::kFailureClass: {
       std::string f = reuse(x[0], "f", "failure");
       if (f.empty()) {
-        f = alias("f");
+        f = stored_alias("f");
         s.from.push_back("failures AS " + f);
         bind(s, x[0], f + ".failure", Type::kFailure);
       }
@@ -224,7 +224,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       return;
     }
     case BuiltinId::kFailureAttribute: {
-      std::string fa = alias("fa");
+      std::string fa = stored_alias("fa");
       s.from.push_back("failure_attributes AS " + fa);
       bind(s, x[0], fa + ".failure", Type::kFailure);
       bind(s, x[1], fa + ".name", Type::kTerm);
@@ -233,7 +233,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       return;
     }
     case BuiltinId::kFluentValueAt: {
-      std::string fl = alias("fl");
+      std::string fl = stored_alias("fl");
       s.from.push_back("fluents AS " + fl);
       TimeSpec ts = point(x[2]);
       bind_episode(s, a, fl + ".episode");
@@ -243,8 +243,8 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       return;
     }
     case BuiltinId::kDesignatorEqual: {
-      std::string dc = alias("dc");
-      std::string dg = alias("dg");
+      std::string dc = stored_alias("dc");
+      std::string dg = stored_alias("dg");
       s.from.push_back("designator_chain AS " + dc);
       s.from.push_back("designators AS " + dg);
       bind(s, x[0], dc + ".designator", Type::kTerm);
@@ -254,7 +254,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       return;
     }
     case BuiltinId::kDesignatorValueAt: {
-      std::string dv = alias("dv");
+      std::string dv = stored_alias("dv");
       TimeSpec ts = point(x[2]);
       const bool value_known = x[1].kind != ExprKind::kVar || s.lookup(x[1].name) != nullptr;
       const bool designator_known = x[0].kind != ExprKind::kVar || s.lookup(x[0].name) != nullptr;
@@ -263,7 +263,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
         s.from.push_back("designator_values AS " + dv);
       } else {
         // Neither known: the episode's designators first, then their values.
-        std::string dg = alias("dg");
+        std::string dg = stored_alias("dg");
         s.from.push_back("designators AS " + dg);
         s.from.push_back("designator_values AS " + dv);
         s.where.push_back(dg + ".designator = " + dv + ".designator");
@@ -280,9 +280,9 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     case BuiltinId::kDesignatorPropertyAt: {
       // The newest description in d's equate chain as of t, then its properties at t. When d is not a
       // designator but an object atom, any designator that resolved to it at t (documented extension).
-      std::string dn = alias("dn");
-      std::string dp = alias("dp");
-      std::string dg = alias("dg");
+      std::string dn = stored_alias("dn");
+      std::string dp = stored_alias("dp");
+      std::string dg = stored_alias("dg");
       s.from.push_back("designator_newest AS " + dn);
       s.from.push_back("designator_properties AS " + dp);
       TimeSpec ts = point(x[2]);
@@ -297,7 +297,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       } else if (d_bound && x[0].kind != ExprKind::kAnon) {
         Type t;
         std::string d = expr_sql(s, x[0], Type::kTerm, &t);
-        std::string dv = alias("dv");
+        std::string dv = stored_alias("dv");
         const Binding* episode = s.lookup(episode_var_of(a));
         s.where.push_back(dn + ".designator IN (SELECT " + d + " UNION ALL SELECT " + dv +
                           ".designator FROM designator_values AS " + dv + " WHERE " + dv + ".value = " + d +
@@ -308,7 +308,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       } else {
         // An unbound d ranges over what a bound d matches: the designators themselves and the objects
         // they resolved to at t, so that the literal means the same wherever the plan puts it.
-        std::string dc = alias("dc");
+        std::string dc = stored_alias("dc");
         s.from.push_back("(SELECT designator AS via, designator AS d, " + std::to_string(-INT64_MAX) +
                          " AS t_begin, " + std::to_string(INT64_MAX) +
                          " AS t_end FROM designators UNION ALL SELECT designator, value, t_begin, t_end FROM "
@@ -330,21 +330,27 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
       return;
     }
     case BuiltinId::kOccurs: {
-      std::string ev = alias("ev");
+      std::string ev = stored_alias("ev");
+      // A pattern holding a value an earlier literal bound (PickUp(obj) with obj known): its few terms
+      // before the events that hold them, found by the key (term, episode, t). Otherwise the events
+      // first, and the pattern's tables stay free: with only the episode known, the episode's events
+      // are fewer than the pattern's terms in every episode.
+      const bool pattern = x[0].kind == ExprKind::kCompound && holds_known_value(s, x[0], true);
+      if (pattern) bind(s, x[0], ev + ".term", Type::kTerm);
       s.from.push_back("events AS " + ev);
-      bind(s, x[0], ev + ".term", Type::kTerm);
+      if (!pattern) bind(s, x[0], ev + ".term", Type::kTerm);
       bind_episode(s, a, ev + ".episode");
       bind(s, x[1], ev + ".t", Type::kTime);
       return;
     }
     case BuiltinId::kEpisode: {
-      std::string e = alias("e");
+      std::string e = stored_alias("e");
       s.from.push_back("episodes AS " + e);
       bind(s, x[0], e + ".episode", Type::kEpisode);
       return;
     }
     case BuiltinId::kEpisodeName: {
-      std::string e = alias("e");
+      std::string e = stored_alias("e");
       s.from.push_back("episodes AS " + e);
       bind(s, x[0], e + ".episode", Type::kEpisode);
       bind(s, x[1], e + ".name", Type::kString);
@@ -397,12 +403,24 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
   }
   const Expr& occ = unwrap_achieve(x[0]);
   if (is_compound(occ, "TaskStatus", 2)) {
-    std::string st = alias("st");
+    const Expr& task = occ.args[0];
+    const Binding* episode = s.lookup(episode_var_of(a));
+    if (episode && task.kind == ExprKind::kVar && !s.lookup(task.name)) {
+      // The episode is known and the task is not: the episode's tasks, then each one's statuses by the
+      // key (task, t_begin). task_status has no episode column, so its status index would list the
+      // status's rows of every episode for each row before it.
+      std::string tk = stored_alias("tk");
+      s.from.push_back("tasks AS " + tk);
+      s.where.push_back(tk + ".episode = " + episode->sql);
+      bind(s, task, tk + ".task", Type::kTask);
+      anchor(s, a, task);
+    }
+    std::string st = stored_alias("st");
     s.from.push_back("task_status AS " + st);
-    bind(s, occ.args[0], st + ".task", Type::kTask);
+    bind(s, task, st + ".task", Type::kTask);
     bind(s, occ.args[1], st + ".status", Type::kTerm);
     interval(ts, st + ".t_begin", st + ".t_end");
-    defer_episode(s, a, {&occ.args[0]}, "(SELECT episode FROM tasks WHERE task = " + st + ".task)");
+    defer_episode(s, a, {&task}, "(SELECT episode FROM tasks WHERE task = " + st + ".task)");
     return;
   }
   const Binding* ep = s.lookup(episode_var_of(a));
@@ -412,7 +430,7 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     const Expr& frame = occ.args[0];
     bool frame_known =
         frame.kind != ExprKind::kAnon && (frame.kind != ExprKind::kVar || s.lookup(frame.name));
-    std::string ps = alias("ps");
+    std::string ps = stored_alias("ps");
     s.from.push_back("poses AS " + ps);
     if (ep && frame_known) {
       Type tf;
@@ -450,12 +468,16 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     bind(s, occ.args[1], "(-" + ps + ".pose)", Type::kTerm);
     return;
   }
-  std::string oc = alias("oc");
+  std::string oc = stored_alias("oc");
   const std::size_t conditions_before = s.where.size();
   if (occ.kind == ExprKind::kCompound && !occ.is_ground()) {
     // A pattern (Loc(Robot, p)): its few matching terms first, then one seek per term on the key
     // (term, episode, t_begin); the other way round reads every earlier occasion of the episode.
-    bind_pattern_once(s, occ, oc + ".term");
+    if (ep && !holds_known_value(s, occ, true)) {
+      episode_pattern_terms(s, occ, ep->sql, oc + ".term");
+    } else {
+      bind_pattern_once(s, occ, oc + ".term");
+    }
     s.from.push_back("occasions AS " + oc);
   } else if (occ.kind == ExprKind::kVar && s.lookup(occ.name)) {
     s.from.push_back("occasions AS " + oc);

@@ -40,6 +40,9 @@ struct Scope {
   // its rows' episodes, and SQLite's estimates cannot see that (the same goal term, object atom or
   // occasion recurs in every episode), so left free it picks orders that grow with the corpus squared.
   std::size_t free_tables = static_cast<std::size_t>(-1);
+  // Aliases of pattern tables that keep their place anyway: a pattern matched from a value an earlier
+  // literal bound (Lowerer::match_compound).
+  std::set<std::string> pinned_patterns;
 
   const Binding* lookup(const std::string& name) const {
     for (const Scope* s = this; s; s = s->outer) {
@@ -69,6 +72,8 @@ class Lowerer {
 
   // --- used by the built-ins ---
   std::string alias(const char* prefix) { return prefix + std::to_string(++alias_); }
+  // An alias for one of the database's own tables: its term columns hold the database's terms only.
+  std::string stored_alias(const char* prefix);
   std::string param(const SqlParam& value);
   std::string int_param(std::int64_t v);
   std::string text_param(const std::string& v);
@@ -86,6 +91,10 @@ class Lowerer {
   // either they drive the next table (Holds(Loc(Robot, p), t): the Loc(Robot, _) terms, then their
   // occasions) or each row looks its term up among them in memory (the goal of a task from Subtask+).
   void bind_pattern_once(Scope& s, const Expr& e, const std::string& sql);
+  // Matches occasion pattern `pattern` (no variable of it bound yet) against the occasion term `sql`
+  // of a row of the known `episode`: among the pattern's terms that occur in that episode.
+  void episode_pattern_terms(Scope& s, const Expr& pattern, const std::string& episode,
+                             const std::string& sql);
   // `sql` (column `column` of `table`) equals the ground term `e`, with the term's share of the
   // table's rows passed to the planner when the database knows it (TermCatalog::share).
   void bind_constant(Scope& s, const std::string& table, const std::string& column, const std::string& sql,
@@ -109,7 +118,14 @@ class Lowerer {
  private:
   void equate(Scope& s, const Binding& b, const std::string& sql, Type column);
   // The FROM items and conditions that make `t` (a terms alias) a term matching compound `e`.
-  void match_compound(Scope& s, const Expr& e, const std::string& t);
+  // `stored`: the term is read from the database's tables (stored_value), so the database's terms
+  // tables hold it.
+  void match_compound(Scope& s, const Expr& e, const std::string& t, bool stored);
+  // Whether `e` is or holds a value known in `s`: a bound term variable, or (unless `variables_only`)
+  // a ground term.
+  bool holds_known_value(const Scope& s, const Expr& e, bool variables_only) const;
+  // Whether SQL value `sql` is a column of one of the database's tables (an alias from stored_alias).
+  bool stored_value(const std::string& sql) const;
   std::string const_sql(const Expr& e, Type column);
   void intern_constants(const Clause& c);
   void intern_expr(const Expr& e, bool term_position, bool stored);
@@ -143,6 +159,7 @@ class Lowerer {
   std::map<std::string, int> param_index_;
   std::string terms_src_ = "terms";
   std::string term_args_src_ = "term_args";
+  std::set<std::string> stored_aliases_;
   std::map<std::string, std::string> rel_;  // predicate key -> CTE or temp table
   std::set<std::string> recursive_keys_;    // predicates in a recursive component (run() finds them)
   // Semi-naive: in the rule being lowered, which literal reads the delta table of its predicate.

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <set>
 
 namespace cramq::datalog {
 
@@ -55,6 +56,14 @@ class BodyPlanner {
  public:
   BodyPlanner(const ResolvedProgram& p, const StatisticsCatalog* stats, const Clause& c)
       : p_(p), stats_(stats), c_(c) {}
+
+  // Variables bound before the body starts (a negated call's arguments); after prepare().
+  void bind_first(const std::set<std::string>& names) {
+    for (const std::string& n : names) {
+      auto it = index_.find(n);
+      if (it != index_.end()) initial_ |= Mask{1} << it->second;
+    }
+  }
 
   // False when the body has more variables than a mask holds (then check's order stays).
   bool prepare() {
@@ -180,6 +189,18 @@ class BodyPlanner {
     return stats_->shape(pattern.name, pattern.args.size());
   }
 
+  // Whether a variable of `pattern`'s arguments is bound: then the pattern's terms are those holding
+  // that value, found through term_args' (arg, pos) index, not every term of the shape.
+  bool narrowed(const Expr& pattern, Mask bound) const {
+    return pattern.kind == ExprKind::kCompound && (expr_vars(pattern) & bound) != 0;
+  }
+  // Scales a shape's `terms` and the `rows` they have to the terms that hold one known argument value.
+  void narrow(double& terms, double& rows_of_terms) const {
+    const double holding = std::min(terms, per_key("term_args_by_arg", 2, 2));
+    rows_of_terms *= holding / std::max(1.0, terms);
+    terms = holding;
+  }
+
   // Rows per episode when the episode is known, else over all of them.
   double in_episode(double total, const Lit& l, Mask bound) const {
     return (l.episode && subset(l.episode, bound)) ? total / episodes() : total;
@@ -187,7 +208,10 @@ class BodyPlanner {
 
   Estimate builtin(const Lit& l, Mask bound) const {
     const std::vector<Expr>& x = l.literal->atom.args;
-    auto known = [&](std::size_t i) { return i < x.size() && subset(expr_vars(x[i]), bound); };
+    // `_` is not known: it matches any value (TaskGoal(a, _) lists the tasks that have a goal).
+    auto known = [&](std::size_t i) {
+      return i < x.size() && x[i].kind != ExprKind::kAnon && subset(expr_vars(x[i]), bound);
+    };
     auto scan = [&](double total) {
       double r = std::max(1.0, in_episode(total, l, bound));
       return Estimate{r, r};
@@ -209,6 +233,7 @@ class BodyPlanner {
           const auto* s = shape(x[1]);
           double goals = s ? s->goal_tasks : tasks() / 2;
           double terms = s ? s->terms : goals;
+          if (narrowed(x[1], bound)) narrow(terms, goals);
           double r = std::max(1.0, in_episode(goals, l, bound));
           return Estimate{r, r + terms};
         }
@@ -252,6 +277,11 @@ class BodyPlanner {
         if (occ.kind == ExprKind::kCompound && occ.name == "TaskStatus" && occ.args.size() == 2) {
           if (known(0)) return Estimate{kFilter, 1};
           if (subset(expr_vars(occ.args[0]), bound)) return Estimate{1, 2};
+          if (l.episode && subset(l.episode, bound)) {
+            // The episode's tasks, each one's statuses by key (lowering: task_status has no episode).
+            const double statuses = rows("task_status", 2 * tasks()) / episodes() * kHoldingShare;
+            return Estimate{std::max(1.0, statuses), tasks() / episodes()};
+          }
           return scan(rows("task_status", 2 * tasks()) * kHoldingShare);
         }
         if (known(0)) return Estimate{kFilter, 1};
@@ -259,6 +289,7 @@ class BodyPlanner {
           const auto* s = shape(occ);
           double intervals = s ? s->occasions : rows(table, kDefaultRows) / 10;
           double terms = s ? s->terms : intervals;
+          if (narrowed(occ, bound)) narrow(terms, intervals);
           double r = std::max(1.0, in_episode(intervals, l, bound) * (holds && known(1) ? kHoldingShare : 1));
           return Estimate{r, r + std::max(1.0, terms)};
         }
@@ -354,6 +385,7 @@ class BodyPlanner {
     };
     std::vector<State> dp(states);
     dp[0].cost = 0;
+    dp[0].bound = initial_;
     for (std::size_t s = 0; s < states; ++s) {
       if (dp[s].cost == std::numeric_limits<double>::infinity()) continue;
       for (std::size_t i = 0; i < n; ++i) {
@@ -387,7 +419,7 @@ class BodyPlanner {
   std::vector<std::size_t> greedy(std::vector<double>& rows_out) const {
     std::vector<bool> placed(lits_.size(), false);
     std::vector<std::size_t> order;
-    Mask bound = 0;
+    Mask bound = initial_;
     double rows = 1;
     for (std::size_t step = 0; step < lits_.size(); ++step) {
       std::size_t pick = lits_.size();
@@ -417,9 +449,24 @@ class BodyPlanner {
   std::vector<Lit> lits_;
   std::map<std::string, std::size_t> index_;
   bool overflow_ = false;
+  Mask initial_ = 0;
 };
 
 }  // namespace
+
+std::vector<std::size_t> plan_body(const ResolvedProgram& program, const StatisticsCatalog* statistics,
+                                   const Clause& clause, const std::set<std::string>& bound) {
+  auto scheduled = program.schedule.find(&clause);
+  std::vector<std::size_t> order =
+      scheduled == program.schedule.end() ? std::vector<std::size_t>() : scheduled->second;
+  if (clause.body.size() < 2) return order;
+  BodyPlanner planner(program, statistics, clause);
+  if (!planner.prepare()) return order;
+  planner.bind_first(bound);
+  std::vector<double> rows;
+  std::vector<std::size_t> best = planner.best(rows);
+  return best.size() == clause.body.size() ? best : order;
+}
 
 bool plan(ResolvedProgram& program, const StatisticsCatalog* statistics,
           const std::optional<std::chrono::steady_clock::time_point>& deadline) {

@@ -5,7 +5,9 @@
 
 #include <chrono>
 #include <optional>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "diagnostics.h"
 #include "program.h"
@@ -21,6 +23,12 @@ inline constexpr std::size_t kExhaustivePlanLiterals = 10;
 // model, and records each scheduled literal's estimated rows in ResolvedProgram::estimated_rows.
 // `statistics` may be null (no database: the defaults of the cost model). Returns false when the
 // deadline passed (the schedule then stays check's for the rules not planned yet).
+// The cheapest order of `clause`'s body when the variables `bound` are known before it starts (a rule
+// lowered inline for a negated call, its head variables bound to the caller's values); the clause's
+// schedule when no better order is found.
+std::vector<std::size_t> plan_body(const ResolvedProgram& program, const StatisticsCatalog* statistics,
+                                   const Clause& clause, const std::set<std::string>& bound);
+
 bool plan(ResolvedProgram& program, const StatisticsCatalog* statistics,
           const std::optional<std::chrono::steady_clock::time_point>& deadline);
 

@@ -22,33 +22,22 @@
 namespace cramq::datalog::testing {
 namespace {
 
-constexpr int kEpisodes = 2;  // N
+constexpr int kEpisodes = 4;  // N
 constexpr int kTasksPerEpisode = 800;
 constexpr double kMaxGrowth = 4.5;  // for 4x the episodes
 
-// Rules and examples whose work grows faster than the corpus today (#13 items 1-3: a goal pattern in
-// a later literal listed from every goal term of the corpus per row, a task literal used as a
-// generator), each with the growth measured when it was listed (VM steps, N to 4N episodes). The test
-// checks that they still grow faster, so that the list must shrink when the planner fixes them.
-const std::set<std::string> kKnownSuperlinear = {
-    // The plan pass orders GoalUndoneError's nine literals so that its work grows with the square of
-    // the episodes (13.2x); before it, the written order grew linearly. Open in #13.
-    "GoalUndoneError",
-    "?- Holds(ObjectInHand(o), During(0s, 21s)), Holds(ObjectPlacedAt(o, place), Throughout(50s, "
-    "90s)).",                                                              // 5.6x
-    "ObjectManipulatedTwiceError",                                         // 9.8x
-    "Fragile(Cup1). Fragile(Glass2).",                                     // 15.2x
-    "?- Holds(ObjectInHand(o), 20s), Holds(TaskStatus(t, Active), 20s).",  // 15.8x
-    // The paper's Q1 as docs/query-language.md writes it ("Closures"): 16.4x on these corpora of
-    // per-episode objects, the cliff of #13 (its large run passed 2^31 VM steps, which the count read
-    // as negative until it was read unsigned).
-    "% Q1: which objects did the robot navigate to in order to grasp them?",
-    "% Pose functions: was the robot within half a metre of where it was 10 s earlier?",  // 6.4x
-};
+// Rules and examples whose work grows faster than the corpus today, each with the growth measured
+// when it was listed (VM steps, N to 4N episodes). The test checks that they still grow faster, so
+// that the list must shrink when the planner fixes them. Empty: every stdlib rule and docs example
+// grows with the corpus.
+const std::set<std::string> kKnownSuperlinear = {};
 // Examples whose answers themselves grow faster than the corpus (a cross product with every
 // episode): their work may grow as their answers do, up to 1.1x that.
 const std::set<std::string> kOutputBound = {
     "% In how many episodes does a goal fail?",
+    // Pairs of equated designators: the corpora's later episodes equate more of them (2 answers on N
+    // episodes, 18 on 4N).
+    "?- DesignatorEqual(d1, d2), DesignatorValueAt(d1, obj, 16s), DesignatorPropertyAt(d1, Color(c), 16s).",
 };
 
 class GrowthTest : public ::testing::Test {
