@@ -192,7 +192,7 @@ std::unique_ptr<Compilation> compile_units(const CompileInput& input, TermCatalo
     return catalog && dialect;
   };
   auto lower_pass = [&] {
-    c->lowered = lower(c->resolved, *dialect, *catalog, sink, input.statistics);
+    c->lowered = lower(c->resolved, *dialect, *catalog, sink, input.statistics, input.count_prefixes);
     c->lowered_ready = !sink.has_errors();
     return true;
   };

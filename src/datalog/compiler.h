@@ -50,6 +50,8 @@ struct CompileInput {
   // Checked between passes and between the rules the plan pass orders: past it, compilation stops
   // with error E024 and Compilation::timed_out.
   std::optional<std::chrono::steady_clock::time_point> deadline;
+  // Lower also the statements that count each rule prefix's bindings (--explain).
+  bool count_prefixes = false;
 };
 
 struct Compilation {

@@ -16,6 +16,9 @@
 #include "cramq/core/time.h"
 #include "cramq/store/database.h"
 #include "csv_facts.h"
+#include "diagnostics.h"
+#include "parser.h"
+#include "passes.h"
 #include "sql_dialect.h"
 #include "sql_session.h"
 #include "term_catalog.h"
@@ -129,13 +132,15 @@ struct QueryEngine::Impl {
   std::unique_ptr<Compilation> compile_program(std::string_view program, std::string_view source_name,
                                                const RunOptions& run_options, const std::string& stop_after,
                                                DatabaseTermCatalog& catalog,
-                                               std::vector<Diagnostic>* diagnostics, Status& status) {
+                                               std::vector<Diagnostic>* diagnostics, Status& status,
+                                               bool count_prefixes = false) {
     // Only term columns hold term ids; a CSV term the database lacks becomes a program term.
     for (const CsvData& c : csv)
       for (const auto& row : c.rows)
         for (std::size_t i = 0; i < row.size(); ++i)
           if (c.types[i] == Type::kTerm) catalog.mark_stored(row[i]);
     CompileInput in = input(program, source_name, run_options, stop_after);
+    in.count_prefixes = count_prefixes;
     // --timeout covers compiling a run's program (not the library checked when the engine opens).
     if (options.timeout_seconds > 0)
       in.deadline = std::chrono::steady_clock::now() +
@@ -156,6 +161,47 @@ struct QueryEngine::Impl {
       status = Status::invalid_argument(text);
     }
     return comp;
+  }
+
+  // --explain's table of each rule's chosen literal order: per literal the rows the plan pass estimated
+  // after it and the rows there are (the distinct bindings of the variables bound so far, counted by
+  // running the prefix). After the run's script, inside its reads.
+  Result<std::string> rule_orders(const Compilation& comp) {
+    const LoweredProgram& lowered = comp.lowered;
+    std::string out =
+        "-- rule orders: each rule's literals in the order chosen (body position as written), the rows "
+        "estimated after each and the rows there are (distinct bindings so far)\n";
+    for (const RulePrefixCounts& rule : lowered.prefix_counts) {
+      const Clause& c = *rule.clause;
+      out += clause_to_string(c) + "   % " + DiagnosticSink(comp.sources).location(c.span) + "\n";
+      std::vector<std::string> literals, estimated, actual;
+      for (std::size_t n = 0; n < rule.order.size(); ++n) {
+        literals.push_back(std::to_string(rule.order[n] + 1) + "  " +
+                           literal_to_string(c.body[rule.order[n]]));
+        estimated.push_back(n < rule.estimated.size() ? format_estimate(rule.estimated[n]) : "-");
+        auto st = session->prepare(rule.count_queries[n]);
+        if (!st) return checked(st.status());
+        Status status = (*st)->start(lowered.params);
+        std::int64_t rows = 0;
+        if (status && (*st)->step()) rows = (*st)->integer(0);
+        if (status) status = (*st)->status();
+        CRAMQ_RETURN_IF_ERROR(checked(status));
+        actual.push_back(rows > kPrefixCountCap ? "> " + std::to_string(kPrefixCountCap)
+                                                : std::to_string(rows));
+      }
+      std::size_t width = 7;
+      for (const std::string& l : literals) width = std::max(width, l.size());
+      auto pad = [](const std::string& text, std::size_t w, bool right) {
+        const std::string fill(w > text.size() ? w - text.size() : 0, ' ');
+        return right ? fill + text : text + fill;
+      };
+      out += "  " + pad("literal", width, false) + "  " + pad("estimated", 10, true) + "  " +
+             pad("actual", 10, true) + "\n";
+      for (std::size_t n = 0; n < literals.size(); ++n)
+        out += "  " + pad(literals[n], width, false) + "  " + pad(estimated[n], 10, true) + "  " +
+               pad(actual[n], 10, true) + "\n";
+    }
+    return out;
   }
 
   // Runs one statement of a run with the program's parameters; adds its rows written to `changes` and
@@ -463,7 +509,7 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
                                          const RunOptions& options, std::vector<Diagnostic>* diagnostics) {
   DatabaseTermCatalog catalog(*impl_->session, impl_->shares);
   Status status;
-  auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status);
+  auto comp = impl_->compile_program(program, source_name, options, "", catalog, diagnostics, status, true);
   if (!status) return status;
   std::vector<std::string> cleanup;
   Impl& im = *impl_;
@@ -497,6 +543,13 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
       s = plan.status();
     else
       out += *plan;
+  }
+  if (s && !lowered.prefix_counts.empty()) {
+    Result<std::string> orders = im.rule_orders(*comp);
+    if (!orders)
+      s = orders.status();
+    else
+      out += *orders;
   }
   im.session->end_reads();
   im.session->limit_memory(0);

@@ -805,6 +805,43 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
          ") AS g GROUP BY " + join(group, ", ");
 }
 
+std::string Lowerer::prefix_count(const Clause& c, std::size_t n) {
+  // The first n literals in the schedule's order, each alternative reading of a literal (the pose
+  // samples beside the occasions) a SELECT of its own; UNION counts a binding once.
+  const std::vector<std::size_t>& order = p_.schedule.at(&c);
+  std::vector<std::size_t> multi;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Literal& l = c.body[order[i]];
+    if (l.kind != LiteralKind::kAtom) continue;
+    if (const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size()))
+      if (builtin_variants(*b, l.atom) > 1 && order[i] < 30) multi.push_back(order[i]);
+  }
+  std::vector<std::string> selects;
+  for (int combo = 0; combo < (1 << multi.size()); ++combo) {
+    int mask = 0;
+    for (std::size_t j = 0; j < multi.size(); ++j)
+      if (combo & (1 << j)) mask |= 1 << multi[j];
+    current_ = &c;
+    Scope s;
+    for (std::size_t i = 0; i < n; ++i) {
+      lower_literal(s, c, c.body[order[i]], order[i], mask);
+      if (s.free_tables == static_cast<std::size_t>(-1) && !s.from.empty()) s.free_tables = s.from.size();
+    }
+    flush_deferred(s);
+    std::string columns;
+    int k = 0;
+    for (const auto& var : s.vars) {
+      columns += (k ? ", " : "") + var.second.sql + " AS v" + std::to_string(k);
+      ++k;
+    }
+    if (columns.empty()) columns = "1 AS v0";
+    const std::string where = s.where.empty() ? "" : " WHERE " + join(unique(s.where), " AND ");
+    selects.push_back("SELECT DISTINCT " + columns + from_sql(s, terms_src_, term_args_src_) + where);
+  }
+  return "SELECT count(*) FROM (" + join(selects, " UNION ") + " LIMIT " +
+         std::to_string(kPrefixCountCap + 1) + ") AS cramq_prefix";
+}
+
 std::vector<std::string> Lowerer::rule_selects(const PredicateDef& def, const Clause& c, bool distinct) {
   // One SELECT per combination of the alternative readings of its atoms (Holds(Loc(f, p), t) reads
   // both the occasions and the pose samples).
@@ -977,6 +1014,7 @@ LoweredProgram Lowerer::run() {
   const std::string asked = !materialize && distinct_already ? relation_asked_for(*query) : std::string();
   std::string asked_select;
   std::vector<std::string> ctes;
+  std::vector<std::string> every_cte;  // also the asked relation's and the query's: for prefix counts
   for (const auto& comp : sccs) {
     std::set<std::string> keys(comp.begin(), comp.end());
     for (const std::string& k : comp)
@@ -1018,6 +1056,7 @@ LoweredProgram Lowerer::run() {
       std::string name = "r_" + key_identifier(comp[0]);
       rel_[comp[0]] = materialized;
       std::string cte = name + "(" + columns_list(def) + ") AS (\n    " + body + ")";
+      if (!materialize) every_cte.push_back(cte);
       if (!materialize) {
         if (comp[0] == asked)
           asked_select = body;
@@ -1104,6 +1143,25 @@ LoweredProgram Lowerer::run() {
   } else {
     out.query = final_select;
   }
+  if (count_prefixes_) {
+    const std::string with =
+        every_cte.empty() ? std::string() : d_.with_recursive() + "\n  " + join(every_cte, ",\n  ") + "\n";
+    for (const std::string& k : needed) {
+      const PredicateDef& def = p_.preds.at(k);
+      for (const Clause* c : def.clauses) {
+        // A body of one literal has no order to show.
+        if (c->kind != ClauseKind::kRule || !p_.schedule.count(c) || c->body.size() < 2) continue;
+        RulePrefixCounts counts;
+        counts.clause = c;
+        counts.order = p_.schedule.at(c);
+        auto estimated = p_.estimated_rows.find(c);
+        if (estimated != p_.estimated_rows.end()) counts.estimated = estimated->second;
+        for (std::size_t n = 1; n <= counts.order.size(); ++n)
+          counts.count_queries.push_back(with + prefix_count(*c, n));
+        out.prefix_counts.push_back(std::move(counts));
+      }
+    }
+  }
   out.params = params_;
   out.column_types = query->types;
   out.columns = p_.query_columns;
@@ -1112,8 +1170,10 @@ LoweredProgram Lowerer::run() {
 }
 
 LoweredProgram lower(const ResolvedProgram& program, const SqlDialect& dialect, TermCatalog& catalog,
-                     DiagnosticSink& sink, const StatisticsCatalog* statistics) {
-  return Lowerer(program, dialect, catalog, sink, statistics).run();
+                     DiagnosticSink& sink, const StatisticsCatalog* statistics, bool count_prefixes) {
+  Lowerer lowerer(program, dialect, catalog, sink, statistics);
+  lowerer.count_prefixes(count_prefixes);
+  return lowerer.run();
 }
 
 std::string dump_lowered(const LoweredProgram& lowered, const SqlDialect& dialect) {

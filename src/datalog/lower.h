@@ -58,6 +58,16 @@ struct ScriptStep {
   std::vector<std::size_t> counted;     // loop: statements whose changes decide another round
 };
 
+// For --explain: a rule's chosen literal order and, for each prefix of it, a statement counting the
+// distinct bindings of the variables the prefix binds (at most kPrefixCountCap + 1 of them).
+struct RulePrefixCounts {
+  const Clause* clause = nullptr;
+  std::vector<std::size_t> order;          // body indexes, in the order lowered
+  std::vector<double> estimated;           // the plan pass's rows after each literal (may be empty)
+  std::vector<std::string> count_queries;  // one per prefix; run after the script, with `params`
+};
+inline constexpr std::int64_t kPrefixCountCap = 1000000;
+
 struct LoweredProgram {
   std::vector<ScriptStep> script;    // before the query (empty in single-statement mode)
   std::string query;                 // the final SELECT: ep, then the answer columns
@@ -66,12 +76,15 @@ struct LoweredProgram {
   std::vector<Type> column_types;  // of the answer columns (after ep)
   std::vector<std::string> columns;
   bool episodic = false;
+  std::vector<RulePrefixCounts> prefix_counts;  // filled when lower() is asked to count prefixes
 };
 
 // `statistics` (may be null: nothing known) chooses between access paths whose cost depends on the
 // data (an occasion's intervals per episode).
+// `count_prefixes`: also fill LoweredProgram::prefix_counts for every rule the query needs.
 LoweredProgram lower(const ResolvedProgram& program, const SqlDialect& dialect, TermCatalog& catalog,
-                     DiagnosticSink& sink, const StatisticsCatalog* statistics = nullptr);
+                     DiagnosticSink& sink, const StatisticsCatalog* statistics = nullptr,
+                     bool count_prefixes = false);
 // The script and the query, one statement a line group, then the parameters as an SQL comment, each
 // named as the dialect writes it (`?1=...` / `$1=...`).
 std::string dump_lowered(const LoweredProgram& lowered, const SqlDialect& dialect);

@@ -69,6 +69,7 @@ class Lowerer {
           const StatisticsCatalog* statistics)
       : p_(p), d_(d), cat_(cat), statistics_(statistics), sink_(sink) {}
   LoweredProgram run();
+  void count_prefixes(bool on) { count_prefixes_ = on; }
 
   // --- used by the built-ins ---
   std::string alias(const char* prefix) { return prefix + std::to_string(++alias_); }
@@ -133,6 +134,8 @@ class Lowerer {
   void lower_atom(Scope& s, const Atom& a, int variant, std::size_t literal_index);
   std::vector<std::string> rule_selects(const PredicateDef& def, const Clause& c, bool distinct);
   std::string rule_select(const PredicateDef& def, const Clause& c, int mask, bool distinct);
+  // A statement counting the distinct bindings after the first `n` scheduled literals of `c`.
+  std::string prefix_count(const Clause& c, std::size_t n);
   std::string relation(const std::string& key, std::size_t literal_index) const;
   std::string columns_list(const PredicateDef& def) const;
   std::string empty_select(const PredicateDef& def) const;
@@ -160,6 +163,7 @@ class Lowerer {
   std::string terms_src_ = "terms";
   std::string term_args_src_ = "term_args";
   std::set<std::string> stored_aliases_;
+  bool count_prefixes_ = false;
   std::map<std::string, std::string> rel_;  // predicate key -> CTE or temp table
   std::set<std::string> recursive_keys_;    // predicates in a recursive component (run() finds them)
   // Semi-naive: in the rule being lowered, which literal reads the delta table of its predicate.

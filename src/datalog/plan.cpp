@@ -248,6 +248,8 @@ class BodyPlanner {
             return Estimate{r, r};
           }
         }
+        // TaskGoal(t, g) with g unknown lists the tasks that have a goal (the partial index's rows).
+        if (l.builtin->id == BuiltinId::kTaskGoal) return scan(rows("tasks_by_goal", tasks()));
         return scan(tasks());
       }
       case BuiltinId::kSubtask:

@@ -83,6 +83,8 @@ void StatisticsCatalog::load(SqlSession& session) {
       if (numbers.empty()) return;
       // A partial index (tasks_by_goal: WHERE goal IS NOT NULL) counts fewer rows than its table.
       rows_[table] = std::max(rows_[table], numbers[0]);
+      if (!index.empty() && index != table)
+        rows_[index] = numbers[0];  // rows("tasks_by_goal"): tasks with a goal
       numbers.erase(numbers.begin());
       per_key_[index] = std::move(numbers);
     });

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <map>
 #include <sstream>
 
 #include "kitchen_db.h"
@@ -108,4 +109,52 @@ TEST_F(PlanTest, RobotLocationAtGivenTimesIsOneSeekPerTime) {
 }
 
 }  // namespace
+// The rows after each literal of a rule's chosen order, as --explain prints them, are the distinct
+// bindings there are: checked against the same literals asked as queries.
+TEST_F(PlanTest, ExplainPrintsEachRulesOrderWithEstimatedAndActualRows) {
+  std::string p = plan("Failing(t) :- Task(t), TaskOutcome(t, Failed). ?- Failing(t).");
+  auto count = [&](const std::string& query) {
+    auto r = engine_->run(query, "<count>", RunOptions{});
+    EXPECT_TRUE(r.is_ok()) << r.status().message();
+    return r.is_ok() ? static_cast<long long>(r->rows.size()) : -1;
+  };
+  const long long tasks = count("?- Task(t).");
+  const long long failed = count("?- Task(t), TaskOutcome(t, Failed).");
+  ASSERT_GT(tasks, failed);
+  ASSERT_GT(failed, 0);
+  const std::size_t rule = p.find("Failing(t) :- Task(t), TaskOutcome(t, Failed).   % <plan>:1:1");
+  ASSERT_NE(rule, std::string::npos) << p;
+  std::istringstream lines(p.substr(rule));
+  std::string line;
+  std::getline(lines, line);  // the rule
+  std::getline(lines, line);  // the header
+  EXPECT_NE(line.find("estimated"), std::string::npos) << p;
+  EXPECT_NE(line.find("actual"), std::string::npos) << p;
+  std::map<std::string, long long> actual;
+  for (int i = 0; i < 2 && std::getline(lines, line); ++i) {
+    std::istringstream fields(line);
+    std::string position, literal, estimated;
+    long long rows = -1;
+    fields >> position >> literal;
+    if (literal.back() != ')') {  // TaskOutcome(t, Failed): two words
+      std::string rest;
+      fields >> rest;
+      literal += " " + rest;
+    }
+    fields >> estimated >> rows;
+    actual[literal] = rows;
+  }
+  ASSERT_EQ(actual.size(), 2u) << p;
+  // Whichever comes first, the rows after both are the failed tasks; Task(t) first has every task.
+  const std::size_t task_first = p.find("1  Task(t)", rule);
+  const std::size_t outcome_first = p.find("2  TaskOutcome(t, Failed)", rule);
+  if (task_first < outcome_first) {
+    EXPECT_EQ(actual.at("Task(t)"), tasks) << p;
+    EXPECT_EQ(actual.at("TaskOutcome(t, Failed)"), failed) << p;
+  } else {
+    EXPECT_EQ(actual.at("TaskOutcome(t, Failed)"), failed) << p;
+    EXPECT_EQ(actual.at("Task(t)"), failed) << p;
+  }
+}
+
 }  // namespace cramq::datalog::testing
