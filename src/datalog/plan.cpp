@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 
 namespace cramq::datalog {
@@ -206,7 +207,28 @@ class BodyPlanner {
     return (l.episode && subset(l.episode, bound)) ? total / episodes() : total;
   }
 
-  Estimate builtin(const Lit& l, Mask bound) const {
+  // Subtask+'s rows per known task `task` (below it when `below`, else above), when a literal already
+  // placed gives that task's goal a pattern: the closure rows of the tasks whose goal has the
+  // pattern's shape (goal_closure_shapes), per such task. Grasp tasks have many times the mean
+  // descendants of a task; navigation tasks far fewer ancestors than descendants.
+  std::optional<double> closure_fanout(const Expr& task, Mask placed, bool below) const {
+    if (task.kind != ExprKind::kVar || !stats_) return std::nullopt;
+    for (std::size_t i = 0; i < lits_.size() && i < 64; ++i) {
+      if (!(placed & (Mask{1} << i))) continue;
+      const Lit& l = lits_[i];
+      if (!l.builtin || l.builtin->id != BuiltinId::kTaskGoal || l.literal->kind != LiteralKind::kAtom)
+        continue;
+      const std::vector<Expr>& a = l.literal->atom.args;
+      if (a.size() != 2 || a[0].kind != ExprKind::kVar || a[0].name != task.name) continue;
+      const auto* s = shape(a[1]);
+      const double rows = s ? (below ? s->descendants : s->ancestors) : 0;
+      if (s && s->goal_tasks > 0 && rows > 0) return std::max(1.0, rows / s->goal_tasks);
+    }
+    return std::nullopt;
+  }
+
+  // `placed`: the literals (bit i: lits_[i]) before this one, 0 when unknown (more than 64).
+  Estimate builtin(const Lit& l, Mask bound, Mask placed) const {
     const std::vector<Expr>& x = l.literal->atom.args;
     // `_` is not known: it matches any value (TaskGoal(a, _) lists the tasks that have a goal).
     auto known = [&](std::size_t i) {
@@ -262,11 +284,12 @@ class BodyPlanner {
       case BuiltinId::kSubtaskPlus: {
         if (known(0) && known(1)) return Estimate{kFilter, 1};
         if (known(0)) {
-          double r = per_key("task_closure", 1, 3);
+          double r = closure_fanout(x[0], placed, true).value_or(per_key("task_closure", 1, 3));
           return Estimate{r, r};
         }
         if (known(1)) {
-          double r = per_key("task_closure_by_descendant", 1, 3);
+          double r =
+              closure_fanout(x[1], placed, false).value_or(per_key("task_closure_by_descendant", 1, 3));
           return Estimate{r, r};
         }
         return scan(rows("task_closure", 3 * tasks()));
@@ -361,7 +384,7 @@ class BodyPlanner {
     return Estimate{r, std::max(1.0, r)};
   }
 
-  Estimate estimate(const Lit& l, Mask bound) const {
+  Estimate estimate(const Lit& l, Mask bound, Mask placed) const {
     const Literal& lit = *l.literal;
     if (lit.kind == LiteralKind::kCompare) {
       if (lit.op == "=" && !(subset(l.lhs, bound) && subset(l.rhs, bound))) return Estimate{1, 0.1};
@@ -369,7 +392,7 @@ class BodyPlanner {
       if (lit.op == "!=") return Estimate{1 - kFilter * kFilter, 0.1};
       return Estimate{kRangeFilter, 0.1};
     }
-    Estimate e = l.builtin ? builtin(l, bound) : user(l, bound);
+    Estimate e = l.builtin ? builtin(l, bound, placed) : user(l, bound);
     if (lit.kind == LiteralKind::kNegated) return Estimate{kFilter, std::min(e.cost, 2.0)};
     // A check: every variable already bound.
     if (subset(l.vars | l.episode, bound)) e = Estimate{std::min(e.fanout, 1.0), std::min(e.cost, 2.0)};
@@ -394,7 +417,7 @@ class BodyPlanner {
         if (s & (std::size_t{1} << i)) continue;
         const Lit& l = lits_[i];
         if (!ready(l, dp[s].bound)) continue;
-        Estimate e = estimate(l, dp[s].bound);
+        Estimate e = estimate(l, dp[s].bound, static_cast<Mask>(s));
         double cost = dp[s].cost + dp[s].rows * e.cost;
         State& next = dp[s | (std::size_t{1} << i)];
         if (cost < next.cost) {
@@ -422,13 +445,14 @@ class BodyPlanner {
     std::vector<bool> placed(lits_.size(), false);
     std::vector<std::size_t> order;
     Mask bound = initial_;
+    Mask placed_mask = 0;
     double rows = 1;
     for (std::size_t step = 0; step < lits_.size(); ++step) {
       std::size_t pick = lits_.size();
       Estimate best;
       for (std::size_t i = 0; i < lits_.size(); ++i) {
         if (placed[i] || !ready(lits_[i], bound)) continue;
-        Estimate e = estimate(lits_[i], bound);
+        Estimate e = estimate(lits_[i], bound, placed_mask);
         if (pick == lits_.size() || e.fanout < best.fanout ||
             (e.fanout == best.fanout && e.cost < best.cost)) {
           pick = i;
@@ -437,6 +461,7 @@ class BodyPlanner {
       }
       if (pick == lits_.size()) return {};
       placed[pick] = true;
+      if (lits_.size() <= 64) placed_mask |= Mask{1} << pick;
       order.push_back(pick);
       bound |= lits_[pick].binds;
       rows *= best.fanout;

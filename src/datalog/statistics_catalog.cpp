@@ -107,6 +107,21 @@ void StatisticsCatalog::load(SqlSession& session) {
              all.occasions += s.occasions;
              all.max_duration = std::max(all.max_duration, s.max_duration);
            });
+  each_row(
+      session,
+      "SELECT functor, arity, inner_functor, inner_arity, descendants, ancestors FROM goal_closure_shapes",
+      [&](const SqlStatement& st) {
+        const std::string functor = st.text(0);
+        const auto arity = static_cast<std::size_t>(st.integer(1));
+        auto it =
+            shapes_.find(shape_key(functor, arity, st.text(2), static_cast<std::size_t>(st.integer(3))));
+        if (it == shapes_.end()) return;
+        it->second.descendants = st.real(4);
+        it->second.ancestors = st.real(5);
+        Shape& all = shapes_[shape_key(functor, arity, "", 0) + "*"];
+        all.descendants += st.real(4);
+        all.ancestors += st.real(5);
+      });
 }
 
 double StatisticsCatalog::rows(const std::string& table, double fallback) const {

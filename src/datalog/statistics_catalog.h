@@ -20,6 +20,10 @@ class StatisticsCatalog {
     double goal_tasks = 0;
     double occasions = 0;
     double max_duration = 0;  // ns
+    // task_closure rows below / above the tasks whose goal has this shape (goal_closure_shapes; 0:
+    // unknown).
+    double descendants = 0;
+    double ancestors = 0;
   };
 
   // Reads sqlite_stat1 and term_shapes; what a database lacks (an import before version 3, a database

@@ -121,6 +121,28 @@ Status record_term_shapes(Database& database) {
       "WHERE t.kind = 5 GROUP BY 1, 2, 3, 4");
 }
 
+// goal_closure_shapes: per shape of a task's goal (as in term_shapes), the task_closure rows below the
+// tasks whose goal has it and above them, for the planner's Subtask+ fan-out from such a task: a task
+// that grasps has many times the mean descendants of a task, a navigation far fewer. Created here, not
+// by the schema, so that a database imported before it existed gets it with its next import (a
+// statistics table may be absent; the planner then uses the means over all tasks).
+Status record_goal_closure_shapes(Database& database) {
+  CRAMQ_RETURN_IF_ERROR(database.exec(
+      "CREATE TABLE IF NOT EXISTS goal_closure_shapes (functor TEXT NOT NULL, arity BIGINT NOT NULL, "
+      "inner_functor TEXT NOT NULL, inner_arity BIGINT NOT NULL, descendants BIGINT NOT NULL, "
+      "ancestors BIGINT NOT NULL, PRIMARY KEY (functor, arity, inner_functor, inner_arity))"));
+  CRAMQ_RETURN_IF_ERROR(database.exec("DELETE FROM goal_closure_shapes"));
+  return database.exec(
+      "INSERT INTO goal_closure_shapes "
+      "SELECT t.functor, t.arity, COALESCE(i.functor, ''), COALESCE(i.arity, 0), "
+      "sum((SELECT count(*) FROM task_closure AS c WHERE c.ancestor = k.task)), "
+      "sum((SELECT count(*) FROM task_closure AS c WHERE c.descendant = k.task)) "
+      "FROM tasks AS k JOIN terms AS t ON t.term = k.goal "
+      "LEFT JOIN term_args AS a ON a.term = t.term AND a.pos = 0 "
+      "LEFT JOIN terms AS i ON i.term = a.arg AND i.kind = 5 "
+      "WHERE t.kind = 5 GROUP BY 1, 2, 3, 4");
+}
+
 // sqlite_stat1, column_values and term_shapes of a SQLite database, in the caller's transaction.
 Status refresh_sqlite_statistics(Database& database) {
   // Exact counts everywhere but the pose samples: sampled statistics read a prefix of each index, and
@@ -137,7 +159,8 @@ Status refresh_sqlite_statistics(Database& database) {
   CRAMQ_RETURN_IF_ERROR(database.exec(std::string("PRAGMA analysis_limit = 1000; ANALYZE ") + kSampledTable +
                                       "; PRAGMA analysis_limit = 0"));
   CRAMQ_RETURN_IF_ERROR(record_value_shares(database));
-  return record_term_shapes(database);
+  CRAMQ_RETURN_IF_ERROR(record_term_shapes(database));
+  return record_goal_closure_shapes(database);
 }
 
 }  // namespace
@@ -151,6 +174,7 @@ Status Database::update_planner_statistics() {
     CRAMQ_RETURN_IF_ERROR(exec("ANALYZE"));
     CRAMQ_RETURN_IF_ERROR(exec("BEGIN; SELECT pg_advisory_xact_lock(7301851)"));
     Status status = record_term_shapes(*this);
+    if (status) status = record_goal_closure_shapes(*this);
     if (status) status = exec("COMMIT");
     if (!status) (void)exec("ROLLBACK");
     return status;

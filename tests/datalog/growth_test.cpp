@@ -152,5 +152,26 @@ TEST_F(GrowthTest, NoStdlibRuleOrDocsExampleGrowsFasterThanTheCorpus) {
   for (const std::string& line : report) std::printf("%s\n", line.c_str());
 }
 
+// The paper's Q1 in its literal order on deep trees with objects of their own: a grasp task has many
+// times the mean descendants of a task, so the plan must start from the navigation goals and look up
+// each one's ancestors (goal_closure_shapes), as the race's hand-written SQL does, not from the grasp
+// goals and list their subtrees.
+TEST_F(GrowthTest, ThePapersQ1InItsWrittenOrderStartsFromTheNavigationGoals) {
+  auto large = engine(large_);
+  ASSERT_NE(large, nullptr);
+  auto plan = large->explain(
+      "Q1(task, obj) :- Task(task), TaskGoal(task, Achieve(Loc(Robot, loc))), Task(super), "
+      "Subtask+(super, task), TaskGoal(super, Achieve(ObjectInHand(obj))). ?- Q1(task, obj).",
+      "<q1>", {});
+  ASSERT_TRUE(plan.is_ok()) << plan.status().to_string();
+  const std::size_t rule = plan->find("Q1(task, obj) :- ");
+  ASSERT_NE(rule, std::string::npos) << *plan;
+  const std::size_t header = plan->find("literal", rule);
+  ASSERT_NE(header, std::string::npos) << *plan;
+  const std::size_t first = plan->find('\n', header) + 1;
+  const std::string navigation = "  2  TaskGoal(task, Achieve(Loc(Robot, loc)))";
+  EXPECT_EQ(plan->compare(first, navigation.size(), navigation), 0) << *plan;
+}
+
 }  // namespace
 }  // namespace cramq::datalog::testing
