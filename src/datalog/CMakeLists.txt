@@ -11,6 +11,8 @@ add_library(cramq_datalog
   lexer.cpp
   lower.cpp
   lower_builtins.cpp
+  lower_holds.cpp
+  lower_intervals.cpp
   median_aggregate.cpp
   parser.cpp
   plan.cpp

@@ -253,4 +253,14 @@ std::vector<std::string> builtin_names() {
   return names;
 }
 
+bool is_compound(const Expr& e, const char* functor, std::size_t arity) {
+  return e.kind == ExprKind::kCompound && e.name == functor && e.args.size() == arity;
+}
+
+const Expr& unwrap_achieve(const Expr& e) {
+  const Expr* o = &e;
+  while (is_compound(*o, "Achieve", 1)) o = &o->args[0];
+  return *o;
+}
+
 }  // namespace cramq::datalog

@@ -63,6 +63,20 @@ struct Scope {
   }
 };
 
+// A time condition of a built-in that holds over intervals (lower_intervals.cpp): a time t, or the
+// range of During(t1, t2) / Throughout(t1, t2), each as SQL.
+struct TimeSpec {
+  enum Kind { kPoint, kDuring, kThroughout } kind = kPoint;
+  std::string t, t1, t2;
+};
+
+// Loc(f, p) with p to be read: both occasions and pose samples can answer it.
+bool reads_poses(const Expr& occ);
+// The end (exclusive) of the range of During(t1, t2) and Throughout(t1, t2) (docs/query-language.md,
+// "Occasions over a range"): [t1, t2) when t1 < t2; the instant t1 when t1 = t2, so that a task that took
+// no time asks about the moment it ran; a reversed range (t2 < t1) holds nothing, a condition of its own.
+std::string range_end(const TimeSpec& ts);
+
 class Lowerer {
  public:
   Lowerer(const ResolvedProgram& p, const SqlDialect& d, TermCatalog& cat, DiagnosticSink& sink,
@@ -117,6 +131,40 @@ class Lowerer {
   static int builtin_variants(const BuiltinInfo& b, const Atom& a);
 
  private:
+  // --- one function per built-in (lower_builtins.cpp, lower_holds.cpp) ---
+  // A task (failure) variable already read from a row of `tasks` (`failures`) reuses that row: the
+  // paper's rules name the same task in several atoms, and each must not cost another join. The
+  // alias of that row (its `prefix` and a number), or "".
+  std::string reuse_row(Scope& s, const Expr& e, const char* prefix, const char* column);
+  // The `tasks` row of a task literal (reused when there is one), with argument 1 matched against
+  // `column_for_arg1` (none for Task/TopLevel; `not_null`: the column may be NULL); its alias.
+  std::string tasks_row(Scope& s, const Atom& a, const char* column_for_arg1, Type t1, bool not_null);
+  void lower_task_literal(Scope& s, const Atom& a, BuiltinId id);  // Task, TaskGoal, ..., TopLevel
+  void lower_subtask(Scope& s, const Atom& a);
+  void lower_subtask_plus(Scope& s, const Atom& a);
+  void lower_task_failure_description(Scope& s, const Atom& a);
+  void lower_failure_class(Scope& s, const Atom& a);
+  void lower_failure_attribute(Scope& s, const Atom& a);
+  void lower_fluent_value_at(Scope& s, const Atom& a);
+  void lower_designator_equal(Scope& s, const Atom& a);
+  void lower_designator_value_at(Scope& s, const Atom& a);
+  void lower_designator_property_at(Scope& s, const Atom& a);
+  void lower_occurs(Scope& s, const Atom& a);
+  void lower_episode(Scope& s, const Atom& a, BuiltinId id);         // Episode, EpisodeName
+  void lower_distance(Scope& s, const Atom& a, BuiltinId id);        // Distance, Within
+  void lower_pose_component(Scope& s, const Atom& a, BuiltinId id);  // PositionX/Y/Z, Yaw
+  void lower_holds(Scope& s, const Atom& a, int variant);
+  void lower_holds_task_status(Scope& s, const Atom& a, const Expr& occ, const TimeSpec& ts);
+  // variant 1 of Holds(Loc(f, p), t): the pose samples of frame f.
+  void lower_holds_pose_stream(Scope& s, const Atom& a, const Expr& occ, const TimeSpec& ts);
+  void lower_holds_occasion(Scope& s, const Atom& a, const Expr& occ, const TimeSpec& ts);
+  // --- time conditions (lower_intervals.cpp) ---
+  std::string time_of(Scope& s, const Expr& e);  // a time value as SQL (a term's number when a term)
+  TimeSpec point(Scope& s, const Expr& e);
+  TimeSpec time_spec(Scope& s, const Expr& when);  // a time, During(t1, t2) or Throughout(t1, t2)
+  // The conditions that interval [begin, end) holds at `ts`.
+  void interval(Scope& s, const TimeSpec& ts, const std::string& begin, const std::string& end);
+
   void equate(Scope& s, const Binding& b, const std::string& sql, Type column);
   // The FROM items and conditions that make `t` (a terms alias) a term matching compound `e`.
   // `stored`: the term is read from the database's tables (stored_value), so the database's terms

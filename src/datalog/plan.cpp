@@ -47,12 +47,6 @@ struct Estimate {
   double cost = 1;
 };
 
-const Expr& unwrap_achieve(const Expr& e) {
-  const Expr* o = &e;
-  while (o->kind == ExprKind::kCompound && o->name == "Achieve" && o->args.size() == 1) o = &o->args[0];
-  return *o;
-}
-
 class BodyPlanner {
  public:
   BodyPlanner(const ResolvedProgram& p, const StatisticsCatalog* stats, const Clause& c)

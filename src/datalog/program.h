@@ -78,6 +78,9 @@ const std::vector<BuiltinInfo>& builtins();
 const BuiltinInfo* find_builtin(const std::string& name, bool closure, std::size_t arity);
 // Every built-in name (for did-you-mean), with `+` for closures.
 std::vector<std::string> builtin_names();
+bool is_compound(const Expr& e, const char* functor, std::size_t arity);
+// `e` without its Achieve(...) wrappers: the built-ins read Holds(Achieve(s), t) as Holds(s, t).
+const Expr& unwrap_achieve(const Expr& e);
 
 struct PredicateDef {
   std::string name;  // without `+`
