@@ -91,10 +91,24 @@ std::string Lowerer::tasks_row(Scope& s, const Atom& a, const char* column_for_a
     // Only a new variable (or `_`) needs the NULL test: equality with a value or a pattern excludes
     // NULL already, and a redundant `IS NOT NULL` makes SQLite seek a range instead of the value.
     const bool fresh = x[1].kind == ExprKind::kAnon || (x[1].kind == ExprKind::kVar && !s.lookup(x[1].name));
-    if (not_null && fresh) s.where.push_back(tk + "." + column_for_arg1 + " IS NOT NULL");
-    if (t1 == Type::kTerm && is_ground_term(x[1]))
+    // On a row with a rare constant, `+` keeps the NULL test from being an index range (see below).
+    if (not_null && fresh)
+      s.where.push_back((rare_rows_.count(tk) ? "+" : "") + tk + "." + column_for_arg1 + " IS NOT NULL");
+    if (t1 == Type::kTerm && is_ground_term(x[1])) {
       bind_constant(s, "tasks", column_for_arg1, tk + "." + column_for_arg1, x[1]);
-    else if (t1 == Type::kTerm && task_known)
+      // A rare value (TaskOutcome(t, Failed): 1% of the tasks) should find its tasks through its own
+      // index. Without sqlite_stat4 SQLite prices tasks_by_outcome at its mean rows per value (half
+      // the tasks) and reads every task with a goal (the partial index tasks_by_goal, for the
+      // `goal IS NOT NULL` of a TaskGoal on the same row) instead: twice the work on the race's Q5.
+      const double share = cat_.share("tasks", column_for_arg1, cat_.id(x[1]));
+      if (statistics_ && share >= 0 &&
+          share * statistics_->rows("tasks", 0) < statistics_->rows("tasks_by_goal", 0)) {
+        rare_rows_.insert(tk);
+        for (std::string& w : s.where)
+          if (w.rfind(tk + ".", 0) == 0 && w.size() > 12 && w.compare(w.size() - 12, 12, " IS NOT NULL") == 0)
+            w = "+" + w;
+      }
+    } else if (t1 == Type::kTerm && task_known)
       // The task's row is a key lookup, so its goal term is known: take it apart by seeks on its
       // arguments (TaskGoal(super, Achieve(ObjectInHand(obj))) after Subtask+(super, task)); a list
       // of every matching term, probed per row, scanned that list once per task.

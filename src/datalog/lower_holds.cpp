@@ -109,16 +109,17 @@ void Lowerer::lower_holds_occasion(Scope& s, const Atom& a, const Expr& occ, con
     s.from.push_back("occasions AS " + oc);
     // A goal read from the trace: Holds(Achieve(s), t) means Holds(s, t).
     const Binding* v = s.lookup(occ.name);
-    // The Achieve(s) terms (a few dozen goals) are listed once per statement, then looked up per row in
-    // memory: two B-tree seeks per row cost more.
+    // Unwrapped by two key seeks per row (the term's row, then its argument): a list of every
+    // Achieve(s) term, probed per row, was made again for each row inside the correlated subquery and
+    // grew with the corpus's goals (per-episode objects: thousands).
+    const std::string terms = stored_value(v->sql) ? "terms" : terms_src_;
+    const std::string term_args = stored_value(v->sql) ? "term_args" : term_args_src_;
     std::string tg = alias("tg");
     std::string ta = alias("ta");
-    std::string ach = alias("ach");
-    s.where.push_back(oc + ".term = COALESCE((SELECT " + ach + ".arg FROM (SELECT DISTINCT " + tg +
-                      ".term AS term, " + ta + ".arg AS arg FROM " + terms_src_ + " AS " + tg + ", " +
-                      term_args_src_ + " AS " + ta + " WHERE " + tg + ".functor = " + text_param("Achieve") +
-                      " AND " + tg + ".arity = 1 AND " + ta + ".term = " + tg + ".term AND " + ta +
-                      ".pos = 0) AS " + ach + " WHERE " + ach + ".term = " + v->sql + "), " + v->sql + ")");
+    s.where.push_back(oc + ".term = COALESCE((SELECT " + ta + ".arg FROM " + terms + " AS " + tg + ", " +
+                      term_args + " AS " + ta + " WHERE " + tg + ".term = " + v->sql + " AND " + tg +
+                      ".functor = " + text_param("Achieve") + " AND " + tg + ".arity = 1 AND " + ta +
+                      ".term = " + tg + ".term AND " + ta + ".pos = 0), " + v->sql + ")");
   } else {
     s.from.push_back("occasions AS " + oc);
     bind(s, occ, oc + ".term", Type::kTerm);

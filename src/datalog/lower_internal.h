@@ -211,6 +211,7 @@ class Lowerer {
   std::string terms_src_ = "terms";
   std::string term_args_src_ = "term_args";
   std::set<std::string> stored_aliases_;
+  std::set<std::string> rare_rows_;  // tasks aliases bound to a rare constant (tasks_row)
   bool count_prefixes_ = false;
   std::map<std::string, std::string> rel_;  // predicate key -> CTE or temp table
   std::set<std::string> recursive_keys_;    // predicates in a recursive component (run() finds them)

@@ -337,6 +337,13 @@ class BodyPlanner {
                                : id == BuiltinId::kDesignatorValueAt ? "designator_values_by_value"
                                                                      : "designator_properties_by_property";
         if (known(0)) return Estimate{known(1) ? kFilter : 1, 2};
+        if (known(1) && id == BuiltinId::kDesignatorPropertyAt) {
+          // A description's properties hold from when it is given to the episode's end, so most hold
+          // at any time (no holding share); an unknown d ranges over the designators and the objects
+          // they resolved to, two rows per designator (lowering's designator list).
+          double r = 2 * std::max(1.0, in_episode(per_key(by_value, 1, 10), l, bound));
+          return Estimate{r, 2 * r};
+        }
         if (known(1)) {
           double r = std::max(1.0, in_episode(per_key(by_value, 1, 10), l, bound) * kHoldingShare);
           return Estimate{r, r};
