@@ -174,6 +174,31 @@ bool Lowerer::holds_known_value(const Scope& s, const Expr& e, bool variables_on
   return false;
 }
 
+bool Lowerer::singleton(const std::string& var) {
+  if (!current_) return false;
+  auto it = occurrences_.find(current_);
+  if (it == occurrences_.end()) {
+    std::map<std::string, int> counts;
+    std::function<void(const Expr&)> count = [&](const Expr& e) {
+      if (e.kind == ExprKind::kVar) ++counts[e.name];
+      for (const Expr& a : e.args) count(a);
+    };
+    for (const Expr& a : current_->head.args) count(a);
+    for (const Literal& l : current_->body) {
+      if (l.kind == LiteralKind::kCompare) {
+        count(l.lhs);
+        count(l.rhs);
+      } else {
+        if (l.atom.episode) ++counts[*l.atom.episode];
+        for (const Expr& a : l.atom.args) count(a);
+      }
+    }
+    it = occurrences_.emplace(current_, std::move(counts)).first;
+  }
+  auto n = it->second.find(var);
+  return n != it->second.end() && n->second == 1;
+}
+
 void Lowerer::match_compound(Scope& s, const Expr& e, const std::string& t, bool stored) {
   // A term read from the database's own tables is one of its terms, and so are its arguments: only a
   // value that may be the program's own term needs the view that adds the program's terms, which
@@ -213,8 +238,12 @@ void Lowerer::match_compound(Scope& s, const Expr& e, const std::string& t, bool
   s.where.push_back(t + ".functor = " + text_param(e.name));
   s.where.push_back(t + ".arity = " + std::to_string(e.args.size()));
   s.where.push_back(t + ".kind = 5");
+  // A variable that occurs nowhere else in the rule (`loc` of Achieve(Loc(Robot, loc)) in a rule that
+  // does not read it) matches any argument, as `_` does: no row of term_args for it.
   for (std::size_t i = 0; i < e.args.size(); ++i)
-    if (i != first && e.args[i].kind != ExprKind::kAnon) match_argument(i);
+    if (i != first && e.args[i].kind != ExprKind::kAnon &&
+        !(e.args[i].kind == ExprKind::kVar && singleton(e.args[i].name)))
+      match_argument(i);
   if (pin) s.pinned_patterns.insert(t);
 }
 

@@ -69,8 +69,13 @@ std::string Lowerer::reuse_row(Scope& s, const Expr& e, const char* prefix, cons
   std::string p = prefix;
   std::string suffix = std::string(".") + column;
   if (sql.size() <= p.size() + suffix.size() || sql.compare(0, p.size(), p) != 0 ||
-      sql.compare(sql.size() - suffix.size(), suffix.size(), suffix) != 0)
+      sql.compare(sql.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    for (const Scope* scope = &s; scope; scope = scope->outer) {
+      auto row = scope->rows.find(p + ":" + e.name);
+      if (row != scope->rows.end()) return row->second;
+    }
     return "";
+  }
   std::string alias_name = sql.substr(0, sql.size() - suffix.size());
   for (std::size_t i = p.size(); i < alias_name.size(); ++i)
     if (alias_name[i] < '0' || alias_name[i] > '9') return "";
@@ -86,6 +91,7 @@ std::string Lowerer::tasks_row(Scope& s, const Atom& a, const char* column_for_a
     tk = stored_alias("tk");
     s.from.push_back("tasks AS " + tk);
     bind(s, x[0], tk + ".task", Type::kTask);
+    if (task_known && x[0].kind == ExprKind::kVar) s.rows["tk:" + x[0].name] = tk;
   }
   if (column_for_arg1) {
     // Only a new variable (or `_`) needs the NULL test: equality with a value or a pattern excludes
@@ -162,9 +168,16 @@ void Lowerer::lower_task_literal(Scope& s, const Atom& a, BuiltinId id) {
       s.where.push_back(tk + ".parent IS NULL");
       return;
     }
-    default:  // Task(t)
+    default: {  // Task(t)
+      // A task id read from the database's own tables (a closure's ancestor, a failure's task) of a
+      // row of this episode is a task of it: Task(t) holds, and needs no row.
+      const Expr& t = a.args[0];
+      const Binding* b = t.kind == ExprKind::kVar ? s.lookup(t.name) : nullptr;
+      if (b && b->type == Type::kTask && stored_value(b->sql) && s.anchored(episode_var_of(a), t.name))
+        return;
       tasks_row(s, a, nullptr, Type::kUnknown, false);
       return;
+    }
   }
 }
 

@@ -34,6 +34,9 @@ struct Scope {
     std::vector<std::string> anchors;  // entity variables; any of them anchored makes the lookup redundant
   };
   std::vector<Deferred> deferred;
+  // Rows joined for a variable bound elsewhere ("tk:super" -> the alias of the tasks row joined for
+  // Task(super) after Subtask+(super, task)): later literals on that variable reuse the row.
+  std::map<std::string, std::string> rows;
   // The join order: the tables of the first literal come first, in the order the planner picks; every
   // table after them (from index `free_tables` on) keeps the order the body was scheduled in
   // (CROSS JOIN). Only the first literal ranges over all episodes; the later ones are seeks within
@@ -173,6 +176,8 @@ class Lowerer {
   // Whether `e` is or holds a value known in `s`: a bound term variable, or (unless `variables_only`)
   // a ground term.
   bool holds_known_value(const Scope& s, const Expr& e, bool variables_only) const;
+  // Whether `var` occurs once in the clause being lowered (head and body).
+  bool singleton(const std::string& var);
   // Whether SQL value `sql` is a column of one of the database's tables (an alias from stored_alias).
   bool stored_value(const std::string& sql) const;
   std::string const_sql(const Expr& e, Type column);
@@ -211,7 +216,9 @@ class Lowerer {
   std::string terms_src_ = "terms";
   std::string term_args_src_ = "term_args";
   std::set<std::string> stored_aliases_;
-  std::set<std::string> rare_rows_;  // tasks aliases bound to a rare constant (tasks_row)
+  std::set<std::string> rare_rows_;
+  std::map<const Clause*, std::map<std::string, int>>
+      occurrences_;  // singleton()'s counts  // tasks aliases bound to a rare constant (tasks_row)
   bool count_prefixes_ = false;
   std::map<std::string, std::string> rel_;  // predicate key -> CTE or temp table
   std::set<std::string> recursive_keys_;    // predicates in a recursive component (run() finds them)
