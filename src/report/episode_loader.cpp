@@ -1,7 +1,10 @@
 // Reads one episode out of a cramq database into EpisodeData (include/cramq/report/episode.h).
 #include <algorithm>
 #include <cstdlib>
+#include <optional>
+#include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "cramq/report/episode.h"
 #include "cramq/store/database.h"
@@ -17,22 +20,44 @@ constexpr std::string_view kEpisodeColumns =
     "COALESCE(source_file, ''), chunks_dropped, bytes_dropped, events_dropped, COALESCE(damage, ''), events "
     "FROM episodes";
 
-EpisodeSummary read_summary(const Statement& s) {
+// An `episodes` row of kEpisodeColumns as an EpisodeSummary, from any row with integer(i) and
+// text(i): an SQLite statement's or PostgreSQL's text row.
+template <typename Row>
+EpisodeSummary summary_of(const Row& r) {
   EpisodeSummary e;
-  e.id = s.column_int(0);
-  e.uuid = s.column_text(1);
-  e.name = s.column_text(2);
-  e.scenario = s.column_text(3);
-  e.duration = s.column_int(4);
-  e.integrity = s.column_text(5);
-  e.wall_start_ns = s.column_int(6);
-  e.source_file = s.column_text(7);
-  e.chunks_dropped = s.column_int(8);
-  e.bytes_dropped = s.column_int(9);
-  e.events_dropped = s.column_int(10);
-  e.damage = s.column_text(11);
-  e.events = s.column_int(12);
+  e.id = r.integer(0);
+  e.uuid = r.text(1);
+  e.name = r.text(2);
+  e.scenario = r.text(3);
+  e.duration = r.integer(4);
+  e.integrity = r.text(5);
+  e.wall_start_ns = r.integer(6);
+  e.source_file = r.text(7);
+  e.chunks_dropped = r.integer(8);
+  e.bytes_dropped = r.integer(9);
+  e.events_dropped = r.integer(10);
+  e.damage = r.text(11);
+  e.events = r.integer(12);
   return e;
+}
+
+struct StatementRow {
+  const Statement& s;
+  std::int64_t integer(int i) const { return s.column_int(i); }
+  std::string text(int i) const { return s.column_text(i); }
+};
+
+struct TextRow {
+  const std::vector<std::optional<std::string>>& r;
+  std::int64_t integer(int i) const {
+    const auto& v = r[static_cast<std::size_t>(i)];
+    return v ? std::strtoll(v->c_str(), nullptr, 10) : 0;
+  }
+  std::string text(int i) const { return r[static_cast<std::size_t>(i)].value_or(""); }
+};
+
+EpisodeSummary read_summary(const Statement& s) {
+  return summary_of(StatementRow{s});
 }
 
 Status load_tasks(sqlite3* db, EpisodeData& data) {
@@ -161,28 +186,10 @@ Result<std::vector<EpisodeSummary>> list_episodes(store::Database& db) {
   if (db.handle() != nullptr) return list_episodes(db.handle());
   auto rows = db.text_rows(std::string(kEpisodeColumns) + " ORDER BY episode");
   if (!rows) return rows.status();
-  auto text = [](const std::optional<std::string>& v) { return v.value_or(""); };
-  auto integer = [](const std::optional<std::string>& v) -> std::int64_t {
-    return v ? std::strtoll(v->c_str(), nullptr, 10) : 0;
-  };
   std::vector<EpisodeSummary> out;
   for (const auto& r : *rows) {
     if (r.size() < 13) return Status::internal("episodes: expected 13 columns");
-    EpisodeSummary e;
-    e.id = integer(r[0]);
-    e.uuid = text(r[1]);
-    e.name = text(r[2]);
-    e.scenario = text(r[3]);
-    e.duration = integer(r[4]);
-    e.integrity = text(r[5]);
-    e.wall_start_ns = integer(r[6]);
-    e.source_file = text(r[7]);
-    e.chunks_dropped = integer(r[8]);
-    e.bytes_dropped = integer(r[9]);
-    e.events_dropped = integer(r[10]);
-    e.damage = text(r[11]);
-    e.events = integer(r[12]);
-    out.push_back(std::move(e));
+    out.push_back(summary_of(TextRow{r}));
   }
   return out;
 }
