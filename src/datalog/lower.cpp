@@ -271,7 +271,12 @@ void Lowerer::bind_pattern_once(Scope& s, const Expr& e, const std::string& sql)
   const bool stored = stored_value(sql);
   match_compound(inner, e, t, stored);
   std::string p = stored ? stored_alias("p") : alias("p");
-  std::string columns = t + ".term AS term";
+  add_pattern_list(s, inner, p, t + ".term AS term", stored);
+  s.where.push_back(p + ".term = " + sql);
+}
+
+void Lowerer::add_pattern_list(Scope& s, const Scope& inner, const std::string& p, std::string columns,
+                               bool stored) {
   int k = 0;
   for (const auto& [name, b] : inner.vars) {
     std::string column = "v" + std::to_string(k++);
@@ -282,7 +287,6 @@ void Lowerer::bind_pattern_once(Scope& s, const Expr& e, const std::string& sql)
   s.from.push_back("(SELECT DISTINCT " + columns +
                    from_sql(inner, stored ? "terms" : terms_src_, stored ? "term_args" : term_args_src_) +
                    " WHERE " + join(unique(inner.where), " AND ") + ") AS " + p);
-  s.where.push_back(p + ".term = " + sql);
 }
 
 void Lowerer::episode_pattern_terms(Scope& s, const Expr& pattern, const std::string& episode,
@@ -298,16 +302,7 @@ void Lowerer::episode_pattern_terms(Scope& s, const Expr& pattern, const std::st
   inner.from.push_back("occasions AS " + o);
   inner.where.push_back(o + ".term = " + t + ".term");
   std::string p = stored_alias("pe");
-  std::string columns = o + ".episode AS episode, " + t + ".term AS term";
-  int k = 0;
-  for (const auto& [name, b] : inner.vars) {
-    std::string column = "v" + std::to_string(k++);
-    columns += ", " + b.sql + " AS " + column;
-    s.vars[name] = Binding{p + "." + column, Type::kTerm};
-  }
-  check_join_width(inner.from.size());
-  s.from.push_back("(SELECT DISTINCT " + columns + from_sql(inner, "terms", "term_args") + " WHERE " +
-                   join(unique(inner.where), " AND ") + ") AS " + p);
+  add_pattern_list(s, inner, p, o + ".episode AS episode, " + t + ".term AS term", true);
   s.where.push_back(p + ".episode = " + episode);
   s.where.push_back(p + ".term = " + sql);
 }

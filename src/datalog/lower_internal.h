@@ -113,6 +113,10 @@ class Lowerer {
   // of a row of the known `episode`: among the pattern's terms that occur in that episode.
   void episode_pattern_terms(Scope& s, const Expr& pattern, const std::string& episode,
                              const std::string& sql);
+  // Adds the matches of a pattern matched in `inner` to `s` as the subquery `p` (DISTINCT keeps SQLite
+  // from flattening it into the join): `columns`, then a column per variable of the pattern, which `s`
+  // reads from `p` from then on. `stored`: as match_compound's.
+  void add_pattern_list(Scope& s, const Scope& inner, const std::string& p, std::string columns, bool stored);
   // `sql` (column `column` of `table`) equals the ground term `e`, with the term's share of the
   // table's rows passed to the planner when the database knows it (TermCatalog::share).
   void bind_constant(Scope& s, const std::string& table, const std::string& column, const std::string& sql,
