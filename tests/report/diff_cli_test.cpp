@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
+#include "cramq/core/readable.h"
+#include "diff_command.h"
 #include "exit_codes.h"
 #include "fetch_episodes.h"
 
@@ -94,6 +96,35 @@ TEST_F(DiffCli, BadDurationThresholdIsBadInput) {
   EXPECT_NE(err_.str().find("needs a unit"), std::string::npos) << err_.str();
   EXPECT_EQ(run({a_, b_, "--duration-threshold", "10%,100ms", "--fail-on", "duration"}), cli::kExitOk)
       << err_.str();
+}
+
+// On a terminal the text's lines are cut to its width (as query's tables), never with --wide, in a
+// file or a pipe (columns 0: what run_cli's setup gives when standard output is no terminal).
+TEST_F(DiffCli, TextLinesAreCutToTheTerminalUnlessWide) {
+  cli::DiffOptions options;
+  options.a = a_;
+  options.b = b_;
+  std::ostringstream full, cut, wide, err;
+  EXPECT_EQ(cli::run_diff(options, full, err), cli::kExitFindings) << err.str();
+  options.columns = 30;
+  EXPECT_EQ(cli::run_diff(options, cut, err), cli::kExitFindings) << err.str();
+  options.wide = true;
+  EXPECT_EQ(cli::run_diff(options, wide, err), cli::kExitFindings) << err.str();
+  EXPECT_EQ(wide.str(), full.str());
+  EXPECT_EQ(full.str().find("\u2026"), std::string::npos);
+  std::istringstream full_lines(full.str()), cut_lines(cut.str());
+  bool any_cut = false;
+  for (std::string f, c; std::getline(full_lines, f) && std::getline(cut_lines, c);) {
+    EXPECT_LE(display_columns(c), 30u) << c;
+    if (display_columns(f) <= 30) {
+      EXPECT_EQ(c, f);
+    } else {
+      any_cut = true;
+      EXPECT_EQ(c.substr(0, c.size() - std::string("\u2026").size()), f.substr(0, c.size() - 3)) << c;
+    }
+  }
+  EXPECT_TRUE(any_cut) << full.str();
+  EXPECT_EQ(line_count(cut.str()), line_count(full.str()));
 }
 
 }  // namespace

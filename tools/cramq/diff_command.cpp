@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "cramq/core/display_text.h"
+#include "cramq/core/readable.h"
 #include "cramq/report/diff.h"
 #include "cramq/report/inputs.h"
 #include "cramq/store/database.h"
@@ -101,6 +102,22 @@ Status pick_single(Side& side) {
 
 // The category word of each difference line in colour: what B lacks red, what B adds green, the rest
 // yellow.
+// Each line of `text` cut to `columns` (ending in `…`); 0: unchanged. Before colouring, so that the
+// escapes do not count.
+std::string cut_lines(const std::string& text, std::size_t columns) {
+  if (columns == 0) return text;
+  std::string result;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    result += truncate_columns(text.substr(pos, end - pos), columns);
+    if (end < text.size()) result += '\n';
+    pos = end + 1;
+  }
+  return result;
+}
+
 std::string colour_diff(bool on, const std::string& text) {
   if (!on) return text;
   std::string result;
@@ -198,7 +215,8 @@ int run_diff(const DiffOptions& options, std::ostream& out, std::ostream& err) {
         break;
       case RecordFormat::kTable:
         sink << colour_diff(options.colour && options.records.output.empty(),
-                            display_text(report::format_diff_text(*diff), Newlines::kKeep));
+                            cut_lines(display_text(report::format_diff_text(*diff), Newlines::kKeep),
+                                      options.wide ? 0 : options.columns));
         break;
       case RecordFormat::kCsv:
       case RecordFormat::kJsonl: {
@@ -245,10 +263,16 @@ Command setup_diff(CLI::App& app) {
                   "duration,occasions,episodes, all (default) or none");
   sub->add_flag("--json", options->json, "")->group("");  // the old spelling of --format json
   add_record_output(*sub, options->records);
+  sub->add_flag("--wide", options->wide, "Do not cut the text's lines to the terminal's width");
   add_verbosity(*sub, options->verbosity);
   command.app = sub;
   command.run = [options](std::ostream& out, std::ostream& err) {
-    options->colour = detect_terminal().colour_out;
+    const Terminal terminal = detect_terminal();
+    options->colour = terminal.colour_out;
+    // As query's tables: the text is cut to a terminal's width (COLUMNS, else its own), never in a file
+    // or a pipe.
+    const bool to_stdout = options->records.output.empty() || options->records.output == "-";
+    options->columns = to_stdout && terminal.stdout_tty ? terminal.columns : 0;
     return run_diff(*options, out, err);
   };
   return command;

@@ -1,6 +1,7 @@
 // `cramq diff A B`: compare two episodes, or the episodes of two databases / log directories.
 #pragma once
 
+#include <cstddef>
 #include <ostream>
 #include <string>
 
@@ -20,6 +21,8 @@ struct DiffOptions {
   RecordOutput records;         // table: text; json: the report; csv/jsonl: one record per difference
   Verbosity verbosity;          // -q: nothing on `out`, the exit status says it (as `diff -q`)
   bool colour = false;          // colour the text's categories
+  bool wide = false;            // --wide: never cut the text's lines
+  std::size_t columns = 0;      // the text's lines cut (ending in `…`) to this width; 0: never
 };
 
 int run_diff(const DiffOptions& options, std::ostream& out, std::ostream& err);
