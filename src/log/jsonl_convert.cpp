@@ -341,43 +341,29 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
     }
     bool too_deep = false;
     std::optional<LineError> duplicate;
-    // Where the parser is, to locate a duplicate key: the open objects and arrays, and the path to
-    // the innermost one.
+    // Where the parser is, to locate a duplicate key: the open objects and arrays. The path to the
+    // innermost one is only built for a duplicate.
     struct Open {
       bool object;
-      std::vector<std::string> keys;  // an object's keys so far
+      std::vector<std::string> keys;  // an object's keys so far; the last is the value being read
       std::size_t next = 0;           // an array's next element index
     };
     std::vector<Open> open;
-    std::vector<detail::JsonStep> path;
     auto callback = [&](int depth, nlohmann::json::parse_event_t event, Json& parsed) {
       using Event = nlohmann::json::parse_event_t;
       if (too_deep || static_cast<std::size_t>(depth) > detail::kMaxJsonLineDepth) {
         too_deep = true;
         return false;
       }
-      auto enter = [&](bool object) {
-        if (!open.empty()) {
-          Open& top = open.back();
-          if (top.object) {
-            path.push_back({top.keys.empty() ? std::string() : top.keys.back(), 0, false});
-          } else {
-            path.push_back({std::string(), top.next++, true});
-          }
-        }
-        open.push_back({object, {}, 0});
-      };
       switch (event) {
         case Event::object_start:
-          enter(true);
-          break;
         case Event::array_start:
-          enter(false);
+          if (!open.empty() && !open.back().object) ++open.back().next;
+          open.push_back({event == Event::object_start, {}, 0});
           break;
         case Event::object_end:
         case Event::array_end:
           if (!open.empty()) open.pop_back();
-          if (!open.empty() && !path.empty()) path.pop_back();
           break;
         case Event::key:
           if (!open.empty()) {
@@ -385,7 +371,14 @@ Result<ConvertStats> convert_jsonl(std::istream& in, const std::string& in_name,
             auto& keys = open.back().keys;
             auto times = static_cast<std::size_t>(std::count(keys.begin(), keys.end(), key));
             if (!duplicate && times > 0) {
-              std::vector<detail::JsonStep> at = path;
+              std::vector<detail::JsonStep> at;
+              for (std::size_t i = 0; i + 1 < open.size(); ++i) {
+                if (open[i].object) {
+                  at.push_back({open[i].keys.empty() ? std::string() : open[i].keys.back(), 0, false});
+                } else {
+                  at.push_back({std::string(), open[i].next - 1, true});
+                }
+              }
               at.push_back({key, 0, false});
               duplicate = LineError{"duplicate key \"" + key + "\"", std::move(at), true, times + 1};
             }

@@ -2,19 +2,6 @@
 
 namespace cramq::log::detail {
 
-bool read_record_frame(ByteReader& r, RecordFrame& frame) {
-  frame.type = r.varint();
-  std::uint64_t size = r.varint();
-  if (!r.ok() || size > r.remaining()) {
-    r.invalidate();
-    return false;
-  }
-  frame.body = r.position();
-  frame.size = static_cast<std::size_t>(size);
-  r.skip(frame.size);
-  return true;
-}
-
 void BodyEncoder::pose_bits(const char*, const Pose& pose) {
   const Eigen::Quaterniond& q = pose.orientation;
   for (double v : {pose.position.x(), pose.position.y(), pose.position.z(), q.w(), q.x(), q.y(), q.z()}) {

@@ -46,7 +46,18 @@ inline void append_record(std::vector<std::uint8_t>& payload, format::RecordType
 }
 // Reads the frame at `r`'s position and moves past it. False when a varint is malformed or the body
 // runs past the end (`r` is then spent); the limits on type and length are the caller's to check.
-bool read_record_frame(ByteReader& r, RecordFrame& frame);
+inline bool read_record_frame(ByteReader& r, RecordFrame& frame) {
+  frame.type = r.varint();
+  std::uint64_t size = r.varint();
+  if (!r.ok() || size > r.remaining()) {
+    r.invalidate();
+    return false;
+  }
+  frame.body = r.position();
+  frame.size = static_cast<std::size_t>(size);
+  r.skip(frame.size);
+  return true;
+}
 
 // ---- field kinds ---------------------------------------------------------------------------------
 // An Io has one member per field kind; a layout calls them in file order:
