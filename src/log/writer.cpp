@@ -473,7 +473,8 @@ class WriterImpl final : public Writer {
     e.class_name = r.class_name;
     e.t = r.t;
     e.attributes.resize(r.count);
-    std::memcpy(e.attributes.data(), raw + sizeof r, r.count * sizeof(FailureAttribute));
+    // Not for an empty list: its data() may be null, which memcpy must not be given even for 0 bytes.
+    if (r.count != 0) std::memcpy(e.attributes.data(), raw + sizeof r, r.count * sizeof(FailureAttribute));
     return e;
   }
   const DesignatorCreate& from_raw(const std::uint8_t* raw, DesignatorCreate& e) {
@@ -482,7 +483,7 @@ class WriterImpl final : public Writer {
     e.type = static_cast<DesignatorType>(r.type);
     e.t = r.t;
     e.properties.resize(r.count);
-    std::memcpy(e.properties.data(), raw + sizeof r, r.count * sizeof(TermId));
+    if (r.count != 0) std::memcpy(e.properties.data(), raw + sizeof r, r.count * sizeof(TermId));
     return e;
   }
   const Annotation& from_raw(const std::uint8_t* raw, Annotation& e) {
