@@ -9,12 +9,21 @@ namespace {
 // Any constant shared by every cramq: the advisory lock that serialises schema creation.
 constexpr const char* kSchemaLock = "SELECT pg_advisory_xact_lock(7301850)";
 
-Result<std::int64_t> count_tables(Connection& c) {
+struct SchemaTables {
+  bool versioned = false;  // cramq_schema_version exists
+  std::int64_t tables = 0;
+};
+
+// Both from one scan of pg_class, so from one snapshot: read by two statements, another importer's
+// schema could commit between them (it creates every table and the version in one transaction), and
+// its tables without the version would look like a foreign database's (eight importers starting on
+// an empty database met that).
+Result<SchemaTables> inspect_tables(Connection& c) {
   Result<Rows> rows = c.query(
-      "SELECT count(*) FROM pg_class WHERE relnamespace = current_schema()::regnamespace "
-      "AND relkind IN ('r', 'p', 'v', 'f')");
+      "SELECT count(*) FILTER (WHERE relname = 'cramq_schema_version'), count(*) FROM pg_class "
+      "WHERE relnamespace = current_schema()::regnamespace AND relkind IN ('r', 'p', 'v', 'f')");
   if (!rows) return rows.status();
-  return rows->integer(0, 0);
+  return SchemaTables{rows->integer(0, 0) > 0, rows->integer(0, 1)};
 }
 
 Result<bool> has_version_table(Connection& c) {
@@ -67,12 +76,10 @@ Status check_tables(Connection& c, const TableColumns& expected) {
 }  // namespace
 
 Status ensure_schema(Connection& c, bool create, const TableColumns& sqlite_tables) {
-  Result<bool> versioned = has_version_table(c);
-  if (!versioned) return versioned.status();
-  if (!*versioned) {
-    Result<std::int64_t> tables = count_tables(c);
-    if (!tables) return tables.status();
-    if (*tables > 0) {
+  Result<SchemaTables> found = inspect_tables(c);
+  if (!found) return found.status();
+  if (!found->versioned) {
+    if (found->tables > 0) {
       return Status::invalid_argument(c.display() +
                                       ": not a cramq database (tables without a cramq_schema_version); "
                                       "use another database");
