@@ -307,13 +307,14 @@ void Lowerer::episode_pattern_terms(Scope& s, const Expr& pattern, const std::st
   s.where.push_back(p + ".term = " + sql);
 }
 
-void Lowerer::bind_constant(Scope& s, const std::string& table, const std::string& column,
-                            const std::string& sql, const Expr& e) {
+double Lowerer::bind_constant(Scope& s, const std::string& table, const std::string& column,
+                              const std::string& sql, const Expr& e) {
   const std::int64_t id = cat_.id(e);
   std::string condition = sql + " = " + int_param(id);
   const double share = cat_.share(table, column, id);
   // A value the column does not hold gets a small share, not 0: the plan must stay sane if it appears.
   s.where.push_back(share < 0 ? condition : d_.with_share(condition, std::max(share, 1e-6)));
+  return share;
 }
 
 void Lowerer::bind_episode(Scope& s, const Atom& a, const std::string& sql) {
@@ -829,22 +830,31 @@ std::string Lowerer::rule_select(const PredicateDef& def, const Clause& c, int m
          ") AS g GROUP BY " + join(group, ", ");
 }
 
-std::string Lowerer::prefix_count(const Clause& c, std::size_t n) {
-  // The first n literals in the schedule's order, each alternative reading of a literal (the pose
-  // samples beside the occasions) a SELECT of its own; UNION counts a binding once.
-  const std::vector<std::size_t>& order = p_.schedule.at(&c);
+std::vector<int> Lowerer::variant_masks(const Clause& c, const std::vector<std::size_t>& literals) const {
   std::vector<std::size_t> multi;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Literal& l = c.body[order[i]];
+  for (std::size_t i : literals) {
+    const Literal& l = c.body[i];
     if (l.kind != LiteralKind::kAtom) continue;
     if (const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size()))
-      if (builtin_variants(*b, l.atom) > 1 && order[i] < 30) multi.push_back(order[i]);
+      if (builtin_variants(*b, l.atom) > 1 && i < 30) multi.push_back(i);
   }
-  std::vector<std::string> selects;
+  std::vector<int> masks;
   for (int combo = 0; combo < (1 << multi.size()); ++combo) {
     int mask = 0;
     for (std::size_t j = 0; j < multi.size(); ++j)
       if (combo & (1 << j)) mask |= 1 << multi[j];
+    masks.push_back(mask);
+  }
+  return masks;
+}
+
+std::string Lowerer::prefix_count(const Clause& c, std::size_t n) {
+  // The first n literals in the schedule's order, each alternative reading of a literal (the pose
+  // samples beside the occasions) a SELECT of its own; UNION counts a binding once.
+  const std::vector<std::size_t>& order = p_.schedule.at(&c);
+  std::vector<std::string> selects;
+  for (int mask : variant_masks(
+           c, std::vector<std::size_t>(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n)))) {
     current_ = &c;
     Scope s;
     for (std::size_t i = 0; i < n; ++i) {
@@ -869,20 +879,11 @@ std::string Lowerer::prefix_count(const Clause& c, std::size_t n) {
 std::vector<std::string> Lowerer::rule_selects(const PredicateDef& def, const Clause& c, bool distinct) {
   // One SELECT per combination of the alternative readings of its atoms (Holds(Loc(f, p), t) reads
   // both the occasions and the pose samples).
-  std::vector<std::size_t> multi;
-  if (c.kind == ClauseKind::kRule) {
-    for (std::size_t i = 0; i < c.body.size(); ++i) {
-      const Literal& l = c.body[i];
-      if (l.kind != LiteralKind::kAtom) continue;
-      if (const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size()))
-        if (builtin_variants(*b, l.atom) > 1 && i < 30) multi.push_back(i);
-    }
-  }
+  std::vector<std::size_t> literals;
+  if (c.kind == ClauseKind::kRule)
+    for (std::size_t i = 0; i < c.body.size(); ++i) literals.push_back(i);
   std::vector<std::string> out;
-  for (int combo = 0; combo < (1 << multi.size()); ++combo) {
-    int mask = 0;
-    for (std::size_t j = 0; j < multi.size(); ++j)
-      if (combo & (1 << j)) mask |= 1 << multi[j];
+  for (int mask : variant_masks(c, literals)) {
     out.push_back(rule_select(def, c, mask, distinct));
   }
   return out;

@@ -101,12 +101,11 @@ std::string Lowerer::tasks_row(Scope& s, const Atom& a, const char* column_for_a
     if (not_null && fresh)
       s.where.push_back((rare_rows_.count(tk) ? "+" : "") + tk + "." + column_for_arg1 + " IS NOT NULL");
     if (t1 == Type::kTerm && is_ground_term(x[1])) {
-      bind_constant(s, "tasks", column_for_arg1, tk + "." + column_for_arg1, x[1]);
+      const double share = bind_constant(s, "tasks", column_for_arg1, tk + "." + column_for_arg1, x[1]);
       // A rare value (TaskOutcome(t, Failed): 1% of the tasks) should find its tasks through its own
       // index. Without sqlite_stat4 SQLite prices tasks_by_outcome at its mean rows per value (half
       // the tasks) and reads every task with a goal (the partial index tasks_by_goal, for the
       // `goal IS NOT NULL` of a TaskGoal on the same row) instead: twice the work on the race's Q5.
-      const double share = cat_.share("tasks", column_for_arg1, cat_.id(x[1]));
       if (statistics_ && share >= 0 &&
           share * statistics_->rows("tasks", 0) < statistics_->rows("tasks_by_goal", 0)) {
         rare_rows_.insert(tk);

@@ -119,8 +119,9 @@ class Lowerer {
   void add_pattern_list(Scope& s, const Scope& inner, const std::string& p, std::string columns, bool stored);
   // `sql` (column `column` of `table`) equals the ground term `e`, with the term's share of the
   // table's rows passed to the planner when the database knows it (TermCatalog::share).
-  void bind_constant(Scope& s, const std::string& table, const std::string& column, const std::string& sql,
-                     const Expr& e);
+  // Returns that share (-1: not recorded).
+  double bind_constant(Scope& s, const std::string& table, const std::string& column, const std::string& sql,
+                       const Expr& e);
   static bool is_ground_term(const Expr& e) {
     return e.kind == ExprKind::kSymbol || (e.kind == ExprKind::kCompound && e.is_ground());
   }
@@ -193,6 +194,9 @@ class Lowerer {
   std::string rule_select(const PredicateDef& def, const Clause& c, int mask, bool distinct);
   // A statement counting the distinct bindings after the first `n` scheduled literals of `c`.
   std::string prefix_count(const Clause& c, std::size_t n);
+  // One mask per combination of the alternative readings of the multi-variant built-ins among
+  // `literals` (body indexes; bit i: literal i's second reading), as rule_select takes it.
+  std::vector<int> variant_masks(const Clause& c, const std::vector<std::size_t>& literals) const;
   std::string relation(const std::string& key, std::size_t literal_index) const;
   std::string columns_list(const PredicateDef& def) const;
   std::string empty_select(const PredicateDef& def) const;
