@@ -11,11 +11,14 @@
 #include <stdlib.h>  // mkstemps
 #include <unistd.h>  // close
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <set>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 namespace cramq::store {
@@ -79,6 +82,23 @@ Status exec_sql(sqlite3* db, const std::string& sql, const std::string& path) {
   }
   Status status = sqlite_status(db, rc, path, "SQL failed");
   return Status(status.code(), path + ": " + message);
+}
+
+// Switches the file to WAL. The switch writes the header under a lock taken from inside the
+// pragma's own read transaction, so SQLite does not call the busy handler when another connection
+// holds the write lock (another process creating the same new file's schema, or importing into a
+// file still in rollback mode): it returns SQLITE_BUSY at once. Retried here for as long as the
+// busy handler would have waited.
+Status switch_to_wal(sqlite3* db, const std::string& path) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(kWriterBusyTimeoutMs);
+  auto pause = std::chrono::milliseconds(1);
+  while (true) {
+    int rc = sqlite3_exec(db, "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr);
+    if ((rc & 0xff) != SQLITE_BUSY || std::chrono::steady_clock::now() >= deadline)
+      return rc == SQLITE_OK ? Status::ok() : sqlite_status(db, rc, path, "cannot switch to WAL");
+    std::this_thread::sleep_for(pause);
+    pause = std::min(pause * 2, std::chrono::milliseconds(50));
+  }
 }
 
 // Creates the schema when the file has none, under the write lock so that two processes creating the
@@ -262,7 +282,8 @@ Result<std::unique_ptr<Database>> Database::open(const std::string& path, OpenMo
   if (!read_only) {
     // WAL: queries keep reading while an import writes; NORMAL sync is durable at checkpoints and
     // never corrupts in WAL mode, which is right for a database rebuildable from its logs.
-    CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL"));
+    CRAMQ_RETURN_IF_ERROR(switch_to_wal(raw, path));
+    CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA synchronous = NORMAL"));
     // An import's index builds and sorts are bounded by one episode: they stay in memory.
     CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA temp_store = MEMORY"));
   }

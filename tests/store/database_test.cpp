@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 namespace cramq::store {
 namespace {
@@ -50,6 +52,29 @@ TEST_F(DatabaseTest, CreateWritesSchemaAndVersionInWalMode) {
   EXPECT_EQ(
       query_int((*db)->handle(), "SELECT count(*) FROM sqlite_master WHERE name = 'poses_by_frame_time'"), 1);
   EXPECT_EQ((*db)->path(), path("a.db"));
+}
+
+// A file still in rollback mode whose write lock another connection holds: the WAL switch cannot
+// run until that lock goes, and SQLite reports it busy at once rather than waiting (what two
+// importers creating one new file met). Opening waits for the lock instead of failing.
+TEST_F(DatabaseTest, OpeningWaitsForAWriteLockBeforeSwitchingToWal) {
+  {
+    auto db = Database::open(path("a.db"), OpenMode::kCreate);
+    ASSERT_TRUE(db);
+    ASSERT_TRUE((*db)->exec("PRAGMA journal_mode = DELETE"));
+  }
+  sqlite3* holder = nullptr;
+  ASSERT_EQ(sqlite3_open(path("a.db").c_str(), &holder), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(holder, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
+  std::thread release([holder] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    sqlite3_exec(holder, "COMMIT", nullptr, nullptr, nullptr);
+  });
+  auto db = Database::open(path("a.db"), OpenMode::kReadWrite);
+  release.join();
+  sqlite3_close(holder);
+  ASSERT_TRUE(db) << db.status().to_string();
+  EXPECT_EQ(query_text((*db)->handle(), "PRAGMA journal_mode"), "wal");
 }
 
 TEST_F(DatabaseTest, ReopeningKeepsData) {
