@@ -154,9 +154,7 @@ class LiteralScanner {
       f.offset_minute = two_digits("offset's minutes");
       return;
     }
-    fail_at(0, pos_,
-            "`" + std::string(text_.substr(0, pos_)) +
-                "` has no time zone: end it with `Z` (UTC) or an offset such as `+01:00`");
+    fail_at(0, pos_, "no time zone: end it with `Z` (UTC) or an offset such as `+01:00`");
   }
 
   // After a malformed part, the rest of what still looks like the literal, so that lexing resumes after
@@ -205,9 +203,7 @@ class LiteralScanner {
     std::int64_t ns = 0;
     if (__builtin_mul_overflow(seconds, std::int64_t{1'000'000'000}, &ns) ||
         __builtin_add_overflow(ns, f.fraction_ns, &ns)) {
-      fail_at(0, out_.length,
-              "`" + std::string(text_.substr(0, out_.length)) +
-                  "` is outside the wall-clock times cramq holds (1677-09-21 to 2262-04-11, ns since 1970)");
+      fail_at(0, out_.length, "outside the wall-clock times cramq holds (1677-09-21 to 2262-04-11)");
       return;
     }
     out_.unix_ns = ns;

@@ -30,6 +30,7 @@ enum class ExprKind {
   kFloat,      // 2.5
   kString,     // "text"
   kTime,       // 2s, 150ms (ival holds nanoseconds)
+  kWallTime,   // 2026-12-17T14:03:07Z (ival holds nanoseconds since the Unix epoch, UTC)
   kCompound,   // F(a, b)
   kArith,      // a + b, a - b, a * b, a / b (op), args[0], args[1]
   kAggregate,  // count(x), sum(x), min(x), max(x), avg(x); only as a head argument

@@ -14,6 +14,8 @@ const char* type_name(Type t) {
       return "term";
     case Type::kTime:
       return "time";
+    case Type::kWallTime:
+      return "wall-clock time";
     case Type::kNumber:
       return "number";
     case Type::kTask:
@@ -28,16 +30,29 @@ const char* type_name(Type t) {
   return "unknown";
 }
 
+Type arith_type(char op, Type a, Type b) {
+  const bool wall_a = a == Type::kWallTime, wall_b = b == Type::kWallTime;
+  if (wall_a || wall_b) {
+    if (op == '+' && wall_a != wall_b) return Type::kWallTime;
+    if (op == '-' && wall_a) return wall_b ? Type::kTime : Type::kWallTime;
+    return Type::kUnknown;
+  }
+  if (op == '+' || op == '-') return (a == Type::kTime || b == Type::kTime) ? Type::kTime : Type::kNumber;
+  return ((a == Type::kTime) != (b == Type::kTime)) ? Type::kTime : Type::kNumber;
+}
+
 Type fact_column_type(const std::vector<const Expr*>& values) {
   if (values.empty()) return Type::kTerm;
-  bool strings = true, numbers = true, times = false;
+  bool strings = true, numbers = true, times = false, wall_times = true;
   for (const Expr* e : values) {
     strings = strings && e->kind == ExprKind::kString;
+    wall_times = wall_times && e->kind == ExprKind::kWallTime;
     numbers =
         numbers && (e->kind == ExprKind::kInt || e->kind == ExprKind::kFloat || e->kind == ExprKind::kTime);
     times = times || e->kind == ExprKind::kTime;
   }
   if (strings) return Type::kString;
+  if (wall_times) return Type::kWallTime;
   if (numbers) return times ? Type::kTime : Type::kNumber;
   return Type::kTerm;
 }
@@ -194,6 +209,35 @@ const std::vector<BuiltinInfo>& builtins() {
        false,
        "EpisodeName(e, name)",
        "the episode's name (a string)"},
+      {BuiltinId::kEpisodeStart,
+       "EpisodeStart",
+       {T::kEpisode, T::kWallTime},
+       {false, false},
+       false,
+       "EpisodeStart(e, w)",
+       "the wall-clock time the episode started (its log header's)"},
+      {BuiltinId::kEpisodeEnd,
+       "EpisodeEnd",
+       {T::kEpisode, T::kWallTime},
+       {false, false},
+       false,
+       "EpisodeEnd(e, w)",
+       "the wall-clock time of the episode's last event"},
+      {BuiltinId::kWallClock,
+       "WallClock",
+       {T::kTime, T::kWallTime},
+       {false, false},
+       true,
+       "WallClock(t, w)",
+       "w is the wall-clock time of the episode's time t (either one bound gives the other)",
+       {0, 1}},
+      {BuiltinId::kRunningAt,
+       "RunningAt",
+       {T::kWallTime},
+       {true},
+       true,
+       "RunningAt(w)",
+       "the episode was running at wall-clock time w (from its start to its last event)"},
       {BuiltinId::kDistance,
        "Distance",
        {T::kTerm, T::kTerm, T::kNumber},

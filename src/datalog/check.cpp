@@ -17,17 +17,27 @@ namespace {
 // A string, number or time written in a head: its column's type comes from the value itself.
 bool literal_constant(const Expr& e) {
   return e.kind == ExprKind::kString || e.kind == ExprKind::kInt || e.kind == ExprKind::kFloat ||
-         e.kind == ExprKind::kTime;
+         e.kind == ExprKind::kTime || e.kind == ExprKind::kWallTime;
 }
 
 bool numeric(Type t) {
-  return t == Type::kNumber || t == Type::kTime || t == Type::kTerm || t == Type::kUnknown;
+  return t == Type::kNumber || t == Type::kTime || t == Type::kWallTime || t == Type::kTerm ||
+         t == Type::kUnknown;
+}
+
+// A time (ns since an episode's start) and a wall-clock time (ns since 1970) are both integers, and
+// mixing them up gives answers that look right and are not: the pair needs WallClock between them.
+bool times_mixed(Type a, Type b) {
+  return (a == Type::kTime && b == Type::kWallTime) || (a == Type::kWallTime && b == Type::kTime);
 }
 
 // Can a value of type `value` stand where `column` is expected (joins, equality)?
 bool compatible(Type value, Type column) {
   if (value == Type::kUnknown || column == Type::kUnknown || value == column) return true;
   if ((value == Type::kNumber && column == Type::kTime) || (value == Type::kTime && column == Type::kNumber))
+    return true;
+  if ((value == Type::kNumber && column == Type::kWallTime) ||
+      (value == Type::kWallTime && column == Type::kNumber))
     return true;
   if (value == Type::kTerm && column == Type::kNumber) return true;  // via the term's number value
   if (value == Type::kNumber && column == Type::kTerm) return true;  // compared by number value
@@ -42,6 +52,8 @@ Type merge(Type a, Type b, bool& conflict) {
   if (b == Type::kUnknown || a == b) return a;
   if ((a == Type::kNumber && b == Type::kTime) || (a == Type::kTime && b == Type::kNumber))
     return Type::kTime;
+  if ((a == Type::kNumber && b == Type::kWallTime) || (a == Type::kWallTime && b == Type::kNumber))
+    return Type::kWallTime;
   conflict = true;
   return a;
 }
@@ -107,6 +119,8 @@ class Checker {
         return Type::kNumber;
       case ExprKind::kTime:
         return Type::kTime;
+      case ExprKind::kWallTime:
+        return Type::kWallTime;
       case ExprKind::kString:
         return Type::kUnknown;  // a string term or an EpisodeName string
       case ExprKind::kSymbol:
@@ -122,9 +136,21 @@ class Checker {
                 "E051", e.args[i].span,
                 std::string("arithmetic on a ") + type_name(t) + " (`" + expr_to_string(e.args[i]) + "`)");
         }
-        if (e.op == '+' || e.op == '-')
-          return (a == Type::kTime || b == Type::kTime) ? Type::kTime : Type::kNumber;
-        if ((a == Type::kTime) != (b == Type::kTime)) return Type::kTime;
+        const Type t = arith_type(e.op, a, b);
+        if (t != Type::kUnknown) return t;
+        if (s.report && numeric(a) && numeric(b)) {
+          const bool sum = e.op == '+' || e.op == '-';
+          sink_.error("E051", e.span,
+                      std::string("cannot ") +
+                          (e.op == '+'   ? "add two wall-clock times"
+                           : e.op == '-' ? "subtract a wall-clock time from a time"
+                           : e.op == '*' ? "multiply a wall-clock time"
+                                         : "divide a wall-clock time") +
+                          " (`" + expr_to_string(e) + "`)",
+                      {sum ? "a wall-clock time plus or minus a time is a wall-clock time; two wall-clock "
+                             "times differ by a time"
+                           : "only the difference of two wall-clock times (a time) can be scaled"});
+        }
         return Type::kNumber;
       }
       case ExprKind::kAggregate:
@@ -165,10 +191,19 @@ class Checker {
         for (const Expr& a : e.args) match(s, a, Type::kTerm, binds);
         return;
       case ExprKind::kTime:
-        if (s.report && !compatible(Type::kTime, column))
+      case ExprKind::kWallTime: {
+        const Type t = e.kind == ExprKind::kTime ? Type::kTime : Type::kWallTime;
+        if (s.report && !compatible(t, column)) {
+          std::vector<std::string> notes;
+          if (times_mixed(t, column))
+            notes.push_back("`WallClock(t, w)` maps an episode's time t to its wall-clock time w and back");
           sink_.error("E050", e.span,
-                      std::string("type mismatch: a time where a ") + type_name(column) + " is expected");
+                      std::string("type mismatch: a ") + type_name(t) + " where a " + type_name(column) +
+                          " is expected",
+                      notes);
+        }
         return;
+      }
       case ExprKind::kString:
         if (s.report && column != Type::kTerm && column != Type::kString && column != Type::kUnknown)
           sink_.error("E050", e.span,
@@ -199,13 +234,23 @@ class Checker {
     return nullptr;
   }
 
+  // Whether the always-needed inputs of built-in `b` are bound (its one_of positions aside).
+  bool ready_inputs(const RuleState& s, const Atom& a, const BuiltinInfo& b) const {
+    for (std::size_t i = 0; i < a.args.size(); ++i)
+      if (b.inputs[i] && !is_bound(s, a.args[i])) return false;
+    return true;
+  }
+
   // Variables an atom needs bound before it can be evaluated.
   bool ready_atom(const RuleState& s, const Atom& a) const {
     const BuiltinInfo* b = find_builtin(a.pred, a.closure, a.args.size());
     if (!b) return true;
     for (std::size_t i = 0; i < a.args.size(); ++i)
       if (b->inputs[i] && !is_bound(s, a.args[i])) return false;
-    return true;
+    if (b->one_of.empty()) return true;
+    for (std::size_t i : b->one_of)
+      if (a.args[i].kind != ExprKind::kAnon && is_bound(s, a.args[i])) return true;
+    return false;
   }
 
   bool atom_episodic(const Atom& a) const {
@@ -254,6 +299,24 @@ class Checker {
     auto bare_number = [](const Expr& e) {
       return (e.kind == ExprKind::kInt && e.ival != 0) || (e.kind == ExprKind::kFloat && e.fval != 0.0);
     };
+    if ((a == Type::kWallTime && bare_number(l.rhs)) || (b == Type::kWallTime && bare_number(l.lhs))) {
+      const std::string number = expr_to_string(a == Type::kWallTime ? l.rhs : l.lhs);
+      sink_.error("E054", a == Type::kWallTime ? l.rhs.span : l.lhs.span,
+                  "cannot compare a wall-clock time with the bare number `" + number + "`",
+                  {"help: write the wall-clock time in ISO 8601, e.g. `2026-12-17T14:03:07Z`"});
+      return;
+    }
+    if (times_mixed(a, b)) {
+      sink_.error("E051", l.span,
+                  "cannot compare a time with a wall-clock time: `" + literal_to_string(l) + "`",
+                  {"a time counts from its episode's start; `WallClock(t, w)` maps it to the wall-clock "
+                   "time w and back"});
+      return;
+    }
+    if ((a == Type::kWallTime && b == Type::kTerm) || (a == Type::kTerm && b == Type::kWallTime)) {
+      bad("a wall-clock time with a term");
+      return;
+    }
     if ((a == Type::kTime && bare_number(l.rhs)) || (b == Type::kTime && bare_number(l.lhs))) {
       const bool right = a == Type::kTime && bare_number(l.rhs);
       const std::string number = expr_to_string(right ? l.rhs : l.lhs);
@@ -367,10 +430,13 @@ class Checker {
                       "aggregated variable `" + a.args[0].name + "` is not bound in the body");
         if (a.name == "count")
           t = Type::kNumber;
-        else if (a.name == "min" || a.name == "max")
-          t = inner == Type::kTime ? Type::kTime : Type::kNumber;
+        else if (inner == Type::kTime || inner == Type::kWallTime)
+          t = inner;
         else
-          t = inner == Type::kTime ? Type::kTime : Type::kNumber;
+          t = Type::kNumber;
+        if (report && inner == Type::kWallTime && a.name == "sum")
+          sink_.error("E051", a.span, "`sum` of wall-clock times",
+                      {"subtract a wall-clock time to get times, which add up"});
         if (report &&
             (inner == Type::kTask || inner == Type::kFailure || inner == Type::kEpisode ||
              inner == Type::kString) &&
@@ -425,6 +491,7 @@ class Checker {
     auto it = fact_types_.find(def.key());
     if (column == Type::kUnknown && it != fact_types_.end() && i < it->second.size()) column = it->second[i];
     bool number = a.kind == ExprKind::kInt || a.kind == ExprKind::kFloat || a.kind == ExprKind::kTime;
+    if (a.kind == ExprKind::kWallTime) return Type::kWallTime;
     if (column == Type::kString && a.kind == ExprKind::kString) return Type::kString;
     if ((column == Type::kNumber || column == Type::kTime) && number)
       return a.kind == ExprKind::kTime ? Type::kTime : column;
@@ -458,6 +525,18 @@ class Checker {
       const BuiltinInfo* b = find_builtin(l.atom.pred, l.atom.closure, l.atom.args.size());
       for (std::size_t i = 0; i < l.atom.args.size(); ++i)
         if (l.kind == LiteralKind::kNegated || (b && b->inputs[i])) vars_of(l.atom.args[i], vs);
+      if (l.kind == LiteralKind::kAtom && b && !b->one_of.empty() && ready_inputs(s, l.atom, *b)) {
+        // None of the positions of which one must be bound is (WallClock(t, w) with neither).
+        std::string names;
+        for (std::size_t i : b->one_of) {
+          const std::string text = expr_to_string(l.atom.args[i]);
+          names += names.empty() ? "`" + text + "`" : " or `" + text + "`";
+        }
+        sink_.error(
+            "E040", l.atom.span, "`" + l.atom.display_name() + "` needs " + names + " bound",
+            {"bind one with another literal, e.g. `TaskStart(task, t), " + atom_to_string(l.atom) + "`"});
+        return;
+      }
     }
     for (const Expr* v : vs) {
       if (s.bound.count(v->name)) continue;

@@ -15,9 +15,15 @@ namespace cramq::datalog {
 
 namespace {
 
+struct CsvField {
+  std::string text;
+  std::size_t column = 1;  // where the text starts on its line, from 1 (for the errors)
+};
+
 // One CSV line -> fields, splitting at commas outside quotes and parentheses (terms contain commas).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
+std::vector<CsvField> split_csv(const std::string& line) {
+  std::vector<CsvField> out;
+  std::size_t start = 0;
   std::string cur;
   int depth = 0;
   bool quoted = false;
@@ -35,16 +41,21 @@ std::vector<std::string> split_csv(const std::string& line) {
     if (c == '(') ++depth;
     if (c == ')') --depth;
     if (c == ',' && depth == 0) {
-      out.push_back(cur);
+      out.push_back(CsvField{cur, start + 1});
+      start = i + 1;
       cur.clear();
       continue;
     }
     cur += c;
   }
-  out.push_back(cur);
-  for (std::string& f : out) {
+  out.push_back(CsvField{cur, start + 1});
+  for (CsvField& field : out) {
+    std::string& f = field.text;
     while (!f.empty() && (f.back() == ' ' || f.back() == '\r' || f.back() == '\t')) f.pop_back();
-    while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.erase(f.begin());
+    while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) {
+      f.erase(f.begin());
+      ++field.column;
+    }
   }
   return out;
 }
@@ -68,7 +79,7 @@ SqlParam csv_value(const Expr& e, Type type, DatabaseTermCatalog& catalog) {
   } else if ((type == Type::kNumber || type == Type::kTime) && e.kind == ExprKind::kFloat) {
     p.kind = SqlParam::Kind::kReal;
     p.d = e.fval;
-  } else if (type == Type::kNumber || type == Type::kTime) {
+  } else if (type == Type::kNumber || type == Type::kTime || type == Type::kWallTime) {
     p.i = e.ival;
   } else {
     p.i = catalog.id(e);
@@ -105,12 +116,12 @@ Result<CsvData> read_facts(const FactsFile& facts) {
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty() || line == "\r" || line[0] == '#') continue;
-    std::vector<std::string> fields = split_csv(line);
+    std::vector<CsvField> fields = split_csv(line);
     if (data.arity == 0) {
       data.arity = static_cast<int>(fields.size());
       // A header row: every field a lowercase name (a constant is never lowercase).
-      bool header = std::all_of(fields.begin(), fields.end(), [](const std::string& f) {
-        return !f.empty() && f[0] >= 'a' && f[0] <= 'z';
+      bool header = std::all_of(fields.begin(), fields.end(), [](const CsvField& f) {
+        return !f.text.empty() && f.text[0] >= 'a' && f.text[0] <= 'z';
       });
       if (header) continue;
     }
@@ -119,15 +130,18 @@ Result<CsvData> read_facts(const FactsFile& facts) {
                                       std::to_string(fields.size()) + " fields, expected " +
                                       std::to_string(data.arity));
     std::vector<Expr> row;
-    for (const std::string& f : fields) {
-      int src = sources.add(facts.path, f);
+    for (const CsvField& f : fields) {
+      int src = sources.add(facts.path, f.text);
       DiagnosticSink sink(sources);
       std::vector<Token> tokens = lex(src, sources.get(src).text, sink);
       std::optional<Expr> e = sink.has_errors() ? std::nullopt : parse_constant(tokens, sink);
       if (!e) {
-        std::string why = sink.diagnostics().empty() ? "not a constant" : sink.diagnostics().front().message;
-        return Status::invalid_argument(facts.path + ":" + std::to_string(line_no) + ": field `" + f +
-                                        "`: " + why);
+        // The column of what is wrong inside the field (a wall-clock time's month), on the file's line.
+        const Diagnostic* d = sink.diagnostics().empty() ? nullptr : &sink.diagnostics().front();
+        const std::size_t column = f.column + (d && d->col > 0 ? static_cast<std::size_t>(d->col - 1) : 0);
+        std::string why = d ? d->message : "not a constant";
+        return Status::invalid_argument(facts.path + ":" + std::to_string(line_no) + ":" +
+                                        std::to_string(column) + ": field `" + f.text + "`: " + why);
       }
       row.push_back(*e);
     }

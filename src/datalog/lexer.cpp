@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "cramq/core/quote.h"
+#include "cramq/core/time.h"
 
 namespace cramq::datalog {
 
@@ -75,6 +76,8 @@ const char* token_kind_name(TokenKind kind) {
       return "number";
     case TokenKind::kTime:
       return "time";
+    case TokenKind::kWallTime:
+      return "wall-clock time";
     case TokenKind::kString:
       return "string";
     case TokenKind::kLParen:
@@ -220,6 +223,20 @@ std::vector<Token> lex(int source, const std::string& text, DiagnosticSink& sink
       std::string word = text.substr(b, e - b);
       bool upper = c >= 'A' && c <= 'Z';
       push(upper ? TokenKind::kUpper : TokenKind::kLower, b, e, word);
+      i = e;
+      continue;
+    }
+    // Before numbers: `2026-12-17T...` would otherwise lex as the arithmetic 2026 - 12 - 17...
+    if (is_digit(c) && starts_wall_time(std::string_view(text).substr(i))) {
+      WallTimeLiteral w = parse_wall_time(std::string_view(text).substr(i));
+      const std::size_t e = i + w.length;
+      Token& t = push(TokenKind::kWallTime, b, e, text.substr(b, e - b));
+      t.ival = w.unix_ns;
+      if (!w.error.empty())
+        sink.error("E002", span(b + w.error_begin, b + w.error_end),
+                   "bad wall-clock time `" + text.substr(b, e - b) + "`: " + w.error,
+                   {"wall-clock times are ISO 8601: `2026-12-17T14:03:07.25Z`, or with an offset "
+                    "`2026-12-17T15:03:07+01:00`"});
       i = e;
       continue;
     }

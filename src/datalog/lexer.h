@@ -17,8 +17,9 @@ enum class TokenKind {
   kAnon,   // _
   kInt,
   kFloat,
-  kTime,    // number with a unit; ival in ns
-  kString,  // text is the unescaped contents
+  kTime,      // number with a unit; ival in ns
+  kWallTime,  // ISO 8601 date and time, `2026-12-17T14:03:07.25Z`; ival in ns since the Unix epoch
+  kString,    // text is the unescaped contents
   kLParen,
   kRParen,
   kLBrace,

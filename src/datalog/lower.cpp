@@ -82,13 +82,14 @@ std::string Lowerer::const_sql(const Expr& e, Type column) {
   switch (column) {
     case Type::kTerm:
     case Type::kUnknown:
-      if (e.kind == ExprKind::kTime) return int_param(e.ival);
+      if (e.kind == ExprKind::kTime || e.kind == ExprKind::kWallTime) return int_param(e.ival);
       return term_param(e);
     case Type::kString:
       if (e.kind == ExprKind::kString) return text_param(e.name);
       return text_param(expr_to_string(e));
     case Type::kNumber:
     case Type::kTime:
+    case Type::kWallTime:
       if (e.kind == ExprKind::kFloat) {
         SqlParam p;
         p.kind = SqlParam::Kind::kReal;
@@ -111,9 +112,11 @@ void Lowerer::equate(Scope& s, const Binding& b, const std::string& sql, Type co
     s.where.push_back(string_of(b.sql) + " = " + sql);
   } else if (b.type == Type::kString && column == Type::kTerm) {
     s.where.push_back(b.sql + " = " + string_of(sql));
-  } else if (b.type == Type::kTerm && (column == Type::kNumber || column == Type::kTime)) {
+  } else if (b.type == Type::kTerm &&
+             (column == Type::kNumber || column == Type::kTime || column == Type::kWallTime)) {
     s.where.push_back(fval(b.sql) + " = " + sql);
-  } else if ((b.type == Type::kNumber || b.type == Type::kTime) && column == Type::kTerm) {
+  } else if ((b.type == Type::kNumber || b.type == Type::kTime || b.type == Type::kWallTime) &&
+             column == Type::kTerm) {
     s.where.push_back(b.sql + " = " + fval(sql));
   } else {
     s.where.push_back(b.sql + " = " + sql);
@@ -376,6 +379,9 @@ std::string Lowerer::expr_sql(Scope& s, const Expr& e, Type hint, Type* type) {
     case ExprKind::kTime:
       *type = Type::kTime;
       return int_param(e.ival);
+    case ExprKind::kWallTime:
+      *type = Type::kWallTime;
+      return int_param(e.ival);
     case ExprKind::kString:
       if (hint == Type::kString) {
         *type = Type::kString;
@@ -393,11 +399,8 @@ std::string Lowerer::expr_sql(Scope& s, const Expr& e, Type hint, Type* type) {
       std::string b = expr_sql(s, e.args[1], Type::kNumber, &tb);
       a = numeric(a, ta);
       b = numeric(b, tb);
-      if (e.op == '+' || e.op == '-') {
-        *type = (ta == Type::kTime || tb == Type::kTime) ? Type::kTime : Type::kNumber;
-      } else {
-        *type = ((ta == Type::kTime) != (tb == Type::kTime)) ? Type::kTime : Type::kNumber;
-      }
+      *type = arith_type(e.op, ta, tb);
+      if (*type == Type::kUnknown) *type = Type::kNumber;  // E051 already (check.cpp)
       // NULLIF: x / 0 is NULL (no answer) on every backend; PostgreSQL would raise an error instead.
       if (e.op == '/') return "(" + d_.to_real(a) + " / NULLIF(" + b + ", 0))";
       return "(" + a + " " + std::string(1, e.op) + " " + b + ")";

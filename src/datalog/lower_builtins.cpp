@@ -48,6 +48,13 @@ void Lowerer::lower_builtin(Scope& s, const BuiltinInfo& b, const Atom& a, int v
     case BuiltinId::kEpisode:
     case BuiltinId::kEpisodeName:
       return lower_episode(s, a, b.id);
+    case BuiltinId::kEpisodeStart:
+    case BuiltinId::kEpisodeEnd:
+      return lower_episode_wall_time(s, a, b.id);
+    case BuiltinId::kWallClock:
+      return lower_wall_clock(s, a);
+    case BuiltinId::kRunningAt:
+      return lower_running_at(s, a);
     case BuiltinId::kDistance:
     case BuiltinId::kWithin:
       return lower_distance(s, a, b.id);
@@ -369,6 +376,61 @@ void Lowerer::lower_episode(Scope& s, const Atom& a, BuiltinId id) {
   s.from.push_back("episodes AS " + e);
   bind(s, x[0], e + ".episode", Type::kEpisode);
   if (id == BuiltinId::kEpisodeName) bind(s, x[1], e + ".name", Type::kString);
+}
+
+// An episode runs from its log header's wall-clock start to its last event (schema.md: duration_ns is
+// the largest event time), both ends included, so its first and last events are "running".
+namespace {
+std::string wall_end(const std::string& episodes_row) {
+  return "(" + episodes_row + ".wall_start_ns + " + episodes_row + ".duration_ns)";
+}
+}  // namespace
+
+std::string Lowerer::episode_row(Scope& s, const Atom& a) {
+  // RunningAt(w), WallClock(t, w) name one episode: its row is read once.
+  const std::string key = "episodes:" + episode_var_of(a);
+  for (const Scope* scope = &s; scope; scope = scope->outer) {
+    auto row = scope->rows.find(key);
+    if (row != scope->rows.end()) return row->second;
+  }
+  std::string e = stored_alias("e");
+  s.from.push_back("episodes AS " + e);
+  bind_episode(s, a, e + ".episode");
+  s.rows[key] = e;
+  return e;
+}
+
+void Lowerer::lower_episode_wall_time(Scope& s, const Atom& a, BuiltinId id) {
+  const std::vector<Expr>& x = a.args;
+  std::string e = stored_alias("e");
+  s.from.push_back("episodes AS " + e);
+  bind(s, x[0], e + ".episode", Type::kEpisode);
+  bind(s, x[1], id == BuiltinId::kEpisodeStart ? e + ".wall_start_ns" : wall_end(e), Type::kWallTime);
+}
+
+void Lowerer::lower_wall_clock(Scope& s, const Atom& a) {
+  const std::vector<Expr>& x = a.args;
+  // The episode's row: one key lookup when the episode is known, else every episode (w given: the time
+  // w is in each of them, before its start a negative one).
+  const std::string e = episode_row(s, a);
+  const bool t_known = x[0].kind != ExprKind::kAnon && (x[0].kind != ExprKind::kVar || s.lookup(x[0].name));
+  if (t_known) {
+    bind(s, x[1], "(" + e + ".wall_start_ns + " + time_of(s, x[0]) + ")", Type::kWallTime);
+  } else {
+    Type tw = Type::kUnknown;
+    std::string w = expr_sql(s, x[1], Type::kWallTime, &tw);
+    w = numeric(w, tw);
+    bind(s, x[0], "(" + w + " - " + e + ".wall_start_ns)", Type::kTime);
+  }
+}
+
+void Lowerer::lower_running_at(Scope& s, const Atom& a) {
+  Type tw = Type::kUnknown;
+  std::string w = expr_sql(s, a.args[0], Type::kWallTime, &tw);
+  w = numeric(w, tw);
+  const std::string e = episode_row(s, a);
+  s.where.push_back(e + ".wall_start_ns <= " + w);
+  s.where.push_back(w + " <= " + wall_end(e));
 }
 
 void Lowerer::lower_distance(Scope& s, const Atom& a, BuiltinId id) {

@@ -158,7 +158,12 @@ class Lowerer {
   void lower_designator_value_at(Scope& s, const Atom& a);
   void lower_designator_property_at(Scope& s, const Atom& a);
   void lower_occurs(Scope& s, const Atom& a);
-  void lower_episode(Scope& s, const Atom& a, BuiltinId id);         // Episode, EpisodeName
+  void lower_episode(Scope& s, const Atom& a, BuiltinId id);            // Episode, EpisodeName
+  void lower_episode_wall_time(Scope& s, const Atom& a, BuiltinId id);  // EpisodeStart, EpisodeEnd
+  // The `episodes` row of the atom's episode (the rule's, or `@e`'s), joined once per scope chain.
+  std::string episode_row(Scope& s, const Atom& a);
+  void lower_wall_clock(Scope& s, const Atom& a);
+  void lower_running_at(Scope& s, const Atom& a);
   void lower_distance(Scope& s, const Atom& a, BuiltinId id);        // Distance, Within
   void lower_pose_component(Scope& s, const Atom& a, BuiltinId id);  // PositionX/Y/Z, Yaw
   void lower_holds(Scope& s, const Atom& a, int variant);

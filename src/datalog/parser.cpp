@@ -4,6 +4,7 @@
 
 #include "cramq/core/quote.h"
 #include "cramq/core/term.h"
+#include "cramq/core/time.h"
 
 namespace cramq::datalog {
 
@@ -398,6 +399,11 @@ class Parser {
         e.ival = tok.ival;
         e.fval = static_cast<double>(tok.ival);
         return e;
+      case TokenKind::kWallTime:
+        e.kind = ExprKind::kWallTime;
+        e.ival = tok.ival;
+        e.fval = static_cast<double>(tok.ival);
+        return e;
       case TokenKind::kString:
         e.kind = ExprKind::kString;
         e.name = tok.text;
@@ -460,6 +466,8 @@ std::string expr_to_string(const Expr& e) {
       return format_float(e.fval);
     case ExprKind::kTime:
       return std::to_string(e.ival) + "ns";
+    case ExprKind::kWallTime:
+      return format_wall_time(e.ival);
     case ExprKind::kString:
       return quote_string(e.name);
     case ExprKind::kCompound: {

@@ -79,6 +79,10 @@ class BodyPlanner {
           info.vars |= m;
           if (info.builtin && info.builtin->inputs[i]) info.needs |= m;
         }
+        // WallClock(t, w): ready once t or w is (`_` is never bound).
+        if (info.builtin && l.kind == LiteralKind::kAtom)
+          for (std::size_t i : info.builtin->one_of)
+            if (l.atom.args[i].kind != ExprKind::kAnon) info.one_of.push_back(vars(l.atom.args[i]));
         info.episodic = info.builtin ? info.builtin->episodic : (info.def && info.def->episodic);
         if (info.episodic || l.atom.episode) info.episode = var(episode_var_of(l.atom));
         if (l.kind == LiteralKind::kAtom) {
@@ -121,6 +125,8 @@ class BodyPlanner {
     Mask vars = 0, needs = 0, binds = 0, episode = 0;
     Mask lhs = 0, rhs = 0;  // comparisons
     bool episodic = false;
+    // A built-in's one_of positions: bound together with `needs`, at least one of these must be.
+    std::vector<Mask> one_of;
   };
 
   const PredicateDef* find_def(const Atom& a) const {
@@ -157,6 +163,9 @@ class BodyPlanner {
 
   bool ready(const Lit& l, Mask bound) const {
     if (!subset(l.needs, bound)) return false;
+    if (l.builtin && !l.builtin->one_of.empty() && l.literal->kind == LiteralKind::kAtom &&
+        std::none_of(l.one_of.begin(), l.one_of.end(), [&](Mask m) { return subset(m, bound); }))
+      return false;
     if (l.literal->kind == LiteralKind::kCompare && l.literal->op == "=")
       return subset(l.lhs, bound) || subset(l.rhs, bound);
     return true;
@@ -325,6 +334,19 @@ class BodyPlanner {
         if (known(0) || (x.size() > 1 && known(1)))
           return Estimate{known(0) && x.size() > 1 && known(1) ? kFilter : 1, 1};
         return Estimate{episodes(), episodes()};
+      case BuiltinId::kEpisodeStart:
+      case BuiltinId::kEpisodeEnd:
+        // A known time is compared on every episode row: no index holds wall-clock times.
+        if (known(0)) return Estimate{known(1) ? kFilter : 1, 1};
+        if (known(1)) return Estimate{1, episodes()};
+        return Estimate{episodes(), episodes()};
+      case BuiltinId::kWallClock:
+        // One row of `episodes` per episode: a key lookup when the episode is known.
+        if (l.episode && subset(l.episode, bound)) return Estimate{known(0) && known(1) ? kFilter : 1, 1};
+        return Estimate{episodes(), episodes()};
+      case BuiltinId::kRunningAt:
+        if (l.episode && subset(l.episode, bound)) return Estimate{kFilter, 1};
+        return Estimate{std::max(1.0, episodes() * kHoldingShare), episodes()};
       case BuiltinId::kFluentValueAt:
       case BuiltinId::kDesignatorValueAt:
       case BuiltinId::kDesignatorPropertyAt: {

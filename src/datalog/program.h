@@ -17,19 +17,26 @@ namespace cramq::datalog {
 // (docs/query-language.md, "Values in SQL").
 enum class Type {
   kUnknown,
-  kTerm,     // terms.term id; pose samples are -poses.pose
-  kTime,     // ns
-  kNumber,   // arithmetic and aggregates
-  kTask,     // tasks.task
-  kFailure,  // failures.failure
-  kEpisode,  // episodes.episode (0: not tied to an episode)
-  kString,   // SQL text
+  kTerm,      // terms.term id; pose samples are -poses.pose
+  kTime,      // ns since the episode's start
+  kWallTime,  // ns since the Unix epoch, UTC (an episode's wall_start_ns plus a time of it)
+  kNumber,    // arithmetic and aggregates
+  kTask,      // tasks.task
+  kFailure,   // failures.failure
+  kEpisode,   // episodes.episode (0: not tied to an episode)
+  kString,    // SQL text
 };
 const char* type_name(Type t);
+// The type of `a op b`: time ± time and time × number are times (a number when neither is a time); a
+// wall-clock time ± a time is a wall-clock time and two wall-clock times differ by a time. kUnknown for
+// arithmetic that means nothing: the sum of two wall-clock times, a time minus a wall-clock time, a
+// wall-clock time multiplied or divided.
+Type arith_type(char op, Type a, Type b);
 
 // The type of a fact column (inline facts and --facts CSV) from the constants in it: all quoted
 // strings make a string column (so that they can meet EpisodeName), all time literals a time column,
-// all numbers a number column (numbers and times together: time); anything else is a term column.
+// all numbers a number column (numbers and times together: time), all wall-clock times a wall-time
+// column; anything else is a term column.
 // A value that is not a constant (a variable in a fact is an error elsewhere) counts as a term.
 Type fact_column_type(const std::vector<const Expr*>& values);
 
@@ -56,6 +63,10 @@ enum class BuiltinId {
   kOccurs,
   kEpisode,
   kEpisodeName,
+  kEpisodeStart,
+  kEpisodeEnd,
+  kWallClock,
+  kRunningAt,
   kDistance,
   kPositionX,
   kPositionY,
@@ -72,6 +83,9 @@ struct BuiltinInfo {
   bool episodic = true;      // reads a trace table, so it shares the rule's episode
   std::string signature;     // `Holds(occ, t)`
   std::string doc;
+  // Positions of which at least one must be bound by other literals, the others then computed from it
+  // (WallClock(t, w) maps either way); empty for the rest.
+  std::vector<std::size_t> one_of = {};
 };
 
 const std::vector<BuiltinInfo>& builtins();

@@ -147,6 +147,12 @@ class Explainer {
         v.number = static_cast<double>(e.ival);
         v.text = format_time(e.ival);
         return v;
+      case ExprKind::kWallTime:
+        v.kind = ValueKind::kWallTime;
+        v.id = e.ival;
+        v.number = static_cast<double>(e.ival);
+        v.text = format_wall_time(e.ival);
+        return v;
       case ExprKind::kInt:
       case ExprKind::kFloat:
         if (position == Type::kTask || position == Type::kFailure) {
@@ -191,20 +197,36 @@ class Explainer {
     return v;
   }
 
-  // `a op b` on the witness's values: times stay times under + and - (and times a number), as in SQL.
+  // `a op b` on the witness's values: times stay times under + and - (and times a number), as in SQL;
+  // a wall-clock time plus or minus a time is one, two differ by a time (arith_type).
   Value arithmetic(const Expr& e, const Substitution& s) {
     const Value a = value_of(e.args[0], s, Type::kNumber);
     const Value b = value_of(e.args[1], s, Type::kNumber);
-    auto number = [](const Value& v) {
-      return v.kind == ValueKind::kTime ? static_cast<double>(v.id) : v.number;
+    auto is_time = [](const Value& v) {
+      return v.kind == ValueKind::kTime || v.kind == ValueKind::kWallTime;
+    };
+    auto number = [&](const Value& v) { return is_time(v) ? static_cast<double>(v.id) : v.number; };
+    auto type = [](const Value& v) {
+      return v.kind == ValueKind::kTime       ? Type::kTime
+             : v.kind == ValueKind::kWallTime ? Type::kWallTime
+                                              : Type::kNumber;
     };
     const double x = number(a), y = number(b);
     const bool time = (a.kind == ValueKind::kTime || b.kind == ValueKind::kTime) && e.op != '/';
+    const Type t = arith_type(e.op, type(a), type(b));
     Value v;
-    v.kind = time ? ValueKind::kTime : ValueKind::kNumber;
+    v.kind = t == Type::kWallTime       ? ValueKind::kWallTime
+             : t == Type::kTime || time ? ValueKind::kTime
+                                        : ValueKind::kNumber;
     v.number = e.op == '+' ? x + y : e.op == '-' ? x - y : e.op == '*' ? x * y : (y != 0 ? x / y : 0.0);
     v.id = static_cast<std::int64_t>(std::llround(v.number));
-    v.text = v.kind == ValueKind::kTime ? format_time(v.id) : format_float(v.number);
+    // Wall-clock times are near 2^61 ns, beyond a double's 53 bits: their sums and differences are exact
+    // only in integers.
+    if (is_time(a) && is_time(b) && (e.op == '+' || e.op == '-'))
+      v.id = e.op == '+' ? a.id + b.id : a.id - b.id;
+    v.text = v.kind == ValueKind::kTime       ? format_time(v.id)
+             : v.kind == ValueKind::kWallTime ? format_wall_time(v.id)
+                                              : format_float(v.number);
     return v;
   }
 

@@ -51,6 +51,7 @@ bool glob(const std::string& p, std::size_t i, const std::string& t, std::size_t
 
 bool matches(const Expr& pattern, const Value& v) {
   if (pattern.kind == ExprKind::kVar || pattern.kind == ExprKind::kAnon) return true;
+  if (pattern.kind == ExprKind::kWallTime) return v.kind == ValueKind::kWallTime && v.id == pattern.ival;
   if (pattern.kind == ExprKind::kTime || pattern.kind == ExprKind::kInt) {
     if (v.kind == ValueKind::kTime || v.kind == ValueKind::kTask || v.kind == ValueKind::kFailure)
       return v.id == pattern.ival;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cramq/core/term.h"
+#include "cramq/core/time.h"
 #include "parser.h"
 
 namespace cramq::datalog {
@@ -111,6 +112,8 @@ std::optional<std::string> TermReader::constant(const Value& v) {
     }
     case ValueKind::kTime:
       return std::to_string(v.id) + "ns";
+    case ValueKind::kWallTime:
+      return format_wall_time(v.id);
     case ValueKind::kTask:
     case ValueKind::kFailure:
       return std::to_string(v.id);

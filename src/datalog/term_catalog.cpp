@@ -15,6 +15,7 @@ Term to_term(const Expr& e) {
     case ExprKind::kInt:
       return Term::integer(e.ival);
     case ExprKind::kTime:
+    case ExprKind::kWallTime:
       return Term::integer(e.ival);
     case ExprKind::kFloat:
       return Term::real(e.fval);
@@ -50,6 +51,7 @@ std::int64_t DatabaseTermCatalog::lookup(const Expr& e, const std::vector<std::i
       break;
     case ExprKind::kInt:
     case ExprKind::kTime:
+    case ExprKind::kWallTime:
       key = integer_key(e.ival);
       break;
     case ExprKind::kFloat:
@@ -80,7 +82,7 @@ std::int64_t DatabaseTermCatalog::lookup(const Expr& e, const std::vector<std::i
 
 std::int64_t DatabaseTermCatalog::id(const Expr& e) {
   Expr g = e;
-  if (g.kind == ExprKind::kTime) g.kind = ExprKind::kInt;
+  if (g.kind == ExprKind::kTime || g.kind == ExprKind::kWallTime) g.kind = ExprKind::kInt;
   std::string key = std::to_string(static_cast<int>(g.kind)) + ":" + expr_to_string(g);
   auto it = cache_.find(key);
   if (it != cache_.end()) return it->second;

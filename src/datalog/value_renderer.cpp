@@ -96,6 +96,11 @@ Value ValueRenderer::render(const SqlStatement& row, int col, Type type, const D
       if (!integer) v.id = static_cast<std::int64_t>(std::llround(v.number));
       v.text = format_time(v.id);
       break;
+    case Type::kWallTime:
+      v.kind = ValueKind::kWallTime;
+      if (!integer) v.id = static_cast<std::int64_t>(std::llround(v.number));
+      v.text = format_wall_time(v.id);
+      break;
     case Type::kNumber:
       v.kind = ValueKind::kNumber;
       if (integer) {
@@ -121,8 +126,11 @@ Value ValueRenderer::render(const SqlStatement& row, int col, Type type, const D
 }
 bool row_less(const std::vector<Value>& a, const std::vector<Value>& b) {
   for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
-    bool numeric =
-        (a[i].kind == ValueKind::kTime || a[i].kind == ValueKind::kNumber) && a[i].kind == b[i].kind;
+    bool numeric = (a[i].kind == ValueKind::kTime || a[i].kind == ValueKind::kNumber ||
+                    a[i].kind == ValueKind::kWallTime) &&
+                   a[i].kind == b[i].kind;
+    // Times by their integer: two wall-clock times 100 ns apart are one double.
+    if (numeric && a[i].kind != ValueKind::kNumber && a[i].id != b[i].id) return a[i].id < b[i].id;
     if (numeric && a[i].number != b[i].number) return a[i].number < b[i].number;
     if (!numeric && a[i].text != b[i].text) return a[i].text < b[i].text;
   }

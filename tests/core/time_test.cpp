@@ -75,14 +75,13 @@ TEST(WallTime, MalformedLiteralsSayWhatIsWrongAndWhere) {
   EXPECT_EQ(error_of("2026-12-17T14:03:60Z"), "second 60 is out of range (00 to 59)");
   EXPECT_EQ(error_of("2026-12-17T14:03:07+24:00"), "offset hour 24 is out of range (00 to 23)");
   WallTimeLiteral zone = parse_wall_time("2026-12-17T14:03:07 ");
-  EXPECT_EQ(zone.error,
-            "`2026-12-17T14:03:07` has no time zone: end it with `Z` (UTC) or an offset such as `+01:00`");
+  EXPECT_EQ(zone.error, "no time zone: end it with `Z` (UTC) or an offset such as `+01:00`");
   EXPECT_EQ(zone.length, 19u);
   EXPECT_EQ(error_of("2026-12-17T14:03:07.1234567891Z"),
             "more than 9 digits of a second's fraction (nanoseconds are the finest unit)");
   EXPECT_EQ(error_of("2026-12-17T1403Z"), "expected `:` and the minutes after the hour");
   WallTimeLiteral far = parse_wall_time("2300-01-01T00:00:00Z");
-  EXPECT_NE(far.error.find("outside the wall-clock times"), std::string::npos) << far.error;
+  EXPECT_EQ(far.error, "outside the wall-clock times cramq holds (1677-09-21 to 2262-04-11)");
 }
 
 TEST(WallTime, PrintsIsoUtcWithTheFractionTrimmed) {

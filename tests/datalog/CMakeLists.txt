@@ -17,6 +17,7 @@ function(datalog_golden category name)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(datalog.${category}.${name} PROPERTIES LABELS "datalog;${category}")
 endfunction()
+datalog_golden(syntax bad_wall_clock_time)
 datalog_golden(syntax errors_in_several_clauses)
 datalog_golden(syntax lowercase_predicate)
 datalog_golden(syntax missing_dot)
@@ -76,3 +77,9 @@ endif()
 # #15, #14 item 2: quoted atoms, unknown constants, documented examples on `cramq record` output.
 cramq_add_test(NAME datalog_names_tests SOURCES names_test.cpp LIBS GTest::gmock LABELS datalog cli)
 add_dependencies(datalog_names_tests cramq)
+
+# #20 item 5: one timeline across episodes (wall-clock literals, WallClock, RunningAt, --facts) on
+# `cramq record` episodes, through the engine and the CLI.
+cramq_add_test(NAME datalog_wall_clock_tests SOURCES wall_clock_test.cpp
+  LIBS cramq_datalog cramq_store GTest::gmock LABELS datalog cli)
+add_dependencies(datalog_wall_clock_tests cramq)

@@ -270,7 +270,7 @@ TEST_F(EngineTest, ExplainShowsEveryStatementOfTheIterationDriver) {
   EXPECT_THAT(answers(*engine, program), ElementsAre("- | B", "- | Z"));  // Z, A, B, C alternate
 }
 
-TEST_F(EngineTest, BadCsvFieldIsReportedWithLine) {
+TEST_F(EngineTest, BadCsvFieldIsReportedWithLineAndColumn) {
   std::string csv = std::string(CRAMQ_BINARY_DIR) + "/test-dbs/bad.csv";
   std::ofstream(csv) << "Cup1,1\nCup2,x y\n";
   EngineOptions options;
@@ -278,7 +278,7 @@ TEST_F(EngineTest, BadCsvFieldIsReportedWithLine) {
   options.load_library = false;
   auto engine = open_engine_at(path(), options);
   ASSERT_FALSE(engine.is_ok());
-  EXPECT_THAT(engine.status().message(), HasSubstr("bad.csv:2: field `x y`"));
+  EXPECT_THAT(engine.status().message(), HasSubstr("bad.csv:2:8: field `x y`"));
 }
 
 TEST_F(EngineTest, DumpAfterEveryPassAndUnknownPass) {

@@ -51,22 +51,24 @@ struct Diagnostic {
 
 // What an answer value is; decides how it is rendered.
 enum class ValueKind {
-  kNull,     // no value (e.g. a task that never ended has no TaskEnd)
-  kEpisode,  // an episode id; text = the episode's name
-  kTerm,     // a terms.term id (or a term only in the program); text = the paper's notation
-  kTime,     // int64 ns since the episode start; text = format_time (`12.345s`)
-  kNumber,   // the result of arithmetic or an aggregate; text = the number
-  kTask,     // tasks.task; text = `Task#<id>`
-  kFailure,  // failures.failure; text = `Failure#<id>`
-  kPose,     // a pose sample (poses.pose) or a pose term; text = `Pose(x, y, z, qw, qx, qy, qz)`
-  kString,   // a text value that is not a term (EpisodeName); text = the text itself
+  kNull,      // no value (e.g. a task that never ended has no TaskEnd)
+  kEpisode,   // an episode id; text = the episode's name
+  kTerm,      // a terms.term id (or a term only in the program); text = the paper's notation
+  kTime,      // int64 ns since the episode start; text = format_time (`12.345s`)
+  kNumber,    // the result of arithmetic or an aggregate; text = the number
+  kTask,      // tasks.task; text = `Task#<id>`
+  kFailure,   // failures.failure; text = `Failure#<id>`
+  kPose,      // a pose sample (poses.pose) or a pose term; text = `Pose(x, y, z, qw, qx, qy, qz)`
+  kString,    // a text value that is not a term (EpisodeName); text = the text itself
+  kWallTime,  // int64 ns since the Unix epoch (WallClock, EpisodeStart, ...); text = ISO 8601 in UTC
+              // (format_wall_time: `2026-12-17T14:03:07.25Z`)
 };
 
 struct Value {
   ValueKind kind = ValueKind::kNull;
   std::string text;     // rendered in the paper's notation
   std::int64_t id = 0;  // the raw integer: term id, task id, time in ns, episode id, ...
-  double number = 0.0;  // kNumber (also set for kTime, in ns)
+  double number = 0.0;  // kNumber (also set for kTime and kWallTime, in ns)
 };
 
 struct QueryResult {
