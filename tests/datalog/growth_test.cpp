@@ -38,6 +38,8 @@ const std::set<std::string> kOutputBound = {
     // Pairs of equated designators: the corpora's later episodes equate more of them (2 answers on N
     // episodes, 18 on 4N).
     "?- DesignatorEqual(d1, d2), DesignatorValueAt(d1, obj, 16s), DesignatorPropertyAt(d1, Color(c), 16s).",
+    // Every failure with every other episode running then: the corpora's episodes overlap in time.
+    "% When, on the wall clock, did each failure happen, and what was another episode doing then?",
 };
 
 class GrowthTest : public ::testing::Test {

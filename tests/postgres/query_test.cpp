@@ -185,6 +185,47 @@ TEST_F(PostgresQueryTest, TheAnswerSuiteAnswersTheSameAsOnSqlite) {
   EXPECT_GT(answered, 10);
 }
 
+// #20 item 5: wall-clock arithmetic on the episodes row is plain integer SQL on both backends; the
+// sample logs start at 2026-01-01T00:00:01Z (set-table-1, clean-table-1, the bug), :02Z (set-table-2)
+// and :04Z (set-table-4).
+TEST_F(PostgresQueryTest, WallClockAndRunningAtAnswerOnPostgres) {
+  auto lite = engine(*sqlite_path_);
+  auto pg = engine(*url_);
+  ASSERT_NE(lite, nullptr);
+  ASSERT_NE(pg, nullptr);
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"?- EpisodeName(e, \"set-table-2\"), WallClock@e(30s, w).",
+       {"- | set-table-2 | 2026-01-01T00:00:32Z"}},
+      {"?- EpisodeName(e, \"set-table-2\"), WallClock@e(t, 2026-01-01T01:00:32.25+01:00).",
+       {"- | set-table-2 | 30.250s"}},
+      {"?- EpisodeName(e, \"set-table-4\"), EpisodeStart(e, w), EpisodeEnd(e, u), d = u - w, "
+       "WallClock@e(d, u), v = w + 1s.",
+       {}},
+      {"?- RunningAt(2026-01-01T00:00:03Z), TopLevel(t), TaskStart(t, s), WallClock(s, w), w >= "
+       "2026-01-01T00:00:02Z.",
+       {"set-table-2 | set-table | 0.000s | 2026-01-01T00:00:02Z"}},
+  };
+  for (const auto& [program, expected] : cases) {
+    std::string lite_error, pg_error;
+    std::vector<std::string> lite_rows = rows(*lite, program, {}, &lite_error);
+    std::vector<std::string> pg_rows = rows(*pg, program, {}, &pg_error);
+    EXPECT_EQ(lite_error, "") << program;
+    EXPECT_EQ(pg_error, "") << program;
+    EXPECT_EQ(pg_rows, lite_rows) << program;
+    // An empty expectation: the same rows as SQLite's, at least one.
+    if (expected.empty())
+      EXPECT_EQ(lite_rows.size(), 1u) << program;
+    else
+      EXPECT_EQ(lite_rows, expected) << program;
+  }
+  std::string error;
+  std::vector<std::string> running = rows(*pg, "?- RunningAt(2026-01-01T00:00:03Z).", {}, &error);
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(running, rows(*lite, "?- RunningAt(2026-01-01T00:00:03Z).", {}, &error));
+  EXPECT_EQ(running.size(), 4u);  // all but set-table-4
+  for (const std::string& r : running) EXPECT_EQ(r.find("set-table-4"), std::string::npos) << r;
+}
+
 TEST_F(PostgresQueryTest, CliAnswersTheSameRowsAsOnTheSqliteFile) {
   for (const char* q : kPaperQueries) {
     ProcessResult lite = run_cramq({"query", "-d", *sqlite_path_, "-e", q});
