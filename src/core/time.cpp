@@ -106,8 +106,9 @@ class LiteralScanner {
   void fail_at(std::size_t begin, std::size_t end, std::string why) {
     if (failed()) return;
     out_.error = std::move(why);
-    out_.error_begin = begin;
-    out_.error_end = std::max(end, begin + 1);
+    // At the end of the text (`2026-12-17T14`) the part is empty: the place where it is missing.
+    out_.error_begin = std::min(begin, text_.size());
+    out_.error_end = std::min(std::max(end, begin + 1), text_.size());
   }
   void fail(std::string why) { fail_at(pos_, pos_ + 1, std::move(why)); }
 
