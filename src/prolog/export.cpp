@@ -6,12 +6,10 @@
 
 #include "cramq/prolog/syntax.h"
 #include "cramq/store/database.h"
-#include "cramq/store/statement.h"
+#include "cramq/store/rows.h"
 #include "term_renderer.h"
 
 namespace cramq::prolog {
-
-using store::Statement;
 
 namespace {
 
@@ -171,38 +169,36 @@ class Output {
 
 Result<std::int64_t> export_predicate(store::Database& db, const PredicateSpec& spec, TermRenderer& terms,
                                       Output& out) {
-  auto prepared = db.prepare(spec.sql);
-  if (!prepared) return prepared.status().with_context(std::string("reading ") + spec.name);
-  Statement& stmt = *prepared;
   std::int64_t facts = 0;
   std::string& buf = out.buffer();
-  while (stmt.next()) {
+  Status written;
+  Status read = store::for_each_row(db, spec.sql, {}, [&](const store::Row& row) {
     buf += spec.name;
     buf += '(';
     for (std::size_t i = 0; i < spec.cols.size(); ++i) {
       if (i) buf += ", ";
       const int col = static_cast<int>(i);
-      if (stmt.column_is_null(col)) {
+      if (row.is_null(col)) {
         return Status::corruption(std::string(spec.name) + ": argument " + std::to_string(i + 1) +
                                   " is NULL in a NOT NULL column");
       }
       switch (spec.cols[i]) {
         case Col::kInt:
-          buf += std::to_string(stmt.column_int(col));
+          buf += std::to_string(row.integer(col));
           break;
         case Col::kFloat:
-          buf += format_float(stmt.column_double(col));
+          buf += format_float(row.real(col));
           break;
         case Col::kAtom:
-          buf += quote_atom(stmt.column_text(col));  // with its length: NUL bytes are escaped, not an end
+          buf += quote_atom(row.text(col));  // with its length: NUL bytes are escaped, not an end
           break;
         case Col::kDesig:
           buf += "desig(";
-          buf += std::to_string(stmt.column_int(col));
+          buf += std::to_string(row.integer(col));
           buf += ')';
           break;
         case Col::kTerm: {
-          Result<std::string> text = terms.render(stmt.column_int(col));
+          Result<std::string> text = terms.render(row.integer(col));
           if (!text) return text.status().with_context(spec.name);
           buf += *text;
           break;
@@ -211,9 +207,12 @@ Result<std::int64_t> export_predicate(store::Database& db, const PredicateSpec& 
     }
     buf += ").\n";
     ++facts;
-    CRAMQ_RETURN_IF_ERROR(out.maybe_flush());
-  }
-  CRAMQ_RETURN_IF_ERROR(stmt.status().with_context(std::string("reading ") + spec.name));
+    written = out.maybe_flush();
+    return written;
+  });
+  // A write error is the output's; a read error names the predicate.
+  if (!written) return written;
+  if (!read) return read.with_context(std::string("reading ") + spec.name);
   return facts;
 }
 
@@ -221,8 +220,10 @@ Result<std::int64_t> export_predicate(store::Database& db, const PredicateSpec& 
 
 Result<ExportStats> export_facts(store::Database& db, std::ostream& out_stream,
                                  const ExportOptions& options) {
-  // One read transaction, so that the export is a consistent snapshot even while an import runs.
-  CRAMQ_RETURN_IF_ERROR(db.exec("BEGIN"));
+  // One read transaction, so that the export is a consistent snapshot even while an import runs
+  // (on PostgreSQL a repeatable-read one: read committed would give each statement its own).
+  CRAMQ_RETURN_IF_ERROR(
+      db.exec(db.backend() == store::Backend::kPostgres ? "BEGIN ISOLATION LEVEL REPEATABLE READ" : "BEGIN"));
   struct EndRead {
     store::Database& db;
     ~EndRead() { (void)db.exec("COMMIT"); }

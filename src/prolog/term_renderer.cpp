@@ -4,11 +4,9 @@
 
 #include "cramq/core/term.h"
 #include "cramq/prolog/syntax.h"
-#include "cramq/store/statement.h"
+#include "cramq/store/rows.h"
 
 namespace cramq::prolog {
-
-using store::Statement;
 
 namespace {
 // Terms nest a handful of levels; a deeper chain means an argument cycle, which the schema forbids.
@@ -19,61 +17,56 @@ namespace {
 
 // A float term's exact value: its hash-cons key holds the double's bits (term_key.h), while `fval`
 // has lost NaN (SQLite stores NULL) and the sign of -0.0 (stored as the integer 0).
-double float_of(const Statement& stmt, int fval_col, int key_col) {
-  const std::string key = stmt.column_text(key_col);
+double float_of(const store::Row& row, int fval_col, int key_col) {
+  const std::string key = row.blob(key_col);
   if (key.size() == 9 && static_cast<unsigned char>(key[0]) == static_cast<unsigned char>(TermKind::kFloat)) {
     std::uint64_t bits = 0;
     for (int i = 0; i < 8; ++i) bits |= std::uint64_t{static_cast<unsigned char>(key[1 + i])} << (8 * i);
     return std::bit_cast<double>(bits);
   }
-  return stmt.column_double(fval_col);
+  return row.real(fval_col);
 }
 
 }  // namespace
 
 Result<TermRenderer> TermRenderer::load(store::Database& db) {
   TermRenderer renderer;
-  {
-    auto prepared = db.prepare("SELECT term, kind, functor, ival, fval, key FROM terms");
-    if (!prepared) return prepared.status();
-    Statement& stmt = *prepared;
-    while (stmt.next()) {
-      Row row;
-      row.kind = static_cast<int>(stmt.column_int(1));
-      row.functor = stmt.column_text(2);  // with its length: a NUL byte does not end the name
-      row.ival = stmt.column_int(3);
-      row.fval =
-          row.kind == static_cast<int>(TermKind::kFloat) ? float_of(stmt, 4, 5) : stmt.column_double(4);
-      renderer.rows_.emplace(stmt.column_int(0), std::move(row));
-    }
-    CRAMQ_RETURN_IF_ERROR(stmt.status().with_context("reading terms"));
-  }
-  {
-    auto prepared = db.prepare("SELECT term, arg FROM term_args ORDER BY term, pos");
-    if (!prepared) return prepared.status();
-    Statement& stmt = *prepared;
-    while (stmt.next()) {
-      auto it = renderer.rows_.find(stmt.column_int(0));
-      if (it == renderer.rows_.end()) {
-        return Status::corruption("term_args names term " + std::to_string(stmt.column_int(0)) +
-                                  ", which is not in terms");
-      }
-      it->second.args.push_back(stmt.column_int(1));
-    }
-    CRAMQ_RETURN_IF_ERROR(stmt.status().with_context("reading term_args"));
-  }
-  {
-    auto prepared = db.prepare("SELECT term, x, y, z, qw, qx, qy, qz FROM term_poses");
-    if (!prepared) return prepared.status();
-    Statement& stmt = *prepared;
-    while (stmt.next()) {
-      auto it = renderer.rows_.find(stmt.column_int(0));
-      if (it == renderer.rows_.end()) continue;  // a pose row without its term is harmless for export
-      for (int i = 0; i < 7; ++i) it->second.pose[i] = stmt.column_double(i + 1);
-      it->second.has_pose = true;
-    }
-    CRAMQ_RETURN_IF_ERROR(stmt.status().with_context("reading term_poses"));
-  }
+  CRAMQ_RETURN_IF_ERROR(store::for_each_row(db, "SELECT term, kind, functor, ival, fval, key FROM terms", {},
+                                            [&](const store::Row& r) {
+                                              Row row;
+                                              row.kind = static_cast<int>(r.integer(1));
+                                              // With its length: a NUL byte does not end the name.
+                                              row.functor = r.text(2);
+                                              row.ival = r.integer(3);
+                                              row.fval = row.kind == static_cast<int>(TermKind::kFloat)
+                                                             ? float_of(r, 4, 5)
+                                                             : r.real(4);
+                                              renderer.rows_.emplace(r.integer(0), std::move(row));
+                                              return Status::ok();
+                                            })
+                            .with_context("reading terms"));
+  CRAMQ_RETURN_IF_ERROR(store::for_each_row(db, "SELECT term, arg FROM term_args ORDER BY term, pos", {},
+                                            [&](const store::Row& r) {
+                                              auto it = renderer.rows_.find(r.integer(0));
+                                              if (it == renderer.rows_.end()) {
+                                                return Status::corruption("term_args names term " +
+                                                                          std::to_string(r.integer(0)) +
+                                                                          ", which is not in terms");
+                                              }
+                                              it->second.args.push_back(r.integer(1));
+                                              return Status::ok();
+                                            })
+                            .with_context("reading term_args"));
+  CRAMQ_RETURN_IF_ERROR(store::for_each_row(db, "SELECT term, x, y, z, qw, qx, qy, qz FROM term_poses", {},
+                                            [&](const store::Row& r) {
+                                              auto it = renderer.rows_.find(r.integer(0));
+                                              // A pose row without its term is harmless for export.
+                                              if (it == renderer.rows_.end()) return Status::ok();
+                                              for (int i = 0; i < 7; ++i) it->second.pose[i] = r.real(i + 1);
+                                              it->second.has_pose = true;
+                                              return Status::ok();
+                                            })
+                            .with_context("reading term_poses"));
   return renderer;
 }
 

@@ -57,7 +57,7 @@ std::string check_page_name(const std::string& episode_name, const std::string& 
   return out + "-" + episode_uuid.substr(0, 8) + ".html";
 }
 
-Status write_check_html(const std::string& dir, const std::vector<sqlite3*>& databases,
+Status write_check_html(const std::string& dir, const std::vector<store::Database*>& databases,
                         const CheckReport& report) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -67,13 +67,13 @@ Status write_check_html(const std::string& dir, const std::vector<sqlite3*>& dat
   std::map<std::string, const DamagedEpisode*> damaged;  // by episode UUID
   for (const DamagedEpisode& d : report.damaged) damaged.emplace(d.episode_uuid, &d);
   std::string index = kIndexHead;
-  for (sqlite3* db : databases) {
-    auto episodes = list_episodes(db);
+  for (store::Database* db : databases) {
+    auto episodes = list_episodes(*db);
     if (!episodes) return episodes.status();
     for (const EpisodeSummary& e : *episodes) {
       LoadOptions load;
       load.robot_path = true;
-      auto data = load_episode(db, e.id, load);
+      auto data = load_episode(*db, e.id, load);
       if (!data) return data.status();
       std::vector<TimelineCheck> checks;
       std::size_t fresh = 0, accepted = 0;

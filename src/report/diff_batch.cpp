@@ -17,7 +17,7 @@ bool has_differences(const BatchDiff& diff, const std::vector<DiffCategory>& fai
   return std::any_of(fail_on.begin(), fail_on.end(), [&](DiffCategory c) { return diff.count(c) > 0; });
 }
 
-Result<BatchDiff> diff_databases(sqlite3* a, sqlite3* b, const DiffOptions& options) {
+Result<BatchDiff> diff_databases(store::Database& a, store::Database& b, const DiffOptions& options) {
   auto list_a = list_episodes(a);
   if (!list_a) return list_a.status().with_context("A");
   auto list_b = list_episodes(b);

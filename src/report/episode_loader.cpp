@@ -1,18 +1,17 @@
 // Reads one episode out of a cramq database into EpisodeData (include/cramq/report/episode.h).
 #include <algorithm>
-#include <cstdlib>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
 #include "cramq/report/episode.h"
 #include "cramq/store/database.h"
-#include "cramq/store/statement.h"
+#include "cramq/store/rows.h"
 
 namespace cramq::report {
 
-using store::Statement;
 namespace {
 
 constexpr std::string_view kEpisodeColumns =
@@ -20,10 +19,7 @@ constexpr std::string_view kEpisodeColumns =
     "COALESCE(source_file, ''), chunks_dropped, bytes_dropped, events_dropped, COALESCE(damage, ''), events "
     "FROM episodes";
 
-// An `episodes` row of kEpisodeColumns as an EpisodeSummary, from any row with integer(i) and
-// text(i): an SQLite statement's or PostgreSQL's text row.
-template <typename Row>
-EpisodeSummary summary_of(const Row& r) {
+EpisodeSummary summary_of(const store::Row& r) {
   EpisodeSummary e;
   e.id = r.integer(0);
   e.uuid = r.text(1);
@@ -41,27 +37,8 @@ EpisodeSummary summary_of(const Row& r) {
   return e;
 }
 
-struct StatementRow {
-  const Statement& s;
-  std::int64_t integer(int i) const { return s.column_int(i); }
-  std::string text(int i) const { return s.column_text(i); }
-};
-
-struct TextRow {
-  const std::vector<std::optional<std::string>>& r;
-  std::int64_t integer(int i) const {
-    const auto& v = r[static_cast<std::size_t>(i)];
-    return v ? std::strtoll(v->c_str(), nullptr, 10) : 0;
-  }
-  std::string text(int i) const { return r[static_cast<std::size_t>(i)].value_or(""); }
-};
-
-EpisodeSummary read_summary(const Statement& s) {
-  return summary_of(StatementRow{s});
-}
-
-Status load_tasks(sqlite3* db, EpisodeData& data) {
-  auto stmt = Statement::make(
+Status load_tasks(store::Database& db, EpisodeData& data) {
+  CRAMQ_RETURN_IF_ERROR(store::for_each_row(
       db,
       // A task's name as the log wrote it (`navigate`, not the quoted term text): it names bars and
       // diff paths, which are not read back as Datalog.
@@ -69,23 +46,20 @@ Status load_tasks(sqlite3* db, EpisodeData& data) {
       "k.t_start, k.t_end, COALESCE(o.text, ''), COALESCE(k.path, '') FROM tasks k JOIN terms n ON n.term = "
       "k.name "
       "LEFT JOIN terms g ON g.term = k.goal LEFT JOIN terms o ON o.term = k.outcome "
-      "WHERE k.episode = ? ORDER BY k.t_start, k.log_id");
-  if (!stmt) return stmt.status();
-  Statement& s = *stmt;
-  s.bind(1, data.info.id);
-  while (s.next()) {
-    TaskRow t;
-    t.id = s.column_int(0);
-    t.parent = s.column_int(1);
-    t.name = s.column_text(2);
-    t.goal = s.column_text(3);
-    t.t_start = s.column_int(4);
-    t.t_end = s.column_is_null(5) ? kOpenEnd : s.column_int(5);
-    t.outcome = s.column_text(6);
-    t.path = s.column_text(7);
-    data.tasks.push_back(std::move(t));
-  }
-  CRAMQ_RETURN_IF_ERROR(s.status());
+      "WHERE k.episode = ? ORDER BY k.t_start, k.log_id",
+      {data.info.id}, [&](const store::Row& r) {
+        TaskRow t;
+        t.id = r.integer(0);
+        t.parent = r.integer(1);
+        t.name = r.text(2);
+        t.goal = r.text(3);
+        t.t_start = r.integer(4);
+        t.t_end = r.is_null(5) ? kOpenEnd : r.integer(5);
+        t.outcome = r.text(6);
+        t.path = r.text(7);
+        data.tasks.push_back(std::move(t));
+        return Status::ok();
+      }));
 
   std::unordered_map<std::int64_t, std::size_t> index;
   for (std::size_t i = 0; i < data.tasks.size(); ++i) index.emplace(data.tasks[i].id, i);
@@ -112,44 +86,46 @@ Status load_tasks(sqlite3* db, EpisodeData& data) {
     }
   }
 
-  auto failures =
-      Statement::make(db,
-                      "SELECT f.failure, f.task, c.text, f.t FROM failures f "
-                      "JOIN terms c ON c.term = f.class WHERE f.episode = ? ORDER BY f.t, f.log_id");
-  if (!failures) return failures.status();
-  Statement& f = *failures;
-  f.bind(1, data.info.id);
-  while (f.next()) {
-    FailureRow row{f.column_int(0), f.column_int(1), f.column_text(2), f.column_int(3)};
-    auto task = index.find(row.task);
-    if (task != index.end()) data.tasks[task->second].failures.push_back(data.failures.size());
-    data.failures.push_back(std::move(row));
-  }
-  return f.status();
+  return store::for_each_row(db,
+                             "SELECT f.failure, f.task, c.text, f.t FROM failures f "
+                             "JOIN terms c ON c.term = f.class WHERE f.episode = ? ORDER BY f.t, f.log_id",
+                             {data.info.id}, [&](const store::Row& r) {
+                               FailureRow row{r.integer(0), r.integer(1), r.text(2), r.integer(3)};
+                               auto task = index.find(row.task);
+                               if (task != index.end())
+                                 data.tasks[task->second].failures.push_back(data.failures.size());
+                               data.failures.push_back(std::move(row));
+                               return Status::ok();
+                             });
 }
 
-Status load_occasions(sqlite3* db, EpisodeData& data) {
-  auto stmt =
-      Statement::make(db,
-                      "SELECT t.text, o.t_begin, o.t_end FROM occasions o JOIN terms t ON t.term = o.term "
-                      "WHERE o.episode = ? ORDER BY o.t_begin, t.text");
-  if (!stmt) return stmt.status();
-  Statement& s = *stmt;
-  s.bind(1, data.info.id);
-  while (s.next()) data.occasions.push_back({s.column_text(0), s.column_int(1), s.column_int(2)});
-  return s.status();
+Status load_occasions(store::Database& db, EpisodeData& data) {
+  CRAMQ_RETURN_IF_ERROR(store::for_each_row(
+      db,
+      "SELECT t.text, o.t_begin, o.t_end FROM occasions o JOIN terms t ON t.term = o.term "
+      "WHERE o.episode = ?",
+      {data.info.id}, [&](const store::Row& r) {
+        data.occasions.push_back({r.text(0), r.integer(1), r.integer(2)});
+        return Status::ok();
+      }));
+  // Sorted here, byte-wise, so that the order does not depend on a PostgreSQL database's collation.
+  std::sort(data.occasions.begin(), data.occasions.end(),
+            [](const OccasionInterval& a, const OccasionInterval& b) {
+              return std::tie(a.t_begin, a.term, a.t_end) < std::tie(b.t_begin, b.term, b.t_end);
+            });
+  return Status::ok();
 }
 
-Status load_robot_path(sqlite3* db, const LoadOptions& options, EpisodeData& data) {
-  auto stmt = Statement::make(db,
-                              "SELECT p.t, p.x, p.y FROM poses p WHERE p.episode = ? AND p.frame IN "
-                              "(SELECT term FROM terms WHERE kind = 1 AND functor = 'Robot') ORDER BY p.t");
-  if (!stmt) return stmt.status();
-  Statement& s = *stmt;
-  s.bind(1, data.info.id);
+Status load_robot_path(store::Database& db, const LoadOptions& options, EpisodeData& data) {
   std::vector<PathPoint> all;
-  while (s.next()) all.push_back({s.column_int(0), s.column_double(1), s.column_double(2)});
-  CRAMQ_RETURN_IF_ERROR(s.status());
+  CRAMQ_RETURN_IF_ERROR(
+      store::for_each_row(db,
+                          "SELECT p.t, p.x, p.y FROM poses p WHERE p.episode = ? AND p.frame IN "
+                          "(SELECT term FROM terms WHERE kind = 1 AND functor = 'Robot') ORDER BY p.t",
+                          {data.info.id}, [&](const store::Row& r) {
+                            all.push_back({r.integer(0), r.real(1), r.real(2)});
+                            return Status::ok();
+                          }));
   const std::size_t limit = std::max<std::size_t>(options.max_path_points, 2);
   if (all.size() <= limit) {
     data.robot_path = std::move(all);
@@ -173,28 +149,17 @@ std::vector<std::string> EpisodeData::occasions_at_end() const {
   return out;
 }
 
-Result<std::vector<EpisodeSummary>> list_episodes(sqlite3* db) {
-  auto stmt = Statement::make(db, std::string(kEpisodeColumns) + " ORDER BY episode");
-  if (!stmt) return stmt.status();
-  std::vector<EpisodeSummary> out;
-  while (stmt->next()) out.push_back(read_summary(*stmt));
-  CRAMQ_RETURN_IF_ERROR(stmt->status());
-  return out;
-}
-
 Result<std::vector<EpisodeSummary>> list_episodes(store::Database& db) {
-  if (db.handle() != nullptr) return list_episodes(db.handle());
-  auto rows = db.text_rows(std::string(kEpisodeColumns) + " ORDER BY episode");
-  if (!rows) return rows.status();
   std::vector<EpisodeSummary> out;
-  for (const auto& r : *rows) {
-    if (r.size() < 13) return Status::internal("episodes: expected 13 columns");
-    out.push_back(summary_of(TextRow{r}));
-  }
+  CRAMQ_RETURN_IF_ERROR(store::for_each_row(db, std::string(kEpisodeColumns) + " ORDER BY episode", {},
+                                            [&](const store::Row& r) {
+                                              out.push_back(summary_of(r));
+                                              return Status::ok();
+                                            }));
   return out;
 }
 
-Result<EpisodeSummary> find_episode(sqlite3* db, std::string_view selector) {
+Result<EpisodeSummary> find_episode(store::Database& db, std::string_view selector) {
   auto all = list_episodes(db);
   if (!all) return all.status();
   std::vector<const EpisodeSummary*> by_uuid, by_prefix, by_name;
@@ -217,16 +182,16 @@ Result<EpisodeSummary> find_episode(sqlite3* db, std::string_view selector) {
                            std::to_string(all->size()) + " episodes)");
 }
 
-Result<EpisodeData> load_episode(sqlite3* db, std::int64_t episode, const LoadOptions& options) {
-  auto stmt = Statement::make(db, std::string(kEpisodeColumns) + " WHERE episode = ?");
-  if (!stmt) return stmt.status();
-  stmt->bind(1, episode);
-  if (!stmt->next()) {
-    CRAMQ_RETURN_IF_ERROR(stmt->status());
-    return Status::not_found("no episode with id " + std::to_string(episode));
-  }
+Result<EpisodeData> load_episode(store::Database& db, std::int64_t episode, const LoadOptions& options) {
+  std::optional<EpisodeSummary> info;
+  CRAMQ_RETURN_IF_ERROR(store::for_each_row(db, std::string(kEpisodeColumns) + " WHERE episode = ?",
+                                            {episode}, [&](const store::Row& r) {
+                                              info = summary_of(r);
+                                              return Status::ok();
+                                            }));
+  if (!info) return Status::not_found("no episode with id " + std::to_string(episode));
   EpisodeData data;
-  data.info = read_summary(*stmt);
+  data.info = std::move(*info);
   CRAMQ_RETURN_IF_ERROR(load_tasks(db, data));
   CRAMQ_RETURN_IF_ERROR(load_occasions(db, data));
   if (options.robot_path) CRAMQ_RETURN_IF_ERROR(load_robot_path(db, options, data));

@@ -5,11 +5,9 @@
 #include <set>
 
 #include "cramq/report/stats.h"
-#include "cramq/store/statement.h"
+#include "cramq/store/rows.h"
 
 namespace cramq::report {
-
-using store::Statement;
 
 namespace {
 
@@ -23,61 +21,62 @@ TimeNs quantile(const std::vector<TimeNs>& sorted, double p) {
 
 }  // namespace
 
-Status StatsBuilder::add(sqlite3* db, const std::string& source) {
+Status StatsBuilder::add(store::Database& db, const std::string& source) {
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < names_.size(); ++i) index.emplace(names_[i].first, i);
-  {
-    // A task's name as the log wrote it (the atom's functor), as the timeline labels it.
-    auto s =
-        Statement::make(db,
-                        "SELECT COALESCE(n.functor, n.text), k.t_end - k.t_start, k.t_end IS NULL, "
-                        "COALESCE(o.functor, ''), e.uuid FROM tasks k JOIN terms n ON n.term = k.name "
-                        "JOIN episodes e ON e.episode = k.episode LEFT JOIN terms o ON o.term = k.outcome");
-    if (!s) return s.status();
-    while (s->next()) {
-      const std::string name = s->column_text(0);
-      auto it = index.find(name);
-      if (it == index.end()) {
-        it = index.emplace(name, names_.size()).first;
-        names_.push_back({name, {}});
-      }
-      Name& n = names_[it->second].second;
-      if (s->column_int(2) != 0) {
-        n.never_ended += 1;
-        continue;
-      }
-      n.durations.push_back(s->column_int(1));
-      n.episodes.push_back(s->column_text(4));
-      if (s->column_text(3) == "Failed") n.failed += 1;
-    }
-    CRAMQ_RETURN_IF_ERROR(s->status());
-  }
-  auto e =
-      Statement::make(db,
-                      "SELECT e.episode, e.name, e.uuid, (SELECT count(*) FROM tasks k WHERE k.episode = "
-                      "e.episode), COALESCE((SELECT o.functor FROM tasks k JOIN terms o ON o.term = "
-                      "k.outcome WHERE k.episode = e.episode AND k.parent IS NULL ORDER BY k.t_start, "
-                      "k.log_id LIMIT 1), '') FROM episodes e ORDER BY e.episode");
-  if (!e) return e.status();
-  auto f = Statement::make(db,
-                           "SELECT c.text, count(*) FROM failures f JOIN terms c ON c.term = f.class "
-                           "WHERE f.episode = ? GROUP BY c.text");
-  if (!f) return f.status();
-  while (e->next()) {
-    EpisodeFailures ep;
-    ep.episode = e->column_text(1);
-    ep.uuid = e->column_text(2);
-    ep.source = source;
-    ep.tasks = static_cast<std::size_t>(e->column_int(3));
-    ep.outcome = e->column_text(4);
+  // A task's name as the log wrote it (the atom's functor), as the timeline labels it.
+  CRAMQ_RETURN_IF_ERROR(store::for_each_row(
+      db,
+      "SELECT COALESCE(n.functor, n.text), k.t_end - k.t_start, CASE WHEN k.t_end IS NULL THEN 1 ELSE 0 END, "
+      "COALESCE(o.functor, ''), e.uuid FROM tasks k JOIN terms n ON n.term = k.name "
+      "JOIN episodes e ON e.episode = k.episode LEFT JOIN terms o ON o.term = k.outcome",
+      {}, [&](const store::Row& r) {
+        const std::string name = r.text(0);
+        auto it = index.find(name);
+        if (it == index.end()) {
+          it = index.emplace(name, names_.size()).first;
+          names_.push_back({name, {}});
+        }
+        Name& n = names_[it->second].second;
+        if (r.integer(2) != 0) {
+          n.never_ended += 1;
+          return Status::ok();
+        }
+        n.durations.push_back(r.integer(1));
+        n.episodes.push_back(r.text(4));
+        if (r.text(3) == "Failed") n.failed += 1;
+        return Status::ok();
+      }));
+  std::vector<std::pair<EpisodeFailures, std::int64_t>> listed;  // with the episode's row id
+  CRAMQ_RETURN_IF_ERROR(
+      store::for_each_row(db,
+                          "SELECT e.episode, e.name, e.uuid, (SELECT count(*) FROM tasks k WHERE k.episode = "
+                          "e.episode), COALESCE((SELECT o.functor FROM tasks k JOIN terms o ON o.term = "
+                          "k.outcome WHERE k.episode = e.episode AND k.parent IS NULL ORDER BY k.t_start, "
+                          "k.log_id LIMIT 1), '') FROM episodes e ORDER BY e.episode",
+                          {}, [&](const store::Row& r) {
+                            EpisodeFailures ep;
+                            ep.episode = r.text(1);
+                            ep.uuid = r.text(2);
+                            ep.source = source;
+                            ep.tasks = static_cast<std::size_t>(r.integer(3));
+                            ep.outcome = r.text(4);
+                            listed.emplace_back(std::move(ep), r.integer(0));
+                            return Status::ok();
+                          }));
+  for (auto& [ep, id] : listed) {
     std::vector<std::pair<std::string, std::size_t>> counts;
-    f->reset();
-    f->bind(1, e->column_int(0));
-    while (f->next()) counts.emplace_back(f->column_text(0), static_cast<std::size_t>(f->column_int(1)));
-    CRAMQ_RETURN_IF_ERROR(f->status());
+    CRAMQ_RETURN_IF_ERROR(store::for_each_row(db,
+                                              "SELECT c.text, count(*) FROM failures f JOIN terms c ON "
+                                              "c.term = f.class WHERE f.episode = ? GROUP BY c.text",
+                                              {id}, [&](const store::Row& r) {
+                                                counts.emplace_back(r.text(0),
+                                                                    static_cast<std::size_t>(r.integer(1)));
+                                                return Status::ok();
+                                              }));
     episodes_.emplace_back(std::move(ep), std::move(counts));
   }
-  return e->status();
+  return Status::ok();
 }
 
 StatsReport StatsBuilder::finish() {

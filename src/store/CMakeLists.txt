@@ -14,6 +14,7 @@ add_library(cramq_store
   database.cpp
   derived.cpp
   planner_statistics.cpp
+  rows.cpp
   postgres/connection.cpp
   postgres/copy_writer.cpp
   postgres/schema.cpp

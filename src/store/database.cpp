@@ -207,14 +207,6 @@ Status check_tables(sqlite3* db, const std::string& path) {
 
 }  // namespace
 
-Status require_sqlite(const Database& db) {
-  if (db.handle() != nullptr) return Status::ok();
-  return Status::not_supported(
-      db.path() +
-      ": only `cramq query` and `cramq check` read a PostgreSQL database so far; `cramq import` writes "
-      "to one (docs/postgresql.md)");
-}
-
 void* Database::postgres_handle() const {
   return pg_ ? pg_->get() : nullptr;
 }
@@ -322,35 +314,18 @@ Result<std::unique_ptr<Database>> Database::create_temporary() {
 Database::Database(sqlite3* db, std::string path, bool read_only, bool delete_on_close)
     : db_(db), path_(std::move(path)), read_only_(read_only), delete_on_close_(delete_on_close) {}
 
+std::unique_ptr<Database> Database::borrow(sqlite3* connection, std::string path) {
+  std::unique_ptr<Database> db(new Database(connection, std::move(path), false, false));
+  db->borrowed_ = true;
+  return db;
+}
+
 Database::~Database() {
-  if (db_ != nullptr) sqlite3_close_v2(db_);
+  if (db_ != nullptr && !borrowed_) sqlite3_close_v2(db_);
   if (delete_on_close_) {
     std::error_code ec;
     for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(path_ + suffix, ec);
   }
-}
-
-Result<std::vector<std::vector<std::optional<std::string>>>> Database::text_rows(const std::string& sql) {
-  if (pg_) {
-    Result<postgres::Rows> rows = pg_->query(sql);
-    if (!rows) return rows.status();
-    return std::move(rows->rows);
-  }
-  auto stmt = Statement::make(db_, sql);
-  if (!stmt) return stmt.status();
-  std::vector<std::vector<std::optional<std::string>>> out;
-  while (stmt->next()) {
-    std::vector<std::optional<std::string>> row;
-    for (int c = 0; c < sqlite3_column_count(stmt->get()); ++c) {
-      if (sqlite3_column_type(stmt->get(), c) == SQLITE_NULL)
-        row.emplace_back();
-      else
-        row.emplace_back(stmt->column_text(c));
-    }
-    out.push_back(std::move(row));
-  }
-  CRAMQ_RETURN_IF_ERROR(stmt->status());
-  return out;
 }
 
 Status Database::exec(const std::string& sql) {

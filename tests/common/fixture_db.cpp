@@ -101,8 +101,14 @@ FixtureDb::FixtureDb(const std::string& path) : path_(path) {
 }
 
 FixtureDb::~FixtureDb() {
+  database_.reset();
   sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
   sqlite3_close(db_);
+}
+
+store::Database& FixtureDb::database() {
+  if (!database_) database_ = store::Database::borrow(db_, path_);
+  return *database_;
 }
 
 void FixtureDb::exec(const std::string& sql) {

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -15,6 +16,7 @@
 
 #include "cramq/core/term.h"
 #include "cramq/core/time.h"
+#include "cramq/store/database.h"
 
 namespace cramq::testing {
 
@@ -47,6 +49,8 @@ class FixtureDb {
 
   const std::string& path() const { return path_; }
   sqlite3* handle() const { return db_; }
+  // The same connection as a store::Database (borrowed: this fixture still owns and closes it).
+  store::Database& database();
   void exec(const std::string& sql);
   // Makes the rows so far visible to other connections; later rows go into a new transaction.
   void commit();
@@ -83,6 +87,7 @@ class FixtureDb {
   std::int64_t intern(const Term& term);
   std::string path_;
   sqlite3* db_ = nullptr;
+  std::unique_ptr<store::Database> database_;  // borrows db_; destroyed before db_ is closed
   std::map<std::string, std::int64_t> keys_;
   std::map<std::int64_t, std::string> text_;
   std::map<std::int64_t, std::int64_t> parent_;

@@ -103,21 +103,6 @@ TEST(PostgresUrl, ServerThatCannotBeReachedIsExit3) {
   EXPECT_NE(r.err.find("cannot connect"), std::string::npos) << r.describe();
 }
 
-// `cramq query` and `cramq check` read PostgreSQL (query_test.cpp); the other reading commands say
-// that they do not yet.
-TEST(PostgresUrl, ReadingCommandsOtherThanQuerySayTheyCannotReadPostgresYet) {
-  const std::string url = pg::fresh_database("cramq_readers");
-  ASSERT_EQ(
-      run_cramq({"import", CRAMQ_SOURCE_DIR "/sample_logs/set-table-clean.cramlog", "-d", url}).exit_code, 0);
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"stats", url}, {"export", "--prolog", url}}) {
-    ProcessResult r = run_cramq(args);
-    EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.describe();
-    EXPECT_NE(r.err.find("read a PostgreSQL database so far"), std::string::npos)
-        << args[0] << ": " << r.describe();
-  }
-}
-
 TEST(PostgresSchema, DatabaseWithOtherTablesIsNotACramqDatabase) {
   const std::string url = pg::fresh_database("cramq_foreign");
   PGconn* conn = pg::connect(url);

@@ -9,11 +9,14 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <regex>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/cli_runner.h"
@@ -317,19 +320,146 @@ TEST_F(PostgresQueryTest, CheckReportsWhatItReportsOnTheSqliteFile) {
   EXPECT_NE(why.err.find("not supported on PostgreSQL"), std::string::npos) << why.err;
 }
 
-TEST_F(PostgresQueryTest, CommandsThatDoNotReadPostgresYetSaySo) {
-  const std::vector<std::vector<std::string>> commands = {{"timeline", "-d", *url_, "set-table-1"},
-                                                          {"diff", "-d", *url_, "set-table-1", "set-table-2"},
-                                                          {"export", "-d", *url_},
-                                                          {"stats", *url_}};
-  for (const std::vector<std::string>& args : commands) {
-    const std::string& command = args[0];
-    ProcessResult r = run_cramq(args);
-    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
-    EXPECT_NE(r.err.find("only `cramq query` and `cramq check` read a PostgreSQL database"),
-              std::string::npos)
-        << command << ": " << r.err;
+// The readers outside the query engine (diff, timeline, stats, export, check --html, repl) give on
+// the PostgreSQL database what they give on the SQLite file of the same logs, byte for byte once the
+// database's own name is replaced.
+class PostgresReadersTest : public PostgresQueryTest {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(CRAMQ_BINARY_DIR) / "test-tmp" /
+           ("pg-readers-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
   }
+  void TearDown() override { fs::remove_all(dir_); }
+  static std::string read(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+  // `text` with each occurrence of `source` replaced by SOURCE.
+  static std::string unnamed(std::string text, const std::string& source) {
+    for (std::size_t at; (at = text.find(source)) != std::string::npos;)
+      text.replace(at, source.size(), "SOURCE");
+    return text;
+  }
+  // Runs `args` with DB replaced by each database in turn; both must exit as `expected_exit`; returns
+  // both standard outputs with the database's name replaced.
+  static std::pair<std::string, std::string> both(const std::vector<std::string>& args, int expected_exit = 0,
+                                                  const ProcessOptions& options = {}) {
+    std::pair<std::string, std::string> out;
+    for (int side = 0; side < 2; ++side) {
+      const std::string& db = side == 0 ? *sqlite_path_ : *url_;
+      std::vector<std::string> concrete;
+      for (const std::string& a : args) concrete.push_back(a == "DB" ? db : a);
+      ProcessResult r = run_cramq(concrete, options);
+      EXPECT_EQ(r.exit_code, expected_exit) << concrete[0] << " on " << db << ": " << r.err;
+      (side == 0 ? out.first : out.second) = unnamed(r.out, db);
+    }
+    return out;
+  }
+  fs::path dir_;
+};
+
+TEST_F(PostgresReadersTest, DiffOfTwoEpisodesIsTheSame) {
+  auto [lite, pg] = both({"diff", "-d", "DB", "set-table-1", "set-table-2", "--wide"}, 1);
+  EXPECT_EQ(pg, lite);
+  EXPECT_FALSE(lite.empty());
+}
+
+// The two backends' databases of the same logs, diffed against each other: nothing differs.
+TEST_F(PostgresReadersTest, DiffBetweenTheSqliteFileAndThePostgresDatabaseFindsNothing) {
+  ProcessResult r = run_cramq({"diff", *sqlite_path_, *url_, "--wide"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("5 pairs compared, 0 differ; 0 only in A, 0 only in B"), std::string::npos) << r.out;
+}
+
+TEST_F(PostgresReadersTest, TimelinePagesAreTheSame) {
+  for (const char* format : {"svg", "html"}) {
+    const std::string lite = (dir_ / (std::string("lite.") + format)).string();
+    const std::string pg = (dir_ / (std::string("pg.") + format)).string();
+    ProcessResult a = run_cramq({"timeline", "-d", *sqlite_path_, "set-table-2", "-o", lite});
+    ProcessResult b = run_cramq({"timeline", "-d", *url_, "set-table-2", "-o", pg});
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    EXPECT_EQ(unnamed(read(pg), *url_), unnamed(read(lite), *sqlite_path_)) << format;
+    EXPECT_NE(read(pg).find("set-table-2"), std::string::npos);
+  }
+}
+
+TEST_F(PostgresReadersTest, StatsAreTheSame) {
+  auto [lite, pg] = both({"stats", "DB"});
+  EXPECT_EQ(pg, lite);
+  EXPECT_NE(lite.find("navigate"), std::string::npos) << lite;
+}
+
+// Designator ids are each backend's own: the facts name them by episode UUID and log id, sorted.
+TEST_F(PostgresReadersTest, PrologExportIsTheSameWithPoses) {
+  const std::string lite = (dir_ / "lite.pl").string();
+  const std::string pg = (dir_ / "pg.pl").string();
+  ProcessResult a = run_cramq({"export", "--prolog", "-d", *sqlite_path_, "-o", lite});
+  ProcessResult b = run_cramq({"export", "--prolog", "-d", *url_, "-o", pg});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const std::string by_log_id =
+      "SELECT d.designator, e.uuid, d.log_id FROM designators AS d JOIN episodes AS e ON e.episode = "
+      "d.episode";
+  sqlite3* file = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(sqlite_path_->c_str(), &file, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  const auto lite_designators = designator_names(pg::rows(file, by_log_id));
+  sqlite3_close(file);
+  PGconn* conn = connect(*url_);
+  const auto pg_designators = designator_names(pg::rows(conn, by_log_id));
+  PQfinish(conn);
+  auto facts = [](const std::string& text, const std::map<std::string, std::string>& names) {
+    static const std::regex kDesig("desig\\(([0-9]+)\\)");
+    std::vector<std::string> lines;
+    std::istringstream in(std::regex_replace(text, kDesig, "Desig#$1"));
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return named(lines, names);
+  };
+  const std::vector<std::string> pg_facts = facts(read(pg), pg_designators);
+  EXPECT_EQ(pg_facts, facts(read(lite), lite_designators));
+  EXPECT_GT(pg_facts.size(), 10000u);
+  EXPECT_TRUE(std::any_of(pg_facts.begin(), pg_facts.end(),
+                          [](const std::string& l) { return l.starts_with("pose("); }));
+  EXPECT_TRUE(std::any_of(pg_facts.begin(), pg_facts.end(), [](const std::string& l) {
+    return l.starts_with("designator_value(") && l.find("Desig(") != std::string::npos;
+  }));
+}
+
+TEST_F(PostgresReadersTest, CheckHtmlPagesAreTheSame) {
+  const fs::path lite = dir_ / "lite";
+  const fs::path pg = dir_ / "pg";
+  ProcessResult a = run_cramq({"check", *sqlite_path_, "--html", lite.string(), "--format", "json"});
+  ProcessResult b = run_cramq({"check", *url_, "--html", pg.string(), "--format", "json"});
+  ASSERT_EQ(a.exit_code, 1) << a.err;
+  ASSERT_EQ(b.exit_code, 1) << b.err;
+  std::vector<std::string> pages;
+  for (const auto& entry : fs::directory_iterator(lite)) pages.push_back(entry.path().filename().string());
+  std::sort(pages.begin(), pages.end());
+  ASSERT_GE(pages.size(), 6u);  // five episodes and the index
+  for (const std::string& page : pages) {
+    ASSERT_TRUE(fs::exists(pg / page)) << page;
+    EXPECT_EQ(unnamed(read(pg / page), *url_), unnamed(read(lite / page), *sqlite_path_)) << page;
+  }
+}
+
+TEST_F(PostgresReadersTest, ReplAnswersTheSameAndSaysWhyIsSqliteOnly) {
+  ProcessOptions options;
+  options.input = "?- TaskGoal(t, Achieve(ObjectInHand(o))), TaskOutcome(t, s).\n:why 1\n";
+  ProcessResult lite = run_cramq({"repl", *sqlite_path_}, options);
+  ProcessResult pg = run_cramq({"repl", *url_}, options);
+  ASSERT_EQ(lite.exit_code, 0) << lite.err;
+  ASSERT_EQ(pg.exit_code, 0) << pg.err;
+  // The answers, then :why's explanation on SQLite, its refusal on PostgreSQL.
+  const std::size_t why = lite.out.find("answer 1:");
+  ASSERT_NE(why, std::string::npos) << lite.out << lite.err;
+  EXPECT_EQ(pg.out, lite.out.substr(0, why));
+  EXPECT_NE(lite.out.find("Butter1"), std::string::npos) << lite.out;
+  EXPECT_NE(pg.err.find(":why: " + *url_ + ": --why is not supported on PostgreSQL yet"), std::string::npos)
+      << pg.err;
 }
 
 }  // namespace

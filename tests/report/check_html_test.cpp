@@ -55,7 +55,7 @@ TEST_F(CheckHtml, IndexLinksEveryEpisodePageWithItsNewAndAcceptedFindings) {
   FixtureDb db((dir_ / "episodes.db").string());
   add_fetch_episode(db, "gives<up>&", FetchVariant::kGraspGivesUp);
   add_fetch_episode(db, "clean", FetchVariant::kClean);
-  auto episodes = list_episodes(db.handle());
+  auto episodes = list_episodes(db.database());
   ASSERT_TRUE(episodes) << episodes.status().to_string();
   ASSERT_EQ(episodes->size(), 2u);
   const EpisodeSummary& bad = (*episodes)[0].name == "clean" ? (*episodes)[1] : (*episodes)[0];
@@ -72,7 +72,7 @@ TEST_F(CheckHtml, IndexLinksEveryEpisodePageWithItsNewAndAcceptedFindings) {
   report.cases = {failed, unachieved, {good.name, good.uuid, "episodes.db", "FailedTaskError", {}, 0.0, ""}};
 
   const std::filesystem::path out = dir_ / "html" / "nested";  // created with its parent
-  ASSERT_TRUE(write_check_html(out.string(), {db.handle()}, report).is_ok());
+  ASSERT_TRUE(write_check_html(out.string(), {&db.database()}, report).is_ok());
 
   std::size_t pages = 0;
   for (const auto& entry : std::filesystem::directory_iterator(out))
@@ -103,7 +103,7 @@ TEST_F(CheckHtml, DirectoryThatCannotBeCreatedIsAnIoErrorNamingIt) {
   add_fetch_episode(db, "clean", FetchVariant::kClean);
   std::ofstream(dir_ / "a-file") << "x";
   const std::string out = (dir_ / "a-file" / "html").string();
-  const Status s = write_check_html(out, {db.handle()}, CheckReport{});
+  const Status s = write_check_html(out, {&db.database()}, CheckReport{});
   EXPECT_EQ(s.code(), StatusCode::kIOError) << s.to_string();
   EXPECT_NE(s.message().find(out), std::string::npos) << s.message();
 }

@@ -18,8 +18,8 @@ EpisodeDiff diff_variants(FetchVariant a, FetchVariant b, const DiffOptions& opt
   FixtureDb db;
   const auto ea = add_fetch_episode(db, "a", a);
   const auto eb = add_fetch_episode(db, "b", b);
-  auto da = load_episode(db.handle(), ea);
-  auto dbb = load_episode(db.handle(), eb);
+  auto da = load_episode(db.database(), ea);
+  auto dbb = load_episode(db.database(), eb);
   EXPECT_TRUE(da.is_ok()) << da.status().to_string();
   EXPECT_TRUE(dbb.is_ok()) << dbb.status().to_string();
   return diff_episodes(*da, *dbb, options);
@@ -124,7 +124,7 @@ TEST(Diff, UnendedTaskHasNoDurationAndUnknownOutcome) {
   db.task(ea, 0, "Main", 0, 0, 10 * kNanosPerSecond, "Done");
   const auto eb = db.episode("b", 3 * kNanosPerSecond);
   db.task(eb, 0, "Main", 0, 0, kOpenEnd, "");
-  const EpisodeDiff d = diff_episodes(*load_episode(db.handle(), ea), *load_episode(db.handle(), eb));
+  const EpisodeDiff d = diff_episodes(*load_episode(db.database(), ea), *load_episode(db.database(), eb));
   EXPECT_EQ(lines(d), (std::vector<std::string>{"outcome /Main Done->unknown"}));
 }
 
@@ -150,7 +150,7 @@ TEST(DiffBatch, PairsEpisodesByNameAndListsTheUnpaired) {
   add_fetch_episode(a, "seed2", FetchVariant::kClean);
   add_fetch_episode(b, "seed1", FetchVariant::kGraspGivesUp);
   add_fetch_episode(b, "seed3", FetchVariant::kClean);
-  auto diff = diff_databases(a.handle(), b.handle());
+  auto diff = diff_databases(a.database(), b.database());
   ASSERT_TRUE(diff.is_ok()) << diff.status().to_string();
   ASSERT_EQ(diff->pairs.size(), 1u);
   EXPECT_EQ(diff->pairs[0].a.name, "seed1");
@@ -169,7 +169,7 @@ TEST(DiffBatch, SingleEpisodesArePairedWhateverTheirNames) {
   FixtureDb a, b;
   add_fetch_episode(a, "left", FetchVariant::kClean);
   add_fetch_episode(b, "right", FetchVariant::kClean);
-  auto diff = diff_databases(a.handle(), b.handle());
+  auto diff = diff_databases(a.database(), b.database());
   ASSERT_TRUE(diff.is_ok());
   EXPECT_EQ(diff->pairs.size(), 1u);
   EXPECT_TRUE(diff->pairs[0].differences.empty());
@@ -179,7 +179,7 @@ TEST(DiffFormat, JsonListsEveryDifferenceWithCounts) {
   FixtureDb a, b;
   add_fetch_episode(a, "s", FetchVariant::kClean);
   add_fetch_episode(b, "s", FetchVariant::kGraspRecovers);
-  auto diff = diff_databases(a.handle(), b.handle());
+  auto diff = diff_databases(a.database(), b.database());
   ASSERT_TRUE(diff.is_ok());
   const auto j = nlohmann::json::parse(format_diff_json(*diff));
   ASSERT_EQ(j["pairs"].size(), 1u);
@@ -197,7 +197,7 @@ TEST(DiffFormat, TextHasOneLinePerDifferenceAndASummary) {
   FixtureDb a, b;
   add_fetch_episode(a, "s", FetchVariant::kClean);
   add_fetch_episode(b, "s", FetchVariant::kSameObjectTwice);
-  auto diff = diff_databases(a.handle(), b.handle());
+  auto diff = diff_databases(a.database(), b.database());
   ASSERT_TRUE(diff.is_ok());
   const std::string text = format_diff_text(*diff);
   EXPECT_NE(text.find("added     /Main/PickUp[Achieve(ObjectInHand(Cup1))]#2"), std::string::npos) << text;

@@ -12,7 +12,7 @@ using testing::FixtureDb;
 TEST(Episode, LoadsTheTaskTreeInStartOrderWithDepthsAndFailures) {
   FixtureDb db;
   const auto e = testing::add_fetch_episode(db, "fetch", testing::FetchVariant::kGraspRecovers);
-  auto data = load_episode(db.handle(), e);
+  auto data = load_episode(db.database(), e);
   ASSERT_TRUE(data.is_ok()) << data.status().to_string();
   ASSERT_EQ(data->roots.size(), 1u);
   const TaskRow& main = data->tasks[data->roots[0]];
@@ -30,7 +30,7 @@ TEST(Episode, LoadsTheTaskTreeInStartOrderWithDepthsAndFailures) {
 TEST(Episode, OccasionsAtEndAreThoseStillHolding) {
   FixtureDb db;
   const auto e = testing::add_fetch_episode(db, "fetch", testing::FetchVariant::kClean);
-  auto data = load_episode(db.handle(), e);
+  auto data = load_episode(db.database(), e);
   ASSERT_TRUE(data.is_ok());
   EXPECT_EQ(data->occasions_at_end(), (std::vector<std::string>{"Loc(Cup1, Counter)", "Loc(Robot, Counter)",
                                                                 "ObjectPlacedAt(Cup1, Counter)"}));
@@ -44,7 +44,7 @@ TEST(Episode, RobotPathIsDownsampledKeepingFirstAndLast) {
   LoadOptions options;
   options.robot_path = true;
   options.max_path_points = 100;
-  auto data = load_episode(db.handle(), e, options);
+  auto data = load_episode(db.database(), e, options);
   ASSERT_TRUE(data.is_ok());
   ASSERT_EQ(data->robot_path.size(), 100u);
   EXPECT_EQ(data->robot_path.front().t, 0);
@@ -57,23 +57,26 @@ TEST(Episode, FindsEpisodesByUuidPrefixAndName) {
   db.episode("alpha", 1, "11111111-2222-4333-8444-555555555555");
   db.episode("beta", 1, "aaaaaaaa-2222-4333-8444-555555555555");
   db.episode("beta", 1, "bbbbbbbb-2222-4333-8444-555555555555");
-  EXPECT_EQ(find_episode(db.handle(), "alpha")->uuid, "11111111-2222-4333-8444-555555555555");
-  EXPECT_EQ(find_episode(db.handle(), "aaaa")->name, "beta");
-  EXPECT_EQ(find_episode(db.handle(), "bbbbbbbb-2222-4333-8444-555555555555")->uuid.front(), 'b');
-  auto ambiguous = find_episode(db.handle(), "beta");
+  EXPECT_EQ(find_episode(db.database(), "alpha")->uuid, "11111111-2222-4333-8444-555555555555");
+  EXPECT_EQ(find_episode(db.database(), "aaaa")->name, "beta");
+  EXPECT_EQ(find_episode(db.database(), "bbbbbbbb-2222-4333-8444-555555555555")->uuid.front(), 'b');
+  auto ambiguous = find_episode(db.database(), "beta");
   ASSERT_FALSE(ambiguous.is_ok());
   EXPECT_EQ(ambiguous.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(ambiguous.status().message().find("aaaaaaaa-"), std::string::npos);
-  EXPECT_EQ(find_episode(db.handle(), "gamma").status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(find_episode(db.database(), "gamma").status().code(), StatusCode::kNotFound);
 }
 
-// store::Database::open refuses a file without cramq's tables; a raw connection without them is a
-// caller's mistake, reported as an error (not a crash).
+// store::Database::open refuses a file without cramq's tables; a connection without them handed in
+// by its owner is a caller's mistake, reported as an error (not a crash).
 TEST(Episode, ListingOnAConnectionWithoutTheSchemaIsAnError) {
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(":memory:", &raw), SQLITE_OK);
-  auto list = list_episodes(raw);
-  EXPECT_EQ(list.status().code(), StatusCode::kInternal);
+  {
+    auto db = store::Database::borrow(raw, ":memory:");
+    auto list = list_episodes(*db);
+    EXPECT_EQ(list.status().code(), StatusCode::kInternal);
+  }
   sqlite3_close(raw);
 }
 

@@ -25,7 +25,7 @@ class TimelineSvg : public ::testing::Test {
       db_.pose(episode_, "Robot", i * 10 * kNanosPerMilli, 0.001 * i, 0.0005 * i);
     LoadOptions load;
     load.robot_path = true;
-    auto data = load_episode(db_.handle(), episode_, load);
+    auto data = load_episode(db_.database(), episode_, load);
     ASSERT_TRUE(data.is_ok()) << data.status().to_string();
     data_ = std::move(*data);
     path_ = (std::filesystem::temp_directory_path() /
@@ -90,7 +90,7 @@ TEST(TimelineSvgEscaping, TermsWithMarkupCharactersStayWellFormed) {
   FixtureDb db;
   const auto e = db.episode("a<b & \"c\"", 2 * kNanosPerSecond);
   db.task(e, 0, "Main", 0, 0, kOpenEnd, "");
-  EpisodeData data = *load_episode(db.handle(), e);
+  EpisodeData data = *load_episode(db.database(), e);
   const std::string svg = render_timeline_svg(data);
   EXPECT_NE(svg.find("a&lt;b &amp; &quot;c&quot;"), std::string::npos);
   EXPECT_EQ(svg.find("a<b"), std::string::npos);
@@ -100,7 +100,7 @@ TEST(TimelineSvgEscaping, TermsWithMarkupCharactersStayWellFormed) {
 TEST(TimelineFailureRoutes, AFailedAttemptFollowedByASuccessfulOneIsRecoveredByThatRetry) {
   FixtureDb db;
   const auto e = testing::add_fetch_episode(db, "fetch", testing::FetchVariant::kGraspRecovers);
-  EpisodeData data = *load_episode(db.handle(), e);
+  EpisodeData data = *load_episode(db.database(), e);
   const std::vector<FailureRoute> routes = failure_routes(data);
   ASSERT_EQ(routes.size(), 1u);
   const FailureRoute& r = routes[0];
@@ -118,7 +118,7 @@ TEST(TimelineFailureRoutes, AFailedAttemptFollowedByASuccessfulOneIsRecoveredByT
 TEST(TimelineFailureRoutes, FailuresThatFailTheTopLevelTaskAreFatalWithTheirWayUp) {
   FixtureDb db;
   const auto e = testing::add_fetch_episode(db, "fetch", testing::FetchVariant::kGraspGivesUp);
-  EpisodeData data = *load_episode(db.handle(), e);
+  EpisodeData data = *load_episode(db.database(), e);
   const std::vector<FailureRoute> routes = failure_routes(data);
   ASSERT_EQ(routes.size(), 3u);
   // The first two grasps are retried, but the last attempt fails too: nothing recovers any of them.
@@ -137,7 +137,7 @@ TEST(TimelineFailureRoutes, ATaskThatNeverEndedLeavesItsFailureUnresolved) {
   const auto main = db.task(e, 0, "Main", 0, 0, kOpenEnd, "");
   const auto grasp = db.task(e, main, "PickUp", 0, kNanosPerSecond, 2 * kNanosPerSecond, "Failed");
   db.failure(e, grasp, "ManipulationFailed", 2 * kNanosPerSecond);
-  EpisodeData data = *load_episode(db.handle(), e);
+  EpisodeData data = *load_episode(db.database(), e);
   const std::vector<FailureRoute> routes = failure_routes(data);
   ASSERT_EQ(routes.size(), 1u);
   EXPECT_EQ(routes[0].fate, FailureFate::kUnresolved);
@@ -156,7 +156,7 @@ TEST(TimelineFolding, SuccessfulBranchesStartFoldedAndFailedOnesOpen) {
   const auto bad = db.task(e, main, "Grasp", 0, 5 * kNanosPerSecond, 9 * kNanosPerSecond, "Done");
   const auto attempt = db.task(e, bad, "CloseGripper", 0, 5 * kNanosPerSecond, 6 * kNanosPerSecond, "Failed");
   db.failure(e, attempt, "ManipulationFailed", 6 * kNanosPerSecond);
-  EpisodeData data = *load_episode(db.handle(), e);
+  EpisodeData data = *load_episode(db.database(), e);
   const std::vector<bool> open = initially_open(data);
   std::map<std::string, bool> by_name;
   for (std::size_t i = 0; i < data.tasks.size(); ++i) by_name[data.tasks[i].name] = open[i];
@@ -182,7 +182,7 @@ TEST(TimelinePlaces, PlacesAreNamedWhereTheRobotWasWhileItsLocationHeld) {
   db.occasion(e, db.term("Loc(Robot, Counter)"), 6 * kNanosPerSecond);
   LoadOptions load;
   load.robot_path = true;
-  EpisodeData data = *load_episode(db.handle(), e, load);
+  EpisodeData data = *load_episode(db.database(), e, load);
   const std::vector<PathPlace> places = path_places(data);
   ASSERT_EQ(places.size(), 2u);
   EXPECT_EQ(places[0].name, "Counter");

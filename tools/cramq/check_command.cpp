@@ -38,10 +38,9 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
       return exit_code_for(input.status());
     }
     for (const std::string& w : input->warnings) err << "cramq check: warning: " << w << "\n";
-    // The HTML report and the explanations read through SQLite's C API.
-    if (input->db->handle() == nullptr && (!options.html_dir.empty() || options.why)) {
-      err << "cramq check: " << path
-          << ": --html and --why are not supported on PostgreSQL yet (docs/postgresql.md)\n";
+    // The explanations' witness search reads through SQLite's C API.
+    if (input->db->handle() == nullptr && options.why) {
+      err << "cramq check: " << path << ": --why is not supported on PostgreSQL yet (docs/postgresql.md)\n";
       return kExitBadInput;
     }
     databases.push_back(input->db.get());
@@ -93,9 +92,7 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
     }
   }
   if (!options.html_dir.empty()) {
-    std::vector<sqlite3*> handles;
-    for (const report::Input& input : inputs) handles.push_back(input.db->handle());
-    if (Status s = report::write_check_html(options.html_dir, handles, report); !s) {
+    if (Status s = report::write_check_html(options.html_dir, databases, report); !s) {
       err << "cramq check: " << s.message() << "\n";
       return exit_code_for(s);
     }

@@ -27,12 +27,12 @@ Result<Side> resolve_side(const std::string& arg, const std::string& db_path) {
   // symlink_status: a symbolic link loop is an input (store::classify_input says so), not an episode
   // name, and the non-throwing overload, so that no std::filesystem exception escapes (#14 item 18).
   std::error_code ec;
-  if (std::filesystem::exists(std::filesystem::symlink_status(arg, ec))) {
+  if (store::is_postgres_url(arg) || std::filesystem::exists(std::filesystem::symlink_status(arg, ec))) {
     auto input = report::open_input(arg);
     if (!input) return input.status();
     side.input = std::move(*input);
     if (!side.input.collection) {
-      auto episodes = report::list_episodes(side.input.db->handle());
+      auto episodes = report::list_episodes(*side.input.db);
       if (!episodes) return episodes.status().with_context(arg);
       if (episodes->size() != 1) return Status::invalid_argument(arg + ": expected one episode in the log");
       side.episode = episodes->front();
@@ -40,9 +40,6 @@ Result<Side> resolve_side(const std::string& arg, const std::string& db_path) {
     return side;
   }
   auto db = store::Database::open(db_path, store::OpenMode::kReadOnly);
-  if (db) {
-    if (Status s = store::require_sqlite(**db); !s) return s;
-  }
   if (!db) {
     return Status(db.status().code(),
                   "'" + arg + "' is not a file; looking it up as an episode: " + db.status().message());
@@ -50,7 +47,7 @@ Result<Side> resolve_side(const std::string& arg, const std::string& db_path) {
   side.input.db = std::move(*db);
   side.input.path = db_path;
   side.input.collection = true;
-  auto episode = report::find_episode(side.input.db->handle(), arg);
+  auto episode = report::find_episode(*side.input.db, arg);
   if (!episode) return episode.status().with_context(db_path);
   side.episode = *episode;
   return side;
@@ -90,7 +87,7 @@ Status parse_threshold(const std::string& text, report::DiffOptions& options) {
 // A collection side in single-episode mode: fine when it holds exactly one episode.
 Status pick_single(Side& side) {
   if (side.episode) return Status::ok();
-  auto episodes = report::list_episodes(side.input.db->handle());
+  auto episodes = report::list_episodes(*side.input.db);
   if (!episodes) return episodes.status().with_context(side.input.path);
   if (episodes->size() != 1) {
     return Status::invalid_argument(side.input.path + " holds " + std::to_string(episodes->size()) +
@@ -181,7 +178,7 @@ int run_diff(const DiffOptions& options, std::ostream& out, std::ostream& err) {
 
   Result<report::BatchDiff> diff = Status::internal("unset");
   if (!a->episode && !b->episode) {
-    diff = report::diff_databases(a->input.db->handle(), b->input.db->handle(), diff_options);
+    diff = report::diff_databases(*a->input.db, *b->input.db, diff_options);
   } else {
     Status picked = pick_single(*a);
     if (picked) picked = pick_single(*b);
@@ -189,8 +186,8 @@ int run_diff(const DiffOptions& options, std::ostream& out, std::ostream& err) {
       err << "cramq diff: " << picked.message() << "\n";
       return exit_code_for(picked);
     }
-    auto da = report::load_episode(a->input.db->handle(), a->episode->id);
-    auto dbb = report::load_episode(b->input.db->handle(), b->episode->id);
+    auto da = report::load_episode(*a->input.db, a->episode->id);
+    auto dbb = report::load_episode(*b->input.db, b->episode->id);
     if (!da || !dbb) {
       const Status& s = da ? dbb.status() : da.status();
       err << "cramq diff: " << s.message() << "\n";

@@ -20,9 +20,6 @@ int run_export(const ExportOptions& options, std::ostream& out, std::ostream& er
   const bool to_stream = options.output.empty() || options.output == "-";
   const std::string database = options.db.empty() ? options.database : options.db;
   auto db = store::Database::open(database, store::OpenMode::kReadOnly);
-  if (db) {
-    if (Status s = store::require_sqlite(**db); !s) db = s;
-  }
   if (!db) {
     err << "cramq export: " << db.status().message() << "\n";
     return exit_code_for(db.status());

@@ -19,7 +19,7 @@
 #include "conventions.h"
 #include "cramq/datalog/provenance.h"
 #include "cramq/store/inputs.h"
-#include "cramq/store/statement.h"
+#include "cramq/store/rows.h"
 #include "exit_codes.h"
 
 namespace cramq::cli {
@@ -114,8 +114,6 @@ Result<std::unique_ptr<ReplSession>> ReplSession::open(const ReplOptions& option
   std::unique_ptr<ReplSession> session(new ReplSession());
   auto opened = store::open_inputs(options.inputs);
   if (!opened) return opened.status();
-  // The session reads atoms and runs explanations through SQLite's C API.
-  CRAMQ_RETURN_IF_ERROR(store::require_sqlite(*opened->db));
   session->database_ = std::move(opened->db);
   session->precision_ = options.precision;
   session->columns_ = options.columns;
@@ -138,12 +136,12 @@ Result<std::unique_ptr<ReplSession>> ReplSession::open(const ReplOptions& option
   session->refresh_predicates();
   // The atoms for tab completion, read once: a database's atoms do not change under a session.
   // A database that cannot be read here fails every query too; completion then offers no atoms.
-  auto atoms =
-      store::Statement::make(session->database_->handle(),
-                             "SELECT DISTINCT functor FROM terms WHERE kind = 1 AND functor IS NOT NULL");
-  if (atoms) {
-    while (atoms->next()) session->atom_words_.push_back(atoms->column_text(0));
-  }
+  (void)store::for_each_row(*session->database_,
+                            "SELECT DISTINCT functor FROM terms WHERE kind = 1 AND functor IS NOT NULL", {},
+                            [&](const store::Row& r) {
+                              session->atom_words_.push_back(r.text(0));
+                              return Status::ok();
+                            });
   return session;
 }
 

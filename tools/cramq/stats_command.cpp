@@ -31,15 +31,12 @@ int run_stats(const StatsOptions& options, std::ostream& out, std::ostream& err)
   for (const std::string& path : options.inputs) {
     // One input at a time: a directory of logs is imported, read, and its temporary database deleted.
     auto input = report::open_input(path);
-    if (input) {
-      if (Status s = store::require_sqlite(*input->db); !s) input = s;
-    }
     if (!input) {
       err << "cramq stats: " << input.status().message() << "\n";
       return exit_code_for(input.status());
     }
     for (const std::string& w : input->warnings) err << "cramq stats: warning: " << w << "\n";
-    if (Status added = builder.add(input->db->handle(), path); !added) {
+    if (Status added = builder.add(*input->db, path); !added) {
       err << "cramq stats: " << path << ": " << added.message() << "\n";
       return exit_code_for(added);
     }

@@ -34,7 +34,8 @@ int open_episode(const std::string& selector, const std::string& db, report::Inp
   // symlink_status: a symbolic link loop is an input (store::classify_input says so), not an episode
   // name, and the non-throwing overload, so that no std::filesystem exception escapes (#14 item 18).
   std::error_code ec;
-  if (std::filesystem::exists(std::filesystem::symlink_status(selector, ec))) {
+  if (store::is_postgres_url(selector) ||
+      std::filesystem::exists(std::filesystem::symlink_status(selector, ec))) {
     auto opened = report::open_input(selector);
     if (!opened) {
       err << kPrefix << opened.status().message() << "\n";
@@ -42,7 +43,7 @@ int open_episode(const std::string& selector, const std::string& db, report::Inp
     }
     input = std::move(*opened);
     for (const std::string& w : input.warnings) err << kPrefix << "warning: " << w << "\n";
-    auto episodes = report::list_episodes(input.db->handle());
+    auto episodes = report::list_episodes(*input.db);
     if (!episodes) {
       err << kPrefix << episodes.status().message() << "\n";
       return exit_code_for(episodes.status());
@@ -57,15 +58,12 @@ int open_episode(const std::string& selector, const std::string& db, report::Inp
   }
   const std::string db_path = db.empty() ? store::kDefaultDatabaseName : db;
   auto opened = store::Database::open(db_path, store::OpenMode::kReadOnly);
-  if (opened) {
-    if (Status s = store::require_sqlite(**opened); !s) opened = s;
-  }
   if (!opened) {
     err << kPrefix << opened.status().message() << "\n";
     return exit_code_for(opened.status());
   }
   input.db = std::move(*opened);
-  auto found = report::find_episode(input.db->handle(), selector);
+  auto found = report::find_episode(*input.db, selector);
   if (!found) {
     err << kPrefix << db_path << ": " << found.status().message() << "\n";
     return exit_code_for(found.status());
@@ -100,7 +98,7 @@ int run_compare(const TimelineOptions& options, std::ostream& out, std::ostream&
     report::EpisodeSummary episode;
     const std::string& db = k == 1 && !options.db_b.empty() ? options.db_b : options.db;
     if (int code = open_episode(options.compare[k], db, inputs[k], episode, err); code >= 0) return code;
-    auto loaded = report::load_episode(inputs[k].db->handle(), episode.id);
+    auto loaded = report::load_episode(*inputs[k].db, episode.id);
     if (!loaded) {
       err << kPrefix << loaded.status().message() << "\n";
       return exit_code_for(loaded.status());
@@ -138,7 +136,7 @@ int run_timeline(const TimelineOptions& options, std::ostream& out, std::ostream
   report::LoadOptions load;
   load.robot_path = true;
   load.max_path_points = options.max_path_points;
-  auto data = report::load_episode(input.db->handle(), episode.id, load);
+  auto data = report::load_episode(*input.db, episode.id, load);
   if (!data) {
     err << kPrefix << data.status().message() << "\n";
     return exit_code_for(data.status());

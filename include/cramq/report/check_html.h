@@ -9,7 +9,9 @@
 #include "cramq/report/check.h"
 #include "cramq/report/timeline.h"
 
-struct sqlite3;
+namespace cramq::store {
+class Database;
+}
 
 namespace cramq::report {
 
@@ -27,7 +29,7 @@ TimelineCheck timeline_check(const CheckCase& c);
 // page and its counts of new and accepted findings. Loads one episode at a time, so memory does not
 // grow with the number of episodes. The handles are only read and stay the caller's.
 // Errors: IOError naming the path that could not be created or written; the database's errors.
-Status write_check_html(const std::string& dir, const std::vector<sqlite3*>& databases,
+Status write_check_html(const std::string& dir, const std::vector<store::Database*>& databases,
                         const CheckReport& report);
 
 }  // namespace cramq::report

@@ -38,8 +38,6 @@
 #include "cramq/core/time.h"
 #include "cramq/report/episode.h"
 
-struct sqlite3;
-
 namespace cramq::report {
 
 enum class DiffCategory {
@@ -98,7 +96,7 @@ struct BatchDiff {
   std::size_t count(DiffCategory category) const;
 };
 
-Result<BatchDiff> diff_databases(sqlite3* a, sqlite3* b, const DiffOptions& options = {});
+Result<BatchDiff> diff_databases(store::Database& a, store::Database& b, const DiffOptions& options = {});
 
 // True when some category in `fail_on` has a difference.
 bool has_differences(const BatchDiff& diff, const std::vector<DiffCategory>& fail_on);

@@ -1,8 +1,8 @@
 // An episode read back from a cramq database, in the shape the reports need: the task tree with
 // goals, outcomes and failures, the occasion intervals, and the robot's path.
 //
-// Everything here reads SQLite through a caller-owned `sqlite3*` (a cramq database, schema version 1,
-// src/store/schema.sql); the handle must stay open for the duration of each call and is only read.
+// Everything here reads a caller-owned cramq database, SQLite or PostgreSQL (store::Database), which
+// must stay open for the duration of each call and is only read.
 // Terms come back rendered in the paper's notation (the `terms.text` column). Functions never throw
 // and never print; errors are a Status naming the episode or the selector.
 #pragma once
@@ -15,8 +15,6 @@
 
 #include "cramq/core/status.h"
 #include "cramq/core/time.h"
-
-struct sqlite3;
 
 namespace cramq::store {
 class Database;
@@ -94,15 +92,13 @@ struct LoadOptions {
 };
 
 // Every episode of the database, in id order.
-Result<std::vector<EpisodeSummary>> list_episodes(sqlite3* db);
-// The same on either backend (`cramq check` on a PostgreSQL database).
 Result<std::vector<EpisodeSummary>> list_episodes(store::Database& db);
 
 // Finds one episode by UUID, unique UUID prefix (at least 4 characters) or name. A name that several
 // episodes share is ambiguous: the error (InvalidArgument) lists their UUIDs. NotFound when nothing
 // matches.
-Result<EpisodeSummary> find_episode(sqlite3* db, std::string_view selector);
+Result<EpisodeSummary> find_episode(store::Database& db, std::string_view selector);
 
-Result<EpisodeData> load_episode(sqlite3* db, std::int64_t episode, const LoadOptions& options = {});
+Result<EpisodeData> load_episode(store::Database& db, std::int64_t episode, const LoadOptions& options = {});
 
 }  // namespace cramq::report

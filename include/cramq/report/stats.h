@@ -1,7 +1,7 @@
 // `cramq stats`: how long each task takes across episodes, and which failures each episode had.
 //
-// Reads cramq databases through their SQL tables only (src/store/schema.sql); the handles are the
-// caller's, only read, and must stay open during the call. Never throws, never prints.
+// Reads cramq databases, SQLite or PostgreSQL, through their SQL tables only (src/store/schema.sql);
+// the databases are the caller's, only read, and must stay open during the call. Never throws, never prints.
 #pragma once
 
 #include <cstddef>
@@ -12,7 +12,9 @@
 #include "cramq/core/status.h"
 #include "cramq/core/time.h"
 
-struct sqlite3;
+namespace cramq::store {
+class Database;
+}
 
 namespace cramq::report {
 
@@ -48,7 +50,7 @@ struct StatsReport {
 // `source`), then finish() computes the quartiles. Memory: one duration per ended task.
 class StatsBuilder {
  public:
-  Status add(sqlite3* db, const std::string& source);
+  Status add(store::Database& db, const std::string& source);
   StatsReport finish();
 
  private:

@@ -46,12 +46,6 @@ enum class OpenMode {
   kCreate,     // like kReadWrite, but a missing or empty file gets the schema (version kSchemaVersion)
 };
 
-class Database;
-// NotSupported for a PostgreSQL database ("URL: only `cramq query` and `cramq check` read a
-// PostgreSQL database so far ..."), for the commands that read through SQLite's C API (handle()); OK
-// for SQLite.
-Status require_sqlite(const Database& db);
-
 class Database {
  public:
   // Opens `path`: an SQLite file, or a PostgreSQL database when is_postgres_url(path).
@@ -63,8 +57,8 @@ class Database {
   //  - IOError: the server cannot be reached or refuses the connection;
   //  - NotSupported: a schema version other than kSchemaVersion;
   //  - InvalidArgument: a database with tables that are not cramq's, or empty without kCreate.
-  // kReadOnly makes the session's transactions read-only (default_transaction_read_only); only the
-  // query engine reads a PostgreSQL database (handle() is nullptr there).
+  // kReadOnly makes the session's transactions read-only (default_transaction_read_only). handle() is
+  // nullptr there: the query engine and store::for_each_row read it through postgres().
   // kCreate creates the schema in an empty database (one transaction under an advisory lock, so that
   // concurrent importers creating it at once do not collide). SQLite errors:
   //  - NotFound: the file does not exist (kReadOnly, kReadWrite);
@@ -80,6 +74,11 @@ class Database {
   // A fresh database in a new file under the system temporary directory, deleted (with its -wal and
   // -shm files) when the Database is destroyed. For querying logs without an explicit database.
   static Result<std::unique_ptr<Database>> create_temporary();
+
+  // A Database over an SQLite connection the caller opened and keeps (it is not closed here), named
+  // `path` in messages; no schema check, no pragmas. For code that holds a cramq database's
+  // connection already (the test fixtures build theirs row by row) and hands it to the readers here.
+  static std::unique_ptr<Database> borrow(sqlite3* connection, std::string path);
 
   ~Database();
   Database(const Database&) = delete;
@@ -111,9 +110,6 @@ class Database {
   // SQL written in cramq's code: never for text built from input.
   // Error messages carry SQLite's message and the path.
   Status exec(const std::string& sql);
-  // The rows of one query written in cramq's code (no parameters), every value as text and NULL as
-  // nullopt, on either backend: for the few reads outside the query engine that PostgreSQL serves too.
-  Result<std::vector<std::vector<std::optional<std::string>>>> text_rows(const std::string& sql);
 
   // Refreshes the statistics SQLite's query planner reads (sqlite_stat1): exact for every table but
   // the pose samples (sampled); and column_values, each value's share of the rows in the indexed
@@ -139,6 +135,7 @@ class Database {
   std::string path_;
   bool read_only_ = false;
   bool delete_on_close_ = false;
+  bool borrowed_ = false;  // borrow(): the connection is the caller's to close
   // A scratch database (create_temporary) is removed on SIGINT, SIGTERM and SIGHUP too.
   std::unique_ptr<SignalCleanup> signal_cleanup_;
 };
