@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cramq/core/caret_excerpt.h"
+
 namespace cramq::btcpp {
 
 namespace {
@@ -121,10 +123,10 @@ Status located(const std::string& name, std::string_view text, std::size_t offse
   std::size_t line_end = text.find('\n', line_start);
   if (line_end == std::string_view::npos) line_end = text.size();
   const std::size_t column = offset - line_start + 1;
+  std::string excerpt = caret_excerpt(text.substr(line_start, line_end - line_start), column);
+  excerpt.pop_back();  // a Status message ends without a newline
   return Status::invalid_argument(name + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
-                                  message + "\n  " +
-                                  std::string(text.substr(line_start, line_end - line_start)) + "\n  " +
-                                  std::string(column - 1, ' ') + "^");
+                                  message + "\n" + excerpt);
 }
 
 // Finds JSON text `needle` (a key or string value, as JSON writes it) at or after `cursor`: values are

@@ -5,6 +5,7 @@ add_library(cramq_core
   term.cpp
   term_key.cpp
   text_file.cpp
+  caret_excerpt.cpp
   display_text.cpp
   readable.cpp
   signal_cleanup.cpp

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include "cramq/core/caret_excerpt.h"
+
 namespace cramq::datalog {
 
 int SourceSet::add(std::string name, std::string text) {
@@ -89,13 +91,7 @@ void DiagnosticSink::add(Diagnostic::Severity severity, const std::string& code,
   r += severity_name(severity);
   r += "[" + d.code + "]: " + d.message + "\n";
   if (!d.file.empty()) {
-    // Tabs stay tabs under the caret so that it lines up in a terminal.
-    std::string pad;
-    for (int i = 0; i + 1 < d.col && static_cast<std::size_t>(i) < source_line.size(); ++i) {
-      pad += source_line[static_cast<std::size_t>(i)] == '\t' ? '\t' : ' ';
-    }
-    r += "  " + source_line + "\n";
-    r += "  " + pad + "^" + std::string(static_cast<std::size_t>(d.length - 1), '~') + "\n";
+    r += caret_excerpt(source_line, static_cast<std::size_t>(d.col), static_cast<std::size_t>(d.length));
   }
   for (const std::string& note : d.notes) r += "  = " + note + "\n";
   d.rendered = std::move(r);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -18,6 +19,7 @@ using cramq::testing::ProcessResult;
 using cramq::testing::run_cramq_shell;
 using ::testing::HasSubstr;
 using ::testing::Not;
+namespace fs = std::filesystem;
 
 // One database per test: ctest runs the tests of this suite as parallel processes, and a shared file
 // rebuilt by each process's setup would be rewritten under another's query.
@@ -53,6 +55,24 @@ TEST_F(QueryCliTest, BadQueryGetsDiagnosticsAndExitCode2) {
   EXPECT_THAT(r.err, HasSubstr("<query>:1:4: error[E030]: unknown predicate `TaskGoals`"));
   EXPECT_THAT(r.err, HasSubstr("did you mean `TaskGoal`?"));
   EXPECT_THAT(r.err, HasSubstr("   ^~~~~~~~~"));
+}
+
+// A program on one very long line (generated, minified): the diagnostic shows the part around the
+// error, not 40,000 characters.
+TEST_F(QueryCliTest, ADiagnosticOnAVeryLongLineShowsTheTextAroundTheError) {
+  std::string program = "?- ";
+  for (int i = 0; i < 2000; ++i) program += "Task(t" + std::to_string(i) + "), ";
+  program += "TaskGoals(t, g).";
+  const fs::path file = fs::path(CRAMQ_BINARY_DIR) / "test-tmp" / (name_ + ".dl");
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << program << "\n";
+  ProcessResult r = cramq::testing::run_cramq({"query", db(), "--no-lib", "-f", file.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  const std::string column = std::to_string(program.find("TaskGoals") + 1);
+  EXPECT_THAT(r.err, HasSubstr(".dl:1:" + column + ": error[E030]: unknown predicate `TaskGoals`"));
+  EXPECT_THAT(r.err, HasSubstr("  …1997), Task(t1998), Task(t1999), TaskGoals(t, g).\n"));
+  EXPECT_THAT(r.err, HasSubstr("\n" + std::string(2 + 1 + 33, ' ') + "^~~~~~~~~\n"));
+  EXPECT_LT(r.err.size(), 1000u) << r.err.size();
 }
 
 TEST_F(QueryCliTest, CsvJsonAndJsonlFormats) {
