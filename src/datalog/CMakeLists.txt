@@ -19,6 +19,7 @@ add_library(cramq_datalog
   pose_functions.cpp
   postgres_dialect.cpp
   postgres_session.cpp
+  cached_statements.cpp
   provenance.cpp
   provenance_evidence.cpp
   provenance_format.cpp

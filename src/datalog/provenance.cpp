@@ -15,6 +15,7 @@
 #include "provenance_evidence.h"
 #include "provenance_terms.h"
 #include "provenance_witness.h"
+#include "sql_session.h"
 
 namespace cramq::datalog {
 
@@ -44,9 +45,9 @@ std::string rules_of(std::string_view program, const Compilation& comp) {
 
 class Explainer {
  public:
-  Explainer(QueryEngine& engine, sqlite3* db, const Compilation& comp, std::string rules,
+  Explainer(QueryEngine& engine, SqlSession& session, const Compilation& comp, std::string rules,
             const WhyOptions& options)
-      : terms_(db), evidence_(db, terms_), comp_(comp), sink_(comp.sources), options_(options) {
+      : terms_(session), evidence_(session, terms_), comp_(comp), sink_(comp.sources), options_(options) {
     search_.engine = &engine;
     search_.terms = &terms_;
     search_.program = &comp.resolved;
@@ -596,10 +597,6 @@ Result<std::vector<Explanation>> explain(QueryEngine& engine, store::Database& d
                                          std::string_view source_name, const RunOptions& run_options,
                                          const QueryResult& result, const WhyOptions& options) {
   std::vector<Explanation> out;
-  // Explanations read the evidence through SQLite's C API (provenance_evidence.cpp).
-  if (db.handle() == nullptr)
-    return Status::not_supported(db.path() +
-                                 ": --why is not supported on PostgreSQL yet (docs/postgresql.md)");
   std::vector<const std::vector<Value>*> asked;
   for (const auto& row : result.rows) {
     if (options.pattern) {
@@ -619,9 +616,21 @@ Result<std::vector<Explanation>> explain(QueryEngine& engine, store::Database& d
   in.include_dirs = engine.include_dirs();
   std::unique_ptr<Compilation> comp = compile(in, nullptr, nullptr);
   if (!comp->ok) return Status::invalid_argument("cannot explain: " + render_diagnostics(comp->diagnostics));
-  // One read transaction for every witness query and evidence lookup: one snapshot of the file while
-  // an import may write, and SQLite locks it once instead of once per statement.
-  const bool own_transaction = sqlite3_get_autocommit(db.handle()) != 0;
+  // The evidence is read beside the engine's own session, on the same connection.
+  std::unique_ptr<SqlSession> session;
+  if (db.handle() != nullptr) {
+    session = make_sqlite_reader_session(db.handle());
+  } else {
+    Result<std::unique_ptr<SqlSession>> pg = make_postgres_session(db.postgres_handle(), nullptr);
+    if (!pg) return pg.status();
+    session = std::move(*pg);
+  }
+  // SQLite: one read transaction for every witness query and evidence lookup, one snapshot of the
+  // file while an import may write, and SQLite locks it once instead of once per statement.
+  // PostgreSQL: each witness query is a run of the engine, in its own repeatable-read transaction, and
+  // each evidence lookup a statement of its own; an episode is committed whole, so they agree unless
+  // an episode is replaced while the answers are explained.
+  const bool own_transaction = db.handle() != nullptr && sqlite3_get_autocommit(db.handle()) != 0;
   if (own_transaction) CRAMQ_RETURN_IF_ERROR(db.exec("BEGIN"));
   struct EndTransaction {
     store::Database& db;
@@ -630,7 +639,7 @@ Result<std::vector<Explanation>> explain(QueryEngine& engine, store::Database& d
       if (own && !db.exec("COMMIT")) (void)db.exec("ROLLBACK");
     }
   } end_transaction{db, own_transaction};
-  Explainer explainer(engine, db.handle(), *comp, rules_of(program, *comp), options);
+  Explainer explainer(engine, *session, *comp, rules_of(program, *comp), options);
   explainer.set_answers(asked.size());
   for (const std::vector<Value>* row : asked) {
     Explanation e;

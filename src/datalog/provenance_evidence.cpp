@@ -6,32 +6,24 @@ namespace cramq::datalog {
 
 namespace {
 
-// One use of a cached statement: bound, stepped row by row, reset when done.
+// One use of a cached statement: started with its parameters, stepped row by row, reset when done
+// (SQLite keeps a statement busy until then).
 class Query {
  public:
-  Query(sqlite3_stmt* st, std::initializer_list<std::int64_t> params) : st_(st) {
-    if (!st_) return;
-    int i = 0;
-    for (std::int64_t p : params) sqlite3_bind_int64(st_, ++i, p);
-  }
+  Query(CachedStatements& statements, const char* sql, std::initializer_list<std::int64_t> params)
+      : st_(statements.run(sql, params)) {}
   ~Query() {
-    if (st_) {
-      sqlite3_reset(st_);
-      sqlite3_clear_bindings(st_);
-    }
+    if (st_) st_->reset();
   }
   Query(const Query&) = delete;
   Query& operator=(const Query&) = delete;
-  bool next() { return st_ && sqlite3_step(st_) == SQLITE_ROW; }
-  bool null(int col) const { return sqlite3_column_type(st_, col) == SQLITE_NULL; }
-  std::int64_t integer(int col) const { return sqlite3_column_int64(st_, col); }
-  std::string text(int col) const {
-    const unsigned char* t = sqlite3_column_text(st_, col);
-    return t ? reinterpret_cast<const char*>(t) : "";
-  }
+  bool next() { return st_ && st_->step(); }
+  bool null(int col) const { return st_->is_null(col); }
+  std::int64_t integer(int col) const { return st_->integer(col); }
+  std::string text(int col) const { return st_->text(col); }
 
  private:
-  sqlite3_stmt* st_;
+  SqlStatement* st_;
 };
 
 std::string interval(TimeNs begin, TimeNs end) {
@@ -40,26 +32,10 @@ std::string interval(TimeNs begin, TimeNs end) {
 
 }  // namespace
 
-EvidenceReader::~EvidenceReader() {
-  for (auto& [sql, st] : statements_) sqlite3_finalize(st);
-}
-
-sqlite3_stmt* EvidenceReader::prepare(const char* sql) {
-  auto it = statements_.find(sql);
-  if (it != statements_.end()) return it->second;
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db_, sql, -1, &st, nullptr) != SQLITE_OK) {
-    sqlite3_finalize(st);
-    st = nullptr;
-  }
-  statements_[sql] = st;
-  return st;
-}
-
 std::string EvidenceReader::term_text(std::int64_t term) {
   auto it = texts_.find(term);
   if (it != texts_.end()) return it->second;
-  Query q(prepare("SELECT text FROM terms WHERE term = ?1"), {term});
+  Query q(statements_, "SELECT text FROM terms WHERE term = ?1", {term});
   return texts_[term] = q.next() ? q.text(0) : "Term#" + std::to_string(term);
 }
 
@@ -67,7 +43,7 @@ std::string EvidenceReader::task_path(std::int64_t task) {
   auto it = paths_.find(task);
   if (it != paths_.end()) return it->second;
   // The path the importer stored (tasks.path), as answers, diff and timeline name the task.
-  Query q(prepare("SELECT path FROM tasks WHERE task = ?1"), {task});
+  Query q(statements_, "SELECT path FROM tasks WHERE task = ?1", {task});
   std::string path = q.next() ? q.text(0) : "";
   if (path.empty()) path = "Task#" + std::to_string(task);
   paths_[task] = path;
@@ -75,7 +51,7 @@ std::string EvidenceReader::task_path(std::int64_t task) {
 }
 
 Evidence EvidenceReader::task(std::int64_t task) {
-  Query q(prepare("SELECT goal, t_start, t_end, outcome, log_id FROM tasks WHERE task = ?1"), {task});
+  Query q(statements_, "SELECT goal, t_start, t_end, outcome, log_id FROM tasks WHERE task = ?1", {task});
   Evidence e{"task", task_path(task)};
   if (!q.next()) return e;
   if (!q.null(0)) e.value += "  goal " + term_text(q.integer(0));
@@ -86,7 +62,7 @@ Evidence EvidenceReader::task(std::int64_t task) {
 }
 
 Evidence EvidenceReader::failure(std::int64_t failure) {
-  Query q(prepare("SELECT class, task, t FROM failures WHERE failure = ?1"), {failure});
+  Query q(statements_, "SELECT class, task, t FROM failures WHERE failure = ?1", {failure});
   Evidence e{"failure", "Failure#" + std::to_string(failure)};
   if (q.next())
     e.value += "  " + term_text(q.integer(0)) + " at " + format_time(q.integer(2)) + ", raised by " +
@@ -95,7 +71,7 @@ Evidence EvidenceReader::failure(std::int64_t failure) {
 }
 
 std::vector<Evidence> EvidenceReader::episode(std::int64_t episode) {
-  Query q(prepare("SELECT name, coalesce(source_file, ''), uuid FROM episodes WHERE episode = ?1"),
+  Query q(statements_, "SELECT name, coalesce(source_file, ''), uuid FROM episodes WHERE episode = ?1",
           {episode});
   if (!q.next()) return {};
   std::vector<Evidence> out{{"episode", q.text(0) + " (" + q.text(2) + ")"}};
@@ -106,8 +82,9 @@ std::vector<Evidence> EvidenceReader::episode(std::int64_t episode) {
 std::int64_t EvidenceReader::occasion_of(std::int64_t term) {
   std::int64_t inner = 0;
   {
-    Query q(prepare("SELECT a.arg FROM terms t JOIN term_args a ON a.term = t.term AND a.pos = 0 "
-                    "WHERE t.term = ?1 AND t.kind = 5 AND t.functor = 'Achieve' AND t.arity = 1"),
+    Query q(statements_,
+            "SELECT a.arg FROM terms t JOIN term_args a ON a.term = t.term AND a.pos = 0 "
+            "WHERE t.term = ?1 AND t.kind = 5 AND t.functor = 'Achieve' AND t.arity = 1",
             {term});
     if (!q.next()) return term;
     inner = q.integer(0);
@@ -118,8 +95,9 @@ std::int64_t EvidenceReader::occasion_of(std::int64_t term) {
 std::vector<Evidence> EvidenceReader::held(std::int64_t occasion, std::int64_t episode, TimeNs from,
                                            TimeNs to) {
   const std::int64_t occ = occasion_of(occasion);
-  Query q(prepare("SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_begin < ?4 "
-                  "AND t_end > ?3 ORDER BY t_begin LIMIT 1"),
+  Query q(statements_,
+          "SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_begin < ?4 "
+          "AND t_end > ?3 ORDER BY t_begin LIMIT 1",
           {occ, episode, from, to});
   if (!q.next()) return {{"occasion", term_text(occ) + ": no interval found"}};
   return {{"occasion", term_text(occ) + " held " + interval(q.integer(0), q.integer(1))}};
@@ -127,22 +105,24 @@ std::vector<Evidence> EvidenceReader::held(std::int64_t occasion, std::int64_t e
 
 std::int64_t EvidenceReader::innermost_task_at(std::int64_t episode, TimeNs t) {
   // The latest-started task running (or ending) at t: the innermost one, whose step it was.
-  Query q(prepare("SELECT task FROM tasks WHERE episode = ?1 AND t_start <= ?2 AND coalesce(t_end, ?3) >= ?2 "
-                  "ORDER BY t_start DESC, log_id DESC LIMIT 1"),
+  Query q(statements_,
+          "SELECT task FROM tasks WHERE episode = ?1 AND t_start <= ?2 AND coalesce(t_end, ?3) >= ?2 "
+          "ORDER BY t_start DESC, log_id DESC LIMIT 1",
           {episode, t, kOpenEnd});
   return q.next() ? q.integer(0) : 0;
 }
 
 std::int64_t EvidenceReader::nearest_goal_task(std::int64_t task) {
-  Query q(prepare("SELECT t.task FROM tasks t WHERE t.task = ?1 AND t.goal IS NOT NULL UNION ALL "
-                  "SELECT * FROM (SELECT c.ancestor FROM task_closure c JOIN tasks a ON a.task = c.ancestor "
-                  "WHERE c.descendant = ?1 AND a.goal IS NOT NULL ORDER BY c.depth) LIMIT 1"),
+  Query q(statements_,
+          "SELECT t.task FROM tasks t WHERE t.task = ?1 AND t.goal IS NOT NULL UNION ALL "
+          "SELECT * FROM (SELECT c.ancestor FROM task_closure c JOIN tasks a ON a.task = c.ancestor "
+          "WHERE c.descendant = ?1 AND a.goal IS NOT NULL ORDER BY c.depth) AS nearest LIMIT 1",
           {task});
   return q.next() ? q.integer(0) : 0;
 }
 
 std::int64_t EvidenceReader::one_goal(std::int64_t task) {
-  Query q(prepare("SELECT goal FROM tasks WHERE task = ?1"), {task});
+  Query q(statements_, "SELECT goal FROM tasks WHERE task = ?1", {task});
   return q.next() ? q.integer(0) : 0;
 }
 
@@ -152,8 +132,9 @@ std::vector<Evidence> EvidenceReader::not_held(std::int64_t occasion, std::int64
   std::vector<Evidence> out;
   std::optional<TimeNs> ended;
   {
-    Query q(prepare("SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_end <= ?3 "
-                    "ORDER BY t_end DESC LIMIT 1"),
+    Query q(statements_,
+            "SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_end <= ?3 "
+            "ORDER BY t_end DESC LIMIT 1",
             {occ, episode, t});
     if (q.next()) {
       ended = q.integer(1);
@@ -161,8 +142,9 @@ std::vector<Evidence> EvidenceReader::not_held(std::int64_t occasion, std::int64
     }
   }
   {
-    Query q(prepare("SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_begin > ?3 "
-                    "ORDER BY t_begin LIMIT 1"),
+    Query q(statements_,
+            "SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_begin > ?3 "
+            "ORDER BY t_begin LIMIT 1",
             {occ, episode, t});
     if (q.next()) out.push_back({"next held", name + " " + interval(q.integer(0), q.integer(1))});
   }
@@ -174,8 +156,9 @@ std::vector<Evidence> EvidenceReader::not_held(std::int64_t occasion, std::int64
       if (const std::int64_t goal = nearest_goal_task(task))
         out.push_back({"pursuing", task_path(goal) + ": " + term_text(one_goal(goal))});
     }
-    Query q(prepare("SELECT term FROM occasions WHERE episode = ?1 AND t_begin = ?2 AND term != ?3 "
-                    "ORDER BY term LIMIT 4"),
+    Query q(statements_,
+            "SELECT term FROM occasions WHERE episode = ?1 AND t_begin = ?2 AND term != ?3 "
+            "ORDER BY term LIMIT 4",
             {episode, *ended, occ});
     std::string began;
     while (q.next()) began += (began.empty() ? "" : ", ") + term_text(q.integer(0));
@@ -185,7 +168,7 @@ std::vector<Evidence> EvidenceReader::not_held(std::int64_t occasion, std::int64
 }
 
 std::vector<Evidence> EvidenceReader::occurred(std::int64_t event, std::int64_t episode, TimeNs t) {
-  Query q(prepare("SELECT count(*) FROM events WHERE term = ?1 AND episode = ?2 AND t = ?3"),
+  Query q(statements_, "SELECT count(*) FROM events WHERE term = ?1 AND episode = ?2 AND t = ?3",
           {event, episode, t});
   const std::int64_t n = q.next() ? q.integer(0) : 0;
   const std::int64_t task = innermost_task_at(episode, t);
@@ -194,8 +177,9 @@ std::vector<Evidence> EvidenceReader::occurred(std::int64_t event, std::int64_t 
 }
 
 std::vector<Evidence> EvidenceReader::task_status(std::int64_t task, std::int64_t status, TimeNs t) {
-  Query q(prepare("SELECT t_begin, t_end FROM task_status WHERE task = ?1 AND status = ?2 AND t_begin <= ?3 "
-                  "AND t_end > ?3"),
+  Query q(statements_,
+          "SELECT t_begin, t_end FROM task_status WHERE task = ?1 AND status = ?2 AND t_begin <= ?3 "
+          "AND t_end > ?3",
           {task, status, t});
   if (!q.next())
     return {{"status", task_path(task) + " was not " + term_text(status) + " at " + format_time(t)}};

@@ -1,16 +1,15 @@
 // Evidence for explanations (provenance.h): what the stored rows behind a literal say, read with plain
 // SELECTs on the schema (src/store/schema.sql): a task's path, goal, times and outcome; a failure; the
 // occasion interval that made `Holds` true, or, for `not Holds(o, t)`, the nearest intervals of `o`
-// before and after t and what ended the last one. Borrows the connection; not thread-safe.
+// before and after t and what ended the last one. Borrows the session; not thread-safe.
 #pragma once
-
-#include <sqlite3.h>
 
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "cached_statements.h"
 #include "cramq/core/time.h"
 #include "cramq/datalog/provenance.h"
 #include "provenance_terms.h"
@@ -19,8 +18,8 @@ namespace cramq::datalog {
 
 class EvidenceReader {
  public:
-  EvidenceReader(sqlite3* db, TermReader& terms) : db_(db), terms_(terms) {}
-  ~EvidenceReader();
+  // Reads through `session` (SQLite or PostgreSQL), which must outlive the reader.
+  EvidenceReader(SqlSession& session, TermReader& terms) : statements_(session), terms_(terms) {}
   EvidenceReader(const EvidenceReader&) = delete;
   EvidenceReader& operator=(const EvidenceReader&) = delete;
 
@@ -48,14 +47,12 @@ class EvidenceReader {
   std::int64_t occasion_of(std::int64_t term);
 
  private:
-  sqlite3_stmt* prepare(const char* sql);
   std::int64_t innermost_task_at(std::int64_t episode, TimeNs t);  // 0: none
   std::int64_t nearest_goal_task(std::int64_t task);  // the task or its nearest ancestor with a goal; 0: none
   std::int64_t one_goal(std::int64_t task);
 
-  sqlite3* db_;
+  CachedStatements statements_;
   TermReader& terms_;
-  std::map<std::string, sqlite3_stmt*> statements_;
   std::map<std::int64_t, std::string> paths_;
   std::map<std::int64_t, std::string> texts_;  // a term's text never changes in a read-only snapshot
 };

@@ -16,79 +16,60 @@ bool is_plain_symbol(const std::string& name) {
   return true;
 }
 
-TermReader::~TermReader() {
-  sqlite3_finalize(term_);
-  sqlite3_finalize(args_);
-}
-
-sqlite3_stmt* TermReader::prepared(sqlite3_stmt*& st, const char* sql) {
-  if (!st && sqlite3_prepare_v2(db_, sql, -1, &st, nullptr) != SQLITE_OK) {
-    sqlite3_finalize(st);
-    st = nullptr;
-  }
-  return st;
-}
-
 std::optional<Expr> TermReader::expr(std::int64_t id) {
   auto it = cache_.find(id);
   if (it != cache_.end()) return it->second;
   std::optional<Expr> out;
-  sqlite3_stmt* st = prepared(term_, "SELECT kind, functor, ival, fval, arity FROM terms WHERE term = ?1");
-  if (st && id > 0 && id < kProgramTermBase) {
-    sqlite3_bind_int64(st, 1, id);
-    if (sqlite3_step(st) == SQLITE_ROW) {
-      Expr e;
-      const int kind = sqlite3_column_int(st, 0);
-      const unsigned char* f = sqlite3_column_text(st, 1);
-      e.name = f ? reinterpret_cast<const char*>(f) : "";
-      e.ival = sqlite3_column_int64(st, 2);
-      e.fval = sqlite3_column_double(st, 3);
-      const int arity = sqlite3_column_int(st, 4);
-      bool ok = true;
-      switch (static_cast<TermKind>(kind)) {
-        case TermKind::kAtom:
-          e.kind = ExprKind::kSymbol;
-          ok = is_plain_symbol(e.name);
-          break;
-        case TermKind::kInteger:
-          e.kind = ExprKind::kInt;
-          break;
-        case TermKind::kFloat:
-          e.kind = ExprKind::kFloat;
-          ok = std::isfinite(e.fval);
-          break;
-        case TermKind::kString:
-          e.kind = ExprKind::kString;
-          break;
-        case TermKind::kCompound:
-          e.kind = ExprKind::kCompound;
-          ok = is_plain_symbol(e.name) && arity > 0;
-          break;
-        default:
+  SqlStatement* st =
+      id > 0 && id < kProgramTermBase
+          ? statements_.run("SELECT kind, functor, ival, fval, arity FROM terms WHERE term = ?1", {id})
+          : nullptr;
+  if (st && st->step()) {
+    Expr e;
+    const int kind = static_cast<int>(st->integer(0));
+    e.name = st->text(1);
+    e.ival = st->integer(2);
+    e.fval = st->real(3);
+    const int arity = static_cast<int>(st->integer(4));
+    st->reset();
+    bool ok = true;
+    switch (static_cast<TermKind>(kind)) {
+      case TermKind::kAtom:
+        e.kind = ExprKind::kSymbol;
+        ok = is_plain_symbol(e.name);
+        break;
+      case TermKind::kInteger:
+        e.kind = ExprKind::kInt;
+        break;
+      case TermKind::kFloat:
+        e.kind = ExprKind::kFloat;
+        ok = std::isfinite(e.fval);
+        break;
+      case TermKind::kString:
+        e.kind = ExprKind::kString;
+        break;
+      case TermKind::kCompound:
+        e.kind = ExprKind::kCompound;
+        ok = is_plain_symbol(e.name) && arity > 0;
+        break;
+      default:
+        ok = false;
+    }
+    if (ok && e.kind == ExprKind::kCompound) {
+      std::vector<std::int64_t> arg_ids;
+      if (SqlStatement* a = statements_.run("SELECT arg FROM term_args WHERE term = ?1 ORDER BY pos", {id})) {
+        while (a->step()) arg_ids.push_back(a->integer(0));
+      }
+      ok = static_cast<int>(arg_ids.size()) == arity;
+      for (std::size_t i = 0; ok && i < arg_ids.size(); ++i) {
+        std::optional<Expr> arg = expr(arg_ids[i]);
+        if (arg)
+          e.args.push_back(std::move(*arg));
+        else
           ok = false;
       }
-      sqlite3_reset(st);
-      if (ok && e.kind == ExprKind::kCompound) {
-        std::vector<std::int64_t> arg_ids;
-        sqlite3_stmt* a = prepared(args_, "SELECT arg FROM term_args WHERE term = ?1 ORDER BY pos");
-        if (a) {
-          sqlite3_bind_int64(a, 1, id);
-          while (sqlite3_step(a) == SQLITE_ROW) arg_ids.push_back(sqlite3_column_int64(a, 0));
-          sqlite3_reset(a);
-        }
-        ok = static_cast<int>(arg_ids.size()) == arity;
-        for (std::size_t i = 0; ok && i < arg_ids.size(); ++i) {
-          std::optional<Expr> arg = expr(arg_ids[i]);
-          if (arg)
-            e.args.push_back(std::move(*arg));
-          else
-            ok = false;
-        }
-      }
-      if (ok) out = std::move(e);
-    } else {
-      sqlite3_reset(st);
     }
+    if (ok) out = std::move(e);
   }
   cache_[id] = out;
   return out;

@@ -3,14 +3,13 @@
 // witness query substitutes for a bound variable.
 #pragma once
 
-#include <sqlite3.h>
-
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
 
 #include "ast.h"
+#include "cached_statements.h"
 #include "cramq/datalog/engine.h"
 #include "term_catalog.h"
 
@@ -18,9 +17,8 @@ namespace cramq::datalog {
 
 class TermReader {
  public:
-  explicit TermReader(sqlite3* db)
-      : db_(db), session_(make_sqlite_reader_session(db)), catalog_(*session_, shares_) {}
-  ~TermReader();
+  // Reads through `session` (SQLite or PostgreSQL), which must outlive the reader.
+  explicit TermReader(SqlSession& session) : statements_(session), catalog_(session, shares_) {}
   TermReader(const TermReader&) = delete;
   TermReader& operator=(const TermReader&) = delete;
 
@@ -34,13 +32,9 @@ class TermReader {
   std::optional<std::string> constant(const Value& v);
 
  private:
-  sqlite3_stmt* prepared(sqlite3_stmt*& st, const char* sql);
-  sqlite3* db_;
-  sqlite3_stmt* term_ = nullptr;
-  sqlite3_stmt* args_ = nullptr;
-  ColumnShares shares_;  // empty: the catalog is used only to find terms by key
-  std::unique_ptr<SqlSession> session_;
-  DatabaseTermCatalog catalog_;  // after shares_ and session_, which it borrows
+  CachedStatements statements_;
+  ColumnShares shares_;          // empty: the catalog is used only to find terms by key
+  DatabaseTermCatalog catalog_;  // after shares_, which it borrows
   std::map<std::int64_t, std::optional<Expr>> cache_;
 };
 

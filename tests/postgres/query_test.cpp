@@ -101,23 +101,47 @@ class PostgresQueryTest : public ::testing::Test {
     }
     return out;
   }
+  // `text` with each Desig#N replaced by names[Desig#N] (its episode and log id).
+  static std::string renamed(const std::string& text, const std::map<std::string, std::string>& names) {
+    static const std::regex kDesignator("Desig#[0-9]+");
+    std::string out;
+    auto last = text.cbegin();
+    for (std::sregex_iterator it(text.begin(), text.end(), kDesignator), end; it != end; ++it) {
+      out.append(last, (*it)[0].first);
+      auto found = names.find(it->str());
+      out += found == names.end() ? it->str() : found->second;
+      last = (*it)[0].second;
+    }
+    out.append(last, text.cend());
+    return out;
+  }
+  // `text` with every designator (Desig#N or Desig(uuid|log id)) written `Desig`.
+  static std::string any_designator(const std::string& text) {
+    static const std::regex kDesignator("Desig(#[0-9]+|\\([^)]*\\))");
+    return std::regex_replace(text, kDesignator, "Desig");
+  }
   static std::vector<std::string> named(std::vector<std::string> rows,
                                         const std::map<std::string, std::string>& names) {
-    static const std::regex kDesignator("Desig#[0-9]+");
-    for (std::string& row : rows) {
-      std::string out;
-      auto last = row.cbegin();
-      for (std::sregex_iterator it(row.begin(), row.end(), kDesignator), end; it != end; ++it) {
-        out.append(last, (*it)[0].first);
-        auto found = names.find(it->str());
-        out += found == names.end() ? it->str() : found->second;
-        last = (*it)[0].second;
-      }
-      out.append(last, row.cend());
-      row = std::move(out);
-    }
+    for (std::string& row : rows) row = renamed(row, names);
     std::sort(rows.begin(), rows.end());
     return rows;
+  }
+  // Each backend's designator ids (its own allocation) by episode UUID and log id.
+  static std::map<std::string, std::string> designators(const std::string& where) {
+    const std::string by_log_id =
+        "SELECT d.designator, e.uuid, d.log_id FROM designators AS d JOIN episodes AS e ON e.episode = "
+        "d.episode";
+    if (where == *url_) {
+      PGconn* conn = connect(where);
+      auto names = designator_names(pg::rows(conn, by_log_id));
+      PQfinish(conn);
+      return names;
+    }
+    sqlite3* file = nullptr;
+    EXPECT_EQ(sqlite3_open_v2(where.c_str(), &file, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+    auto names = designator_names(pg::rows(file, by_log_id));
+    sqlite3_close(file);
+    return names;
   }
 
   static std::string* sqlite_path_;
@@ -139,16 +163,8 @@ TEST_F(PostgresQueryTest, TheAnswerSuiteAnswersTheSameAsOnSqlite) {
   };
   // Designator ids are the importer's (each backend allocates its own): answers name a designator by
   // its episode's UUID and its id in the log instead.
-  const std::string by_log_id =
-      "SELECT d.designator, e.uuid, d.log_id FROM designators AS d JOIN episodes AS e ON e.episode = "
-      "d.episode";
-  sqlite3* file = nullptr;
-  ASSERT_EQ(sqlite3_open_v2(sqlite_path_->c_str(), &file, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  const auto lite_designators = designator_names(pg::rows(file, by_log_id));
-  sqlite3_close(file);
-  PGconn* conn = connect(*url_);
-  const auto pg_designators = designator_names(pg::rows(conn, by_log_id));
-  PQfinish(conn);
+  const auto lite_designators = designators(*sqlite_path_);
+  const auto pg_designators = designators(*url_);
   ASSERT_FALSE(lite_designators.empty());
   ASSERT_EQ(lite_designators.size(), pg_designators.size());
   std::vector<Case> cases;
@@ -315,9 +331,13 @@ TEST_F(PostgresQueryTest, CheckReportsWhatItReportsOnTheSqliteFile) {
   };
   EXPECT_EQ(normalized(pg.out, *url_), normalized(lite.out, *sqlite_path_));
   EXPECT_NE(lite.out.find("Error"), std::string::npos) << lite.out;
-  ProcessResult why = run_cramq({"check", *url_, "--why"});
-  EXPECT_EQ(why.exit_code, 2);
-  EXPECT_NE(why.err.find("not supported on PostgreSQL"), std::string::npos) << why.err;
+  // With every finding explained (#19): the same proofs and evidence.
+  ProcessResult lite_why = run_cramq({"check", *sqlite_path_, "--why", "--format", "json"});
+  ProcessResult pg_why = run_cramq({"check", *url_, "--why", "--format", "json"});
+  EXPECT_EQ(pg_why.exit_code, lite_why.exit_code) << pg_why.err;
+  EXPECT_EQ(any_designator(normalized(pg_why.out, *url_)),
+            any_designator(normalized(lite_why.out, *sqlite_path_)));
+  EXPECT_NE(lite_why.out.find("not Holds"), std::string::npos) << lite_why.out;
 }
 
 // The readers outside the query engine (diff, timeline, stats, export, check --html, repl) give on
@@ -345,7 +365,8 @@ class PostgresReadersTest : public PostgresQueryTest {
     return text;
   }
   // Runs `args` with DB replaced by each database in turn; both must exit as `expected_exit`; returns
-  // both standard outputs with the database's name replaced.
+  // both standard outputs with the database's name replaced and designators named by episode and log
+  // id.
   static std::pair<std::string, std::string> both(const std::vector<std::string>& args, int expected_exit = 0,
                                                   const ProcessOptions& options = {}) {
     std::pair<std::string, std::string> out;
@@ -355,7 +376,7 @@ class PostgresReadersTest : public PostgresQueryTest {
       for (const std::string& a : args) concrete.push_back(a == "DB" ? db : a);
       ProcessResult r = run_cramq(concrete, options);
       EXPECT_EQ(r.exit_code, expected_exit) << concrete[0] << " on " << db << ": " << r.err;
-      (side == 0 ? out.first : out.second) = unnamed(r.out, db);
+      (side == 0 ? out.first : out.second) = renamed(unnamed(r.out, db), designators(db));
     }
     return out;
   }
@@ -402,16 +423,8 @@ TEST_F(PostgresReadersTest, PrologExportIsTheSameWithPoses) {
   ProcessResult b = run_cramq({"export", "--prolog", "-d", *url_, "-o", pg});
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  const std::string by_log_id =
-      "SELECT d.designator, e.uuid, d.log_id FROM designators AS d JOIN episodes AS e ON e.episode = "
-      "d.episode";
-  sqlite3* file = nullptr;
-  ASSERT_EQ(sqlite3_open_v2(sqlite_path_->c_str(), &file, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  const auto lite_designators = designator_names(pg::rows(file, by_log_id));
-  sqlite3_close(file);
-  PGconn* conn = connect(*url_);
-  const auto pg_designators = designator_names(pg::rows(conn, by_log_id));
-  PQfinish(conn);
+  const auto lite_designators = designators(*sqlite_path_);
+  const auto pg_designators = designators(*url_);
   auto facts = [](const std::string& text, const std::map<std::string, std::string>& names) {
     static const std::regex kDesig("desig\\(([0-9]+)\\)");
     std::vector<std::string> lines;
@@ -446,20 +459,28 @@ TEST_F(PostgresReadersTest, CheckHtmlPagesAreTheSame) {
   }
 }
 
-TEST_F(PostgresReadersTest, ReplAnswersTheSameAndSaysWhyIsSqliteOnly) {
+TEST_F(PostgresReadersTest, ReplAnswersAndExplainsTheSame) {
   ProcessOptions options;
   options.input = "?- TaskGoal(t, Achieve(ObjectInHand(o))), TaskOutcome(t, s).\n:why 1\n";
   ProcessResult lite = run_cramq({"repl", *sqlite_path_}, options);
   ProcessResult pg = run_cramq({"repl", *url_}, options);
   ASSERT_EQ(lite.exit_code, 0) << lite.err;
   ASSERT_EQ(pg.exit_code, 0) << pg.err;
-  // The answers, then :why's explanation on SQLite, its refusal on PostgreSQL.
-  const std::size_t why = lite.out.find("answer 1:");
-  ASSERT_NE(why, std::string::npos) << lite.out << lite.err;
-  EXPECT_EQ(pg.out, lite.out.substr(0, why));
+  EXPECT_EQ(renamed(pg.out, designators(*url_)), renamed(lite.out, designators(*sqlite_path_)));
+  EXPECT_EQ(pg.err, lite.err);
+  EXPECT_NE(lite.out.find("answer 1:"), std::string::npos) << lite.out << lite.err;
   EXPECT_NE(lite.out.find("Butter1"), std::string::npos) << lite.out;
-  EXPECT_NE(pg.err.find(":why: " + *url_ + ": --why is not supported on PostgreSQL yet"), std::string::npos)
-      << pg.err;
+}
+
+// `query --why` (#19) on PostgreSQL: the same explanation, line for line, as on the SQLite file, for
+// the paper's questions. Where two designators are witnesses alike, the explanation cites the first
+// its backend finds (designator ids are each backend's own), so designators are compared as `Desig`.
+TEST_F(PostgresReadersTest, WhyExplainsTheSameAsOnSqlite) {
+  for (const char* q : kPaperQueries) {
+    auto [lite, pg] = both({"query", "-d", "DB", "--why", "-e", q});
+    EXPECT_EQ(any_designator(pg), any_designator(lite)) << q;
+    EXPECT_NE(lite.find("answer 1:"), std::string::npos) << q << "\n" << lite;
+  }
 }
 
 }  // namespace

@@ -38,11 +38,6 @@ int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err)
       return exit_code_for(input.status());
     }
     for (const std::string& w : input->warnings) err << "cramq check: warning: " << w << "\n";
-    // The explanations' witness search reads through SQLite's C API.
-    if (input->db->handle() == nullptr && options.why) {
-      err << "cramq check: " << path << ": --why is not supported on PostgreSQL yet (docs/postgresql.md)\n";
-      return kExitBadInput;
-    }
     databases.push_back(input->db.get());
     sources.push_back(path);
     inputs.push_back(std::move(*input));

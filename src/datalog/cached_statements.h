@@ -1,0 +1,34 @@
+// CachedStatements: the fixed SELECTs of the explanation readers (provenance_terms.h,
+// provenance_evidence.h), prepared once per session on either backend. Their SQL is written with
+// SQLite's numbered parameters (?1, ?2, a number used as often as needed) and turned into the
+// session's dialect ($1 for PostgreSQL) when first prepared.
+#pragma once
+
+#include <cstdint>
+#include <initializer_list>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "sql_session.h"
+
+namespace cramq::datalog {
+
+class CachedStatements {
+ public:
+  explicit CachedStatements(SqlSession& session) : session_(session) {}
+
+  // The statement of `sql` started with `params` (integers), ready for step(); nullptr when it cannot
+  // be prepared or started (the caller reads that as "no row": explanations are best effort).
+  // The statement stays the cache's; the next run() of the same SQL restarts it.
+  SqlStatement* run(const char* sql, std::initializer_list<std::int64_t> params);
+
+ private:
+  SqlSession& session_;
+  std::map<const char*, std::unique_ptr<SqlStatement>> statements_;  // by the literal's address
+};
+
+// `sql` with each ?N written as the dialect's N-th parameter.
+std::string with_dialect_params(const std::string& sql, const SqlDialect& dialect);
+
+}  // namespace cramq::datalog
