@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <span>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -16,27 +17,47 @@ log::TaskId task_id(std::uint16_t uid, std::uint32_t activation) {
   return (static_cast<log::TaskId>(uid) << 32) | activation;
 }
 
-std::uint64_t fnv1a(std::string_view text, std::uint64_t h) {
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 }  // namespace
 
-log::Uuid name_uuid(std::string_view key) {
-  const std::uint64_t h[2] = {fnv1a(key, 0xcbf29ce484222325ULL), fnv1a(key, 0x84222325cbf29ce4ULL)};
+log::Uuid name_uuid(std::initializer_list<std::string_view> parts) {
+  // FNV-1a from two offset bases, in one pass over the parts: the key holds the whole tree XML.
+  constexpr std::uint64_t kPrime = 0x100000001b3ULL;
+  std::uint64_t h[2] = {0xcbf29ce484222325ULL, 0x84222325cbf29ce4ULL};
+  for (std::string_view part : parts) {
+    const auto* p = reinterpret_cast<const unsigned char*>(part.data());
+    const std::size_t n = part.size();
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+      for (std::size_t j = 0; j < 4; ++j) {
+        h[0] = (h[0] ^ p[i + j]) * kPrime;
+        h[1] = (h[1] ^ p[i + j]) * kPrime;
+      }
+    }
+    for (; i < n; ++i) {
+      h[0] = (h[0] ^ p[i]) * kPrime;
+      h[1] = (h[1] ^ p[i]) * kPrime;
+    }
+  }
   log::Uuid uuid{};
-  for (std::size_t i = 0; i < 16; ++i) uuid[i] = static_cast<std::uint8_t>(h[i / 8] >> (8 * (i % 8)));
+  for (std::size_t b = 0; b < 16; ++b) uuid[b] = static_cast<std::uint8_t>(h[b / 8] >> (8 * (b % 8)));
   uuid[6] = static_cast<std::uint8_t>((uuid[6] & 0x0f) | 0x80);
   uuid[8] = static_cast<std::uint8_t>((uuid[8] & 0x3f) | 0x80);
   return uuid;
 }
 
 EpisodeBuilder::EpisodeBuilder(const Tree& tree, const Mapping* mapping)
-    : tree_(tree), mapping_(mapping), state_(tree.nodes.size()), activations_(tree.nodes.size(), 0) {
+    : tree_(tree),
+      mapping_(mapping),
+      state_(tree.nodes.size()),
+      activations_(tree.nodes.size(), 0),
+      node_symbols_(tree.nodes.size(), 0),
+      node_mappings_(tree.nodes.size(), nullptr) {
+  if (mapping != nullptr) {
+    for (std::size_t n = 0; n < tree.nodes.size(); ++n) {
+      auto it = mapping->nodes.find(tree.nodes[n].id);
+      if (it != mapping->nodes.end()) node_mappings_[n] = &it->second;
+    }
+  }
   out_.symbols.emplace_back();
   out_.terms.emplace_back();
   std::size_t ports = 0;
@@ -45,14 +66,116 @@ EpisodeBuilder::EpisodeBuilder(const Tree& tree, const Mapping* mapping)
 }
 
 log::SymbolId EpisodeBuilder::symbol(std::string_view text) {
-  auto [it, inserted] = symbol_ids_.try_emplace(std::string(text), 0);
-  if (inserted) {
-    it->second = static_cast<log::SymbolId>(out_.symbols.size());
-    out_.symbols.emplace_back(text);
-    out_.records.emplace_back(log::SymbolDef{it->second, std::string(text)});
-  }
-  return it->second;
+  auto it = symbol_ids_.find(text);
+  if (it != symbol_ids_.end()) return it->second;
+  const auto id = static_cast<log::SymbolId>(out_.symbols.size());
+  symbol_ids_.emplace(std::string(text), id);
+  out_.symbols.emplace_back(text);
+  out_.records.emplace_back(log::SymbolDef{id, std::string(text)});
+  return id;
 }
+
+namespace {
+
+// Fixed-width parts after a kind letter: the key of a term is unique to it (term()).
+template <typename T>
+void append_bytes(std::string& key, T value) {
+  key.append(reinterpret_cast<const char*>(&value), sizeof value);
+}
+
+// extra_data as SqliteLogger users attach it: an object whose values are strings, "ports" an object
+// of strings. parse_flat reads that much without building a json value; it returns false for anything
+// else (a number, an escape, a byte outside ASCII, nesting, a repeated key, bad JSON), which then goes
+// to nlohmann::json, so that every text reads as nlohmann::json reads it. Fields come sorted by key,
+// as nlohmann::json's std::map hands them out.
+using Fields = std::vector<std::pair<std::string_view, std::string_view>>;
+struct FlatObject {
+  Fields fields;  // "ports", when an object, is here with an empty value
+  bool has_ports = false;
+  Fields ports;
+};
+
+class FlatParser {
+ public:
+  explicit FlatParser(std::string_view text) : text_(text) {}
+
+  bool object(FlatObject& out) {
+    if (!members(out.fields, &out)) return false;
+    space();
+    return at_ == text_.size() && sorted_unique(out.fields) && sorted_unique(out.ports);
+  }
+
+ private:
+  void space() {
+    while (at_ < text_.size() &&
+           (text_[at_] == ' ' || text_[at_] == '\t' || text_[at_] == '\n' || text_[at_] == '\r'))
+      ++at_;
+  }
+  bool take(char c) {
+    space();
+    if (at_ >= text_.size() || text_[at_] != c) return false;
+    ++at_;
+    return true;
+  }
+  bool peek(char c) {
+    space();
+    return at_ < text_.size() && text_[at_] == c;
+  }
+  bool string(std::string_view& out) {
+    if (!take('"')) return false;
+    const std::size_t begin = at_;
+    for (; at_ < text_.size(); ++at_) {
+      const auto c = static_cast<unsigned char>(text_[at_]);
+      if (c == '"') {
+        out = text_.substr(begin, at_ - begin);
+        ++at_;
+        return true;
+      }
+      if (c == '\\' || c < 0x20 || c >= 0x80) return false;
+    }
+    return false;
+  }
+  // `{ "k": "v", ... }`; with `top`, a "ports" member may be an object of strings.
+  bool members(Fields& fields, FlatObject* top) {
+    if (!take('{')) return false;
+    if (take('}')) return true;
+    do {
+      std::string_view key, value;
+      if (!string(key) || !take(':')) return false;
+      if (top != nullptr && key == "ports" && peek('{')) {
+        if (!members(top->ports, nullptr)) return false;
+        top->has_ports = true;
+      } else if (!string(value)) {
+        return false;
+      }
+      fields.emplace_back(key, value);
+    } while (take(','));
+    return take('}');
+  }
+  static bool sorted_unique(Fields& fields) {
+    std::sort(fields.begin(), fields.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (std::size_t i = 1; i < fields.size(); ++i) {
+      if (fields[i - 1].first == fields[i].first) return false;
+    }
+    return true;
+  }
+
+  std::string_view text_;
+  std::size_t at_ = 0;
+};
+
+// Sets port `name` of an activation's values (a value from extra_data is resolved).
+void set_port(std::vector<PortValue>& ports, const std::string& name, std::string text) {
+  auto it = std::find_if(ports.begin(), ports.end(), [&name](const PortValue& p) { return p.name == name; });
+  if (it == ports.end()) {
+    ports.push_back(PortValue{name, std::move(text), false});
+  } else {
+    it->value = std::move(text);
+    it->unresolved = false;
+  }
+}
+
+}  // namespace
 
 log::TermId EpisodeBuilder::atom(std::string_view text) {
   Ground g;
@@ -61,44 +184,70 @@ log::TermId EpisodeBuilder::atom(std::string_view text) {
 }
 
 log::TermId EpisodeBuilder::term(const Ground& g) {
+  // The functor's symbol, then the arguments' terms (the order of their definitions in the log), then
+  // the key: the arguments' own keys reuse key_.
+  log::SymbolId sym = 0;
+  if (g.kind == TermTemplate::Kind::kCompound || g.kind == TermTemplate::Kind::kAtom) sym = symbol(g.text);
+  // The arguments' ids on a stack shared by the recursion: no allocation per compound.
+  const std::size_t base = arg_stack_.size();
+  if (g.kind == TermTemplate::Kind::kCompound) {
+    for (const Ground& arg : g.args) {
+      const log::TermId id = term(arg);
+      arg_stack_.push_back(id);
+    }
+  }
+  const auto args = std::span<const log::TermId>(arg_stack_).subspan(base);
+  key_.clear();
+  switch (g.kind) {
+    case TermTemplate::Kind::kInteger:
+      key_.push_back('i');
+      append_bytes(key_, g.integer);
+      break;
+    case TermTemplate::Kind::kString:
+      key_.push_back('s');
+      key_ += g.text;
+      break;
+    case TermTemplate::Kind::kCompound:
+      key_.push_back('c');
+      append_bytes(key_, sym);
+      for (log::TermId id : args) append_bytes(key_, id);
+      break;
+    default:
+      key_.push_back('a');
+      append_bytes(key_, sym);
+      break;
+  }
+  auto it = term_ids_.find(std::string_view(key_));
+  if (it != term_ids_.end()) {
+    arg_stack_.resize(base);
+    return it->second;
+  }
   log::TermDef def{};
-  std::string key;
+  def.id = static_cast<log::TermId>(out_.terms.size());
   switch (g.kind) {
     case TermTemplate::Kind::kInteger:
       def.kind = TermKind::kInteger;
       def.int_value = g.integer;
-      key = "i" + std::to_string(g.integer);
       break;
     case TermTemplate::Kind::kString:
       def.kind = TermKind::kString;
       def.text = g.text;
-      key = "s" + g.text;
       break;
-    case TermTemplate::Kind::kCompound: {
+    case TermTemplate::Kind::kCompound:
       def.kind = TermKind::kCompound;
-      def.symbol = symbol(g.text);
-      key = "c" + std::to_string(def.symbol);
-      for (const Ground& arg : g.args) {
-        const log::TermId id = term(arg);
-        def.args.push_back(id);
-        key += "," + std::to_string(id);
-      }
+      def.symbol = sym;
+      def.args.assign(args.begin(), args.end());
       break;
-    }
     default:
       def.kind = TermKind::kAtom;
-      def.symbol = symbol(g.text);
-      key = "a" + std::to_string(def.symbol);
+      def.symbol = sym;
       break;
   }
-  auto [it, inserted] = term_ids_.try_emplace(std::move(key), 0);
-  if (inserted) {
-    it->second = static_cast<log::TermId>(out_.terms.size());
-    def.id = it->second;
-    out_.terms.push_back(def);
-    out_.records.emplace_back(std::move(def));
-  }
-  return it->second;
+  arg_stack_.resize(base);
+  term_ids_.emplace(key_, def.id);
+  out_.terms.push_back(def);
+  out_.records.emplace_back(std::move(def));
+  return out_.terms.back().id;
 }
 
 // A port value as a term: an integer when it reads as one, otherwise an atom of its text (object and
@@ -175,33 +324,34 @@ void EpisodeBuilder::begin(std::size_t n, Activation& a, TimeNs t, std::string_v
   a.task = task_id(node.uid, ++activations_[n]);
   a.open = true;
   ++out_.tasks;
-  // Port values: SqliteLogger's extra_data "ports" when the user attached them, else the XML's.
-  a.ports = node.ports;
+  // Port values: SqliteLogger's extra_data "ports" when the user attached them, else the XML's (not
+  // copied: most activations keep them).
   if (!extra.empty() && extra.find("\"ports\"") != std::string_view::npos) {
-    nlohmann::json json = nlohmann::json::parse(extra, nullptr, /*allow_exceptions=*/false);
-    if (!json.is_discarded() && json.is_object() && json.contains("ports") && json["ports"].is_object()) {
-      for (auto& item : json["ports"].items()) {
-        // Not a structured binding: clang before 16 cannot capture one in the lambda below.
-        const std::string name = item.key();
-        const nlohmann::json& value = item.value();
-        const std::string text = value.is_string() ? value.get<std::string>() : value.dump();
-        auto it =
-            std::find_if(a.ports.begin(), a.ports.end(), [&](const PortValue& p) { return p.name == name; });
-        if (it == a.ports.end()) {
-          a.ports.push_back(PortValue{name, text, false});
-        } else {
-          it->value = text;
-          it->unresolved = false;
+    FlatObject flat;
+    if (FlatParser(extra).object(flat)) {
+      if (flat.has_ports) {
+        a.own_ports = true;
+        a.ports = node.ports;
+        for (const auto& [name, text] : flat.ports) set_port(a.ports, std::string(name), std::string(text));
+      }
+    } else {
+      nlohmann::json json = nlohmann::json::parse(extra, nullptr, /*allow_exceptions=*/false);
+      if (!json.is_discarded() && json.is_object() && json.contains("ports") && json["ports"].is_object()) {
+        a.own_ports = true;
+        a.ports = node.ports;
+        for (auto& [name, value] : json["ports"].items()) {
+          set_port(a.ports, name, value.is_string() ? value.get<std::string>() : value.dump());
         }
       }
     }
   }
-  for (std::size_t p = 0; p < a.ports.size() && p < node.ports.size(); ++p) {
-    if (!a.ports[p].unresolved) continue;
+  const std::vector<PortValue>& ports = ports_of(n, a);
+  for (std::size_t p = 0; p < ports.size() && p < node.ports.size(); ++p) {
+    if (!ports[p].unresolved) continue;
     char& seen = unresolved_seen_[n * (unresolved_seen_.size() / tree_.nodes.size()) + p];
     if (seen) continue;
     seen = 1;
-    if (unresolved_++ == 0) unresolved_example_ = node.path + " " + a.ports[p].name + "=" + a.ports[p].value;
+    if (unresolved_++ == 0) unresolved_example_ = node.path + " " + ports[p].name + "=" + ports[p].value;
   }
 
   log::TaskId parent = log::kNoTask;
@@ -210,25 +360,25 @@ void EpisodeBuilder::begin(std::size_t n, Activation& a, TimeNs t, std::string_v
     if (up.open) parent = up.task;
   }
   log::TermId goal = log::kNoTerm;
-  if (mapping_ != nullptr) {
-    auto it = mapping_->nodes.find(node.id);
-    if (it != mapping_->nodes.end() && it->second.goal) {
-      Ground g;
-      if (instantiate(*it->second.goal, a.ports, g)) goal = term(g);
-    }
+  const NodeMapping* mapped = node_mappings_[n];
+  if (mapped != nullptr && mapped->goal) {
+    Ground g;
+    if (instantiate(*mapped->goal, ports, g)) goal = term(g);
   }
-  out_.records.emplace_back(log::TaskBegin{a.task, parent, symbol(node.id), goal, t});
+  log::SymbolId& name = node_symbols_[n];
+  if (name == 0) name = symbol(node.id);
+  out_.records.emplace_back(log::TaskBegin{a.task, parent, name, goal, t});
 }
 
 void EpisodeBuilder::apply_effects(std::size_t n, const Activation& a, TimeNs t) {
-  if (mapping_ == nullptr) return;
-  auto it = mapping_->nodes.find(tree_.nodes[n].id);
-  if (it == mapping_->nodes.end()) return;
+  const NodeMapping* mapped = node_mappings_[n];
+  if (mapped == nullptr) return;
   // Deletes first, then adds: "-Loc(Robot, _)" and "+Loc(Robot, {goal})" in either order move the robot.
-  for (const Effect& effect : it->second.effects) {
+  const std::vector<PortValue>& ports = ports_of(n, a);
+  for (const Effect& effect : mapped->effects) {
     if (effect.add) continue;
     for (std::size_t i = 0; i < open_occasions_.size();) {
-      if (matches(effect.term, a.ports, open_occasions_[i].first, *this)) {
+      if (matches(effect.term, ports, open_occasions_[i].first, *this)) {
         out_.records.emplace_back(log::OccasionEnd{open_occasions_[i].second, t});
         open_occasions_.erase(open_occasions_.begin() + static_cast<std::ptrdiff_t>(i));
       } else {
@@ -236,10 +386,10 @@ void EpisodeBuilder::apply_effects(std::size_t n, const Activation& a, TimeNs t)
       }
     }
   }
-  for (const Effect& effect : it->second.effects) {
+  for (const Effect& effect : mapped->effects) {
     if (!effect.add) continue;
     Ground g;
-    if (!instantiate(effect.term, a.ports, g)) continue;
+    if (!instantiate(effect.term, ports, g)) continue;
     const log::TermId id = term(g);
     bool held = false;
     for (const auto& open : open_occasions_) held = held || open.second == id;
@@ -260,7 +410,19 @@ void EpisodeBuilder::end(std::size_t n, Activation& a, log::TaskStatus outcome, 
     failure.t = t;
     std::string cls = "Failure";
     std::vector<std::pair<std::string, Ground>> attributes;
-    if (!extra.empty()) {
+    FlatObject flat;
+    if (!extra.empty() && FlatParser(extra).object(flat)) {
+      for (const auto& [key, value] : flat.fields) {
+        if (key == "ports") continue;
+        if (key == error_key) {
+          cls = std::string(value);
+          continue;
+        }
+        Ground g;
+        g.text = std::string(value);
+        attributes.emplace_back(std::string(key), std::move(g));
+      }
+    } else if (!extra.empty()) {
       nlohmann::json json = nlohmann::json::parse(extra, nullptr, /*allow_exceptions=*/false);
       if (!json.is_discarded() && json.is_object()) {
         for (auto& [key, value] : json.items()) {
@@ -284,7 +446,7 @@ void EpisodeBuilder::end(std::size_t n, Activation& a, log::TaskStatus outcome, 
       }
     }
     // The failing activation's port values are attributes too (FailureAttribute(e, object, Cup1)).
-    for (const PortValue& port : a.ports) {
+    for (const PortValue& port : ports_of(n, a)) {
       bool taken = false;
       for (const auto& attribute : attributes) taken = taken || attribute.first == port.name;
       if (!taken) attributes.emplace_back(port.name, value_term(port.value));

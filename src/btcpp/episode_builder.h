@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -50,8 +51,16 @@ class EpisodeBuilder {
     bool open = false;   // between leaving IDLE and the reset to IDLE
     bool ended = false;  // reached an outcome (a TaskEnd was emitted)
     NodeStatus status = NodeStatus::kIdle;
-    std::vector<PortValue> ports;  // this activation's input port values
+    // This activation's input port values when extra_data changed them; else the node's (ports_of).
+    bool own_ports = false;
+    std::vector<PortValue> ports;
   };
+  // Heterogeneous lookup: interning a name does not build a string to look it up.
+  struct TextHash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view text) const { return std::hash<std::string_view>{}(text); }
+  };
+  using TextMap = std::unordered_map<std::string, std::uint32_t, TextHash, std::equal_to<>>;
   // A ground term built from a template: kept as text key + TermId, with its structure for matching.
   struct Ground {
     TermTemplate::Kind kind = TermTemplate::Kind::kAtom;  // kAtom, kInteger, kString or kCompound
@@ -60,6 +69,9 @@ class EpisodeBuilder {
     std::vector<Ground> args;
   };
 
+  const std::vector<PortValue>& ports_of(std::size_t node, const Activation& a) const {
+    return a.own_ports ? a.ports : tree_.nodes[node].ports;
+  }
   log::SymbolId symbol(std::string_view text);
   log::TermId term(const Ground& g);
   log::TermId atom(std::string_view text);
@@ -74,10 +86,14 @@ class EpisodeBuilder {
   const Tree& tree_;
   const Mapping* mapping_;
   BuiltEpisode out_;
-  std::vector<Activation> state_;           // by node index
-  std::vector<std::uint32_t> activations_;  // by node index: activations so far
-  std::unordered_map<std::string, log::SymbolId> symbol_ids_;
-  std::unordered_map<std::string, log::TermId> term_ids_;
+  std::vector<Activation> state_;            // by node index
+  std::vector<std::uint32_t> activations_;   // by node index: activations so far
+  std::vector<log::SymbolId> node_symbols_;  // by node index: its registration ID's symbol, 0 until used
+  std::vector<const NodeMapping*> node_mappings_;  // by node index: its mapping entry, or null
+  TextMap symbol_ids_;
+  TextMap term_ids_;                    // by a key of the term's kind and parts (term())
+  std::string key_;                     // term()'s key, reused
+  std::vector<log::TermId> arg_stack_;  // term()'s argument ids, a frame per level of its recursion
   std::vector<std::pair<Ground, log::TermId>> open_occasions_;
   std::vector<char> unresolved_seen_;  // by node index * ports: counted once per node and port
   std::uint64_t unresolved_ = 0;
@@ -90,7 +106,7 @@ class EpisodeBuilder {
 // The episode as a log::Reader (records from memory; the reporter hears the truncations).
 std::unique_ptr<log::Reader> make_reader(BuiltEpisode episode, log::Reporter* reporter);
 
-// A version-8 name-based UUID from `key` (two FNV-1a hashes).
-log::Uuid name_uuid(std::string_view key);
+// A version-8 name-based UUID from the key that is `parts` one after the other (two FNV-1a hashes).
+log::Uuid name_uuid(std::initializer_list<std::string_view> parts);
 
 }  // namespace cramq::btcpp

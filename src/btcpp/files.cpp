@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -29,10 +30,10 @@ std::uint64_t little_endian(const std::uint8_t* p, std::size_t n) {
 }
 
 struct Run {
-  std::string name;  // episode name
-  std::string xml;
+  std::string name;           // episode name
+  std::string xml;            // .btdb: the session's tree XML (a .btlog's is read in place)
   std::int64_t start_us = 0;  // wall clock of t = 0
-  std::string uuid_key;
+  log::Uuid uuid{};
   nlohmann::json metadata;
   // Transitions: absolute µs, uid, status, extra_data.
   struct T {
@@ -42,7 +43,8 @@ struct Run {
     std::string extra;
   };
   std::vector<T> transitions;
-  Tree tree;  // parsed when the file is opened: a bad XML fails the whole file, before any import
+  // Parsed when the file is opened: a bad XML fails the whole file, before any import.
+  std::shared_ptr<const Tree> tree;
   bool torn = false;
   std::vector<std::pair<std::uint64_t, std::string>> truncations;
   std::uint64_t file_bytes = 0;
@@ -59,13 +61,13 @@ class RunSource : public source::EpisodeSource {
     if (index >= runs_.size())
       return Status::invalid_argument(path_ + ": no episode " + std::to_string(index));
     const Run& run = runs_[index];
-    EpisodeBuilder builder(run.tree, mapping_.get());
+    EpisodeBuilder builder(*run.tree, mapping_.get());
     builder.episode().records.reserve(run.transitions.size() * 2);
     for (const Run::T& t : run.transitions) {
       builder.transition((t.us - run.start_us) * 1000, t.uid, static_cast<NodeStatus>(t.status), t.extra);
     }
     BuiltEpisode episode = builder.finish(run.torn);
-    episode.header.uuid = name_uuid(run.uuid_key);
+    episode.header.uuid = run.uuid;
     episode.header.wall_clock_start_ns = run.start_us * 1000;
     nlohmann::json meta = run.metadata;
     meta["name"] = run.name;
@@ -105,14 +107,16 @@ struct Stmt {
   ~Stmt() { sqlite3_finalize(handle); }
 };
 
+Status parse_tree(const std::string& path, Run& run, std::string_view xml) {
+  Result<std::shared_ptr<const Tree>> tree = shared_tree_xml(xml);
+  if (!tree)
+    return Status::corruption(path + ": " + run.name + ": " + tree.status().message() + "; nothing imported");
+  run.tree = std::move(tree).value();
+  return Status::ok();
+}
+
 Status parse_trees(const std::string& path, std::vector<Run>& runs) {
-  for (Run& run : runs) {
-    Result<Tree> tree = parse_tree_xml(run.xml);
-    if (!tree)
-      return Status::corruption(path + ": " + run.name + ": " + tree.status().message() +
-                                "; nothing imported");
-    run.tree = std::move(tree).value();
-  }
+  for (Run& run : runs) CRAMQ_RETURN_IF_ERROR(parse_tree(path, run, run.xml));
   return Status::ok();
 }
 
@@ -126,7 +130,19 @@ Result<std::unique_ptr<source::EpisodeSource>> open_btlog(const std::string& pat
     if (!std::filesystem::exists(path, ec)) return Status::not_found(path + ": no such file");
     return Status::io_error(path + ": cannot open: " + std::strerror(errno));
   }
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::uint8_t> bytes;
+  // One read of the whole file where its size is known (a regular file); a stream byte by byte else.
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0 && in) {
+    bytes.resize(static_cast<std::size_t>(size));
+    in.read(reinterpret_cast<char*>(bytes.data()), size);
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+  } else {
+    in.clear();
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   const std::size_t header = kBtlogMagic.size() + 1 + 4;
   if (bytes.size() < kBtlogMagic.size() ||
       std::memcmp(bytes.data(), kBtlogMagic.data(), kBtlogMagic.size()) != 0) {
@@ -152,11 +168,12 @@ Result<std::unique_ptr<source::EpisodeSource>> open_btlog(const std::string& pat
   Run run;
   run.file_bytes = bytes.size();
   run.name = std::filesystem::path(path).filename().string();
-  run.xml.assign(reinterpret_cast<const char*>(bytes.data() + header), static_cast<std::size_t>(xml_size));
+  const std::string_view xml(reinterpret_cast<const char*>(bytes.data() + header),
+                             static_cast<std::size_t>(xml_size));
   std::size_t at = header + static_cast<std::size_t>(xml_size);
   run.start_us = static_cast<std::int64_t>(little_endian(bytes.data() + at, 8));
   at += 8;
-  run.uuid_key = "btlog\n" + std::to_string(run.start_us) + "\n" + run.xml;
+  run.uuid = name_uuid({"btlog\n", std::to_string(run.start_us), "\n", xml});
   run.metadata = {{"executor", "BehaviorTree.CPP"}, {"logger", "FileLogger2"}};
   const std::size_t count = (bytes.size() - at) / kTransitionBytes;
   run.transitions.reserve(count);
@@ -181,9 +198,9 @@ Result<std::unique_ptr<source::EpisodeSource>> open_btlog(const std::string& pat
     run.truncations.emplace_back(at, "byte " + std::to_string(at) + ": the file ends inside a transition (" +
                                          std::to_string(bytes.size() - at) + " of its 9 bytes)");
   }
+  CRAMQ_RETURN_IF_ERROR(parse_tree(path, run, xml));
   std::vector<Run> runs;
   runs.push_back(std::move(run));
-  CRAMQ_RETURN_IF_ERROR(parse_trees(path, runs));
   return std::unique_ptr<source::EpisodeSource>(new RunSource(path, std::move(runs), std::move(mapping)));
 }
 
@@ -249,6 +266,8 @@ Result<std::unique_ptr<source::EpisodeSource>> open_btdb(const std::string& path
     }
   }
   std::vector<Run> runs;
+  std::vector<std::int64_t> sessions;  // by run: its session_id, for the rows below
+  std::vector<std::string> dates;      // by run: its date, for its UUID
   {
     Stmt defs;
     if (sqlite3_prepare_v2(db.handle,
@@ -268,49 +287,69 @@ Result<std::unique_ptr<source::EpisodeSource>> open_btdb(const std::string& path
                       {"logger", "SqliteLogger"},
                       {"session", session},
                       {"date", date ? date : ""}};
-      run.uuid_key = "btdb\n" + std::to_string(session) + "\n" + (date ? date : "") + "\n" + run.xml;
       runs.push_back(std::move(run));
+      sessions.push_back(session);
+      dates.emplace_back(date ? date : "");
     }
     if (rc != SQLITE_DONE) return fail("cannot read Definitions");
   }
   if (runs.size() > 1) {
-    for (Run& run : runs) run.name += "#" + std::to_string(run.metadata["session"].get<std::int64_t>());
+    for (std::size_t i = 0; i < runs.size(); ++i) runs[i].name += "#" + std::to_string(sessions[i]);
   }
   {
     Stmt rows;
+    // In timestamp order, each row to its session's run: SqliteLogger's timestamp is the table's
+    // INTEGER PRIMARY KEY, so this is a scan of the table in rowid order, where ORDER BY session_id,
+    // timestamp sorted every row first. Each run gets the same transitions in the same order.
     if (sqlite3_prepare_v2(db.handle,
                            "SELECT session_id, timestamp, node_uid, state, extra_data FROM Transitions "
-                           "ORDER BY session_id, timestamp",
+                           "ORDER BY timestamp",
                            -1, &rows.handle, nullptr) != SQLITE_OK) {
       return fail("not a BehaviorTree.CPP SqliteLogger database (no Transitions table)");
     }
+    // The first bad row in (session, timestamp) order is the one reported, as a sorted read would.
+    bool bad = false;
+    std::int64_t bad_session = 0, bad_timestamp = 0;
+    std::string bad_message;
     std::size_t k = 0;
     int rc;
     while ((rc = sqlite3_step(rows.handle)) == SQLITE_ROW) {
       const std::int64_t session = sqlite3_column_int64(rows.handle, 0);
-      while (k < runs.size() && runs[k].metadata["session"].get<std::int64_t>() < session) ++k;
-      if (k == runs.size() || runs[k].metadata["session"].get<std::int64_t>() != session) continue;
+      if (k >= runs.size() || sessions[k] != session) {
+        k = static_cast<std::size_t>(std::lower_bound(sessions.begin(), sessions.end(), session) -
+                                     sessions.begin());
+        if (k == runs.size() || sessions[k] != session) continue;
+      }
+      const std::int64_t timestamp = sqlite3_column_int64(rows.handle, 1);
       const std::int64_t state = sqlite3_column_int64(rows.handle, 3);
       const std::int64_t uid = sqlite3_column_int64(rows.handle, 2);
       if (state < 0 || state > 4 || uid < 0 || uid > 0xffff) {
-        return Status::corruption(path + ": session " + std::to_string(session) + ": transition at " +
-                                  std::to_string(sqlite3_column_int64(rows.handle, 1)) + " has node_uid " +
-                                  std::to_string(uid) + ", state " + std::to_string(state) +
-                                  " (not a BT::NodeStatus); nothing imported");
+        if (!bad || session < bad_session || (session == bad_session && timestamp < bad_timestamp)) {
+          bad = true;
+          bad_session = session;
+          bad_timestamp = timestamp;
+          bad_message = path + ": session " + std::to_string(session) + ": transition at " +
+                        std::to_string(timestamp) + " has node_uid " + std::to_string(uid) + ", state " +
+                        std::to_string(state) + " (not a BT::NodeStatus); nothing imported";
+        }
+        continue;
       }
       const char* extra = reinterpret_cast<const char*>(sqlite3_column_text(rows.handle, 4));
-      runs[k].transitions.push_back(Run::T{sqlite3_column_int64(rows.handle, 1),
-                                           static_cast<std::uint16_t>(uid), static_cast<std::uint8_t>(state),
-                                           extra ? extra : ""});
+      runs[k].transitions.push_back(Run::T{timestamp, static_cast<std::uint16_t>(uid),
+                                           static_cast<std::uint8_t>(state), extra ? extra : ""});
     }
+    // A read error first: the sorted read met it before any row.
     if (rc != SQLITE_DONE) return fail("cannot read Transitions");
+    if (bad) return Status::corruption(bad_message);
   }
   sqlite3_exec(db.handle, "COMMIT", nullptr, nullptr, nullptr);
   const auto bytes = std::filesystem::file_size(path, ec);
-  for (Run& run : runs) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    Run& run = runs[i];
     // The session's clock starts at its first transition (SqliteLogger stores absolute µs).
     run.start_us = run.transitions.empty() ? 0 : run.transitions.front().us;
-    run.uuid_key += "\n" + std::to_string(run.start_us);
+    run.uuid = name_uuid({"btdb\n", std::to_string(sessions[i]), "\n", dates[i], "\n", run.xml, "\n",
+                          std::to_string(run.start_us)});
     run.file_bytes = ec ? 0 : bytes;
   }
   CRAMQ_RETURN_IF_ERROR(parse_trees(path, runs));

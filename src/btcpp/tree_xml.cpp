@@ -2,9 +2,11 @@
 
 #include <expat.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <set>
 #include <utility>
 
@@ -221,6 +223,34 @@ Result<Tree> parse_tree_xml(std::string_view xml) {
   };
   for (std::size_t i = 0; i < state.nodes.size(); ++i) resolve(i);
   return tree;
+}
+
+Result<std::shared_ptr<const Tree>> shared_tree_xml(std::string_view xml) {
+  // Parsing is most of what reading a small run costs; a few entries cover a directory that mixes
+  // the trees of a few applications, and bound what the cache holds.
+  constexpr std::size_t kCachedTrees = 4;
+  struct Entry {
+    std::string xml;
+    std::shared_ptr<const Tree> tree;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> cache;  // most recently used first
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (std::size_t i = 0; i < cache.size(); ++i) {
+      if (cache[i].xml != xml) continue;
+      std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(i),
+                  cache.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      return cache.front().tree;
+    }
+  }
+  Result<Tree> parsed = parse_tree_xml(xml);
+  if (!parsed) return parsed.status();
+  auto tree = std::make_shared<const Tree>(std::move(parsed).value());
+  std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() == kCachedTrees) cache.pop_back();
+  cache.insert(cache.begin(), Entry{std::string(xml), tree});
+  return std::shared_ptr<const Tree>(tree);
 }
 
 }  // namespace cramq::btcpp

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -38,5 +39,10 @@ struct Tree {
 
 // Errors: Corruption "tree XML: LINE:COL: what" for XML that does not parse or has no main tree.
 Result<Tree> parse_tree_xml(std::string_view xml);
+
+// parse_tree_xml through a process-wide cache of the last few distinct texts (compared whole): the
+// runs of one application carry the same tree, which a directory import then parses once. Errors are
+// not cached. Thread-safe; the tree is immutable and stays valid while the pointer is held.
+Result<std::shared_ptr<const Tree>> shared_tree_xml(std::string_view xml);
 
 }  // namespace cramq::btcpp
