@@ -243,7 +243,8 @@ Result<std::unique_ptr<source::EpisodeSource>> open_btdb(const std::string& path
   } cleanup{scratch};
 
   Db db;
-  const int flags = scratch.empty() ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  // The connection never leaves this function: no mutex around each SQLite call.
+  const int flags = (scratch.empty() ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE) | SQLITE_OPEN_NOMUTEX;
   if (sqlite3_open_v2(file.c_str(), &db.handle, flags, nullptr) != SQLITE_OK) {
     return Status::io_error(path + ": cannot open: " + sqlite3_errmsg(db.handle));
   }
