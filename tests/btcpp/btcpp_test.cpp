@@ -10,6 +10,7 @@
 #include "cramq/btcpp/btcpp.h"
 #include "cramq/store/database.h"
 #include "cramq/store/importer.h"
+#include "episode_builder.h"
 #include "tree_xml.h"
 
 namespace cramq::btcpp {
@@ -335,6 +336,58 @@ TEST(BtcppImport, FailuresAndPortValues) {
   EXPECT_NE(warnings.find("port values imported as the blackboard references the tree XML leaves unresolved"),
             std::string::npos)
       << warnings;
+}
+
+// #17 item 5: extra_data that is an object of plain strings is read without nlohmann::json; the same
+// content written so that only nlohmann::json reads it (escapes, another key order) gives the same
+// episode, definitions in the same order included.
+std::string episode_from_extras(const Tree& tree, const std::string& ports, const std::string& error) {
+  EpisodeBuilder builder(tree, nullptr);
+  builder.transition(0, 1, NodeStatus::kRunning, "");
+  builder.transition(1000, 2, NodeStatus::kRunning, ports);
+  builder.transition(2000, 2, NodeStatus::kFailure, error);
+  BuiltEpisode episode = builder.finish(false);
+  std::string out;
+  for (const std::string& symbol : episode.symbols) out += "symbol " + symbol + "\n";
+  for (const log::TermDef& def : episode.terms) {
+    out += "term " + std::to_string(static_cast<int>(def.kind)) + " " + std::to_string(def.symbol) + " " +
+           std::to_string(def.int_value) + " " + def.text + "\n";
+  }
+  for (const log::Record& record : episode.records) {
+    out += "record " + std::to_string(record.index());
+    if (const auto* failure = std::get_if<log::Failure>(&record)) {
+      out += " class " + episode.symbols[failure->class_name];
+      for (const log::FailureAttribute& a : failure->attributes) {
+        out += " " + episode.symbols[a.name] + "=" + std::to_string(a.value);
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+TEST(BtcppImport, ExtraDataOfPlainStringsReadsAsTheJsonLibraryReadsIt) {
+  auto tree = parse_tree_xml(
+      "<root BTCPP_format=\"4\"><BehaviorTree ID=\"Main\"><Sequence _uid=\"1\">"
+      "<Grasp _uid=\"2\" object=\"{target}\" side=\"left\"/></Sequence></BehaviorTree></root>");
+  ASSERT_TRUE(tree) << tree.status().message();
+  const std::string plain =
+      episode_from_extras(*tree, R"({"ports":{"zeta":"z","side":"right","object":"Mug1","alpha":"a"}})",
+                          R"({"reason":"too dark","error":"ObjectNotFound","cause":"c"})");
+  EXPECT_NE(plain.find("class ObjectNotFound"), std::string::npos) << plain;
+  EXPECT_NE(plain.find("symbol Mug1"), std::string::npos) << plain;
+  EXPECT_EQ(
+      plain,
+      episode_from_extras(
+          *tree, R"( { "ports" : { "alpha":"a", "object" : "Mug\u0031", "side":"right", "zeta":"z" } } )",
+          R"({"cause":"c", "error":"Object\u004eotFound", "reason":"too dark"})"));
+  // Not an object of strings: read by nlohmann::json alone, as before.
+  const std::string numbers =
+      episode_from_extras(*tree, R"({"ports":{"object":7}})", R"({"error":"X","code":3})");
+  EXPECT_NE(numbers.find("code="), std::string::npos) << numbers;
+  // Not JSON at all: ignored by both readers.
+  EXPECT_EQ(episode_from_extras(*tree, R"({"ports":{"object":"Mug1"})", "{"),
+            episode_from_extras(*tree, R"({"ports":"Mug1","ports":{"object":)", "not json"));
 }
 
 // #17 item 3: the mapping file is validated with line-located errors.
