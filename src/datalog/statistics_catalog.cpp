@@ -17,28 +17,6 @@ void each_row(SqlSession& session, const char* sql, Row row) {
   while ((*st)->step()) row(**st);
 }
 
-// PostgreSQL: per index of the cramq tables (a partitioned table's own, not its partitions'), the
-// table's rows (summed over its partitions) and each index column's distinct values (pg_stats of
-// the table; inherited = true for a partitioned one), in index column order. ANALYZE after an import
-// writes them.
-constexpr const char* kPostgresIndexStatistics = R"(
-WITH tbl AS (
-  SELECT c.oid, c.relname,
-         COALESCE((SELECT SUM(GREATEST(p.reltuples, 0)) FROM pg_inherits i JOIN pg_class p ON p.oid = i.inhrelid
-                   WHERE i.inhparent = c.oid), GREATEST(c.reltuples, 0)) AS rows
-  FROM pg_class c
-  WHERE c.relkind IN ('r', 'p') AND c.relnamespace = current_schema()::regnamespace
-    AND NOT c.relispartition)
-SELECT t.relname, ic.relname, t.rows, k.n, s.n_distinct
-FROM tbl t
-JOIN pg_index x ON x.indrelid = t.oid
-JOIN pg_class ic ON ic.oid = x.indexrelid
-CROSS JOIN LATERAL unnest(x.indkey::smallint[]) WITH ORDINALITY AS k(attnum, n)
-JOIN pg_attribute a ON a.attrelid = t.oid AND a.attnum = k.attnum
-LEFT JOIN pg_stats s ON s.schemaname = current_schema() AND s.tablename = t.relname AND s.attname = a.attname
-  AND s.inherited = (SELECT c.relkind = 'p' FROM pg_class c WHERE c.oid = t.oid)
-ORDER BY 1, 2, 4)";
-
 }  // namespace
 
 std::string StatisticsCatalog::shape_key(const std::string& functor, std::size_t arity,
@@ -55,23 +33,26 @@ void StatisticsCatalog::load(SqlSession& session) {
     std::string last;
     double distinct = 1;
     bool known = true;
-    each_row(session, kPostgresIndexStatistics, [&](const SqlStatement& st) {
-      const std::string table = st.text(0);
-      const std::string index = st.text(1);
-      const double rows = st.real(2);
-      if (rows <= 0) return;
-      rows_[table] = std::max(rows_[table], rows);
-      if (index != last) {
-        last = index;
-        distinct = 1;
-        known = true;
-      }
-      if (st.is_null(4)) known = false;
-      if (!known) return;
-      const double n = st.real(4);
-      distinct = std::min(rows, distinct * (n < 0 ? -n * rows : std::max(n, 1.0)));
-      per_key_[index].push_back(rows / std::max(distinct, 1.0));
-    });
+    // index_statistics: written from pg_stats by every import's statistics refresh (absent in a
+    // database imported before it existed: then the planner's defaults, until the next import).
+    each_row(session, "SELECT tbl, idx, rows, n_distinct FROM index_statistics ORDER BY tbl, idx, pos",
+             [&](const SqlStatement& st) {
+               const std::string table = st.text(0);
+               const std::string index = st.text(1);
+               const double rows = st.real(2);
+               if (rows <= 0) return;
+               rows_[table] = std::max(rows_[table], rows);
+               if (index != last) {
+                 last = index;
+                 distinct = 1;
+                 known = true;
+               }
+               if (st.is_null(4)) known = false;
+               if (!known) return;
+               const double n = st.real(4);
+               distinct = std::min(rows, distinct * (n < 0 ? -n * rows : std::max(n, 1.0)));
+               per_key_[index].push_back(rows / std::max(distinct, 1.0));
+             });
   } else {
     each_row(session, "SELECT tbl, idx, stat FROM sqlite_stat1", [&](const SqlStatement& st) {
       const std::string table = st.text(0);

@@ -143,6 +143,39 @@ Status record_goal_closure_shapes(Database& database) {
       "WHERE t.kind = 5 GROUP BY 1, 2, 3, 4");
 }
 
+constexpr const char* kInsertIndexStatistics =
+    R"(INSERT INTO index_statistics (tbl, idx, pos, rows, n_distinct)
+WITH tbl AS (
+  SELECT c.oid, c.relname,
+         COALESCE((SELECT SUM(GREATEST(p.reltuples, 0)) FROM pg_inherits i JOIN pg_class p ON p.oid = i.inhrelid
+                   WHERE i.inhparent = c.oid), GREATEST(c.reltuples, 0)) AS rows
+  FROM pg_class c
+  WHERE c.relkind IN ('r', 'p') AND c.relnamespace = current_schema()::regnamespace
+    AND NOT c.relispartition)
+SELECT t.relname, ic.relname, k.n, t.rows, s.n_distinct
+FROM tbl t
+JOIN pg_index x ON x.indrelid = t.oid
+JOIN pg_class ic ON ic.oid = x.indexrelid
+CROSS JOIN LATERAL unnest(x.indkey::smallint[]) WITH ORDINALITY AS k(attnum, n)
+JOIN pg_attribute a ON a.attrelid = t.oid AND a.attnum = k.attnum
+LEFT JOIN pg_stats s ON s.schemaname = current_schema() AND s.tablename = t.relname AND s.attname = a.attname
+  AND s.inherited = (SELECT c.relkind = 'p' FROM pg_class c WHERE c.oid = t.oid))";
+
+// index_statistics (PostgreSQL): per index of the cramq tables (a partitioned table's own, not its
+// partitions'), the table's rows (summed over its partitions) and each index column's distinct values
+// (pg_stats of the table; inherited = true for a partitioned one), in index column order: what the
+// query engine rebuilds sqlite_stat1's numbers from. Copied here after ANALYZE because the engine
+// opens a new session for every query, and pg_stats checks privileges column by column over that
+// session's cold catalog: slower than the rest of a small query. Created here, not by the schema, as goal_closure_shapes.
+Status record_index_statistics(Database& database) {
+  CRAMQ_RETURN_IF_ERROR(
+      database.exec("CREATE TABLE IF NOT EXISTS index_statistics (tbl TEXT NOT NULL, idx TEXT NOT NULL, "
+                    "pos BIGINT NOT NULL, rows DOUBLE PRECISION NOT NULL, n_distinct DOUBLE PRECISION, "
+                    "PRIMARY KEY (idx, pos))"));
+  CRAMQ_RETURN_IF_ERROR(database.exec("DELETE FROM index_statistics"));
+  return database.exec(kInsertIndexStatistics);
+}
+
 // sqlite_stat1, column_values and term_shapes of a SQLite database, in the caller's transaction.
 Status refresh_sqlite_statistics(Database& database) {
   // Exact counts everywhere but the pose samples: sampled statistics read a prefix of each index, and
@@ -168,13 +201,15 @@ Status refresh_sqlite_statistics(Database& database) {
 Status Database::update_planner_statistics() {
   if (backend() == Backend::kPostgres) {
     // The server's own statistics (pg_stats: row counts, distinct values, most common values and
-    // their frequencies) take the place of sqlite_stat1 and column_values. term_shapes has no
+    // their frequencies, copied into index_statistics) take the place of sqlite_stat1 and
+    // column_values. term_shapes has no
     // counterpart there and is rewritten as on SQLite, in one transaction under a lock, so that
     // concurrent importers finishing at once do not insert the same rows.
     CRAMQ_RETURN_IF_ERROR(exec("ANALYZE"));
     CRAMQ_RETURN_IF_ERROR(exec("BEGIN; SELECT pg_advisory_xact_lock(7301851)"));
     Status status = record_term_shapes(*this);
     if (status) status = record_goal_closure_shapes(*this);
+    if (status) status = record_index_statistics(*this);
     if (status) status = exec("COMMIT");
     if (!status) (void)exec("ROLLBACK");
     return status;

@@ -296,6 +296,27 @@ TEST_F(PostgresQueryTest, ExplainPrintsPostgresPlan) {
   EXPECT_NE(r.out.find("cost="), std::string::npos) << r.out;
 }
 
+// The import copies the planner's numbers from pg_stats into index_statistics, and the engine plans
+// with them: --explain's estimates follow the rows, and without the table fall back to defaults.
+TEST_F(PostgresQueryTest, ThePlannerReadsTheIndexStatisticsTheImportWrote) {
+  PGconn* conn = connect(*url_);
+  EXPECT_NE(
+      scalar(
+          conn,
+          "SELECT count(*) FROM index_statistics WHERE idx = 'tasks_by_parent' AND n_distinct IS NOT NULL"),
+      "0");
+  const std::string q = "?- TopLevel(tt), TaskEnd(tt, t).";
+  ProcessResult with = run_cramq({"query", "-d", *url_, "--explain", "-e", q});
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  // Five episodes, five top-level tasks: estimated as there are.
+  EXPECT_TRUE(std::regex_search(with.out, std::regex("TopLevel\\(tt\\) +5 +5\n"))) << with.out;
+  PQclear(PQexec(conn, "DROP TABLE index_statistics"));
+  PQfinish(conn);
+  ProcessResult without = run_cramq({"query", "-d", *url_, "--explain", "-e", q});
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_NE(without.out, with.out);
+}
+
 TEST_F(PostgresQueryTest, AProgramPostgresRefusesIsOneLineExitThree) {
   // SQLite turns an integer overflow into a float; PostgreSQL refuses it.
   ProcessResult r = run_cramq({"query", "-d", *url_, "-e", "?- x = 9223372036854775807 * 2."});

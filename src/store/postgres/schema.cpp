@@ -53,8 +53,12 @@ Status create_schema(Connection& c) {
 }
 
 Status check_tables(Connection& c, const TableColumns& expected) {
+  // The catalog itself, not information_schema.columns: that view checks privileges column by column
+  // and costs a new session several times as much, on every open.
   Result<Rows> rows = c.query(
-      "SELECT table_name, column_name FROM information_schema.columns WHERE table_schema = current_schema()");
+      "SELECT c.relname, a.attname FROM pg_attribute a JOIN pg_class c ON c.oid = a.attrelid "
+      "WHERE c.relnamespace = current_schema()::regnamespace AND c.relkind IN ('r', 'p', 'v', 'f') "
+      "AND NOT c.relispartition AND a.attnum > 0 AND NOT a.attisdropped");
   if (!rows) return rows.status();
   TableColumns have;
   for (std::size_t r = 0; r < rows->size(); ++r) have[rows->text(r, 0)].insert(rows->text(r, 1));
