@@ -607,9 +607,15 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
           }
           std::vector<Value> row;
           row.reserve(1 + lw.column_types.size());
-          row.push_back(im.renderer->render(st, 0, Type::kEpisode, catalog));
-          for (std::size_t c = 0; c < lw.column_types.size(); ++c)
-            row.push_back(im.renderer->render(st, static_cast<int>(c + 1), lw.column_types[c], catalog));
+          for (std::size_t c = 0; s && c <= lw.column_types.size(); ++c) {
+            Result<Value> value = im.renderer->render(
+                st, static_cast<int>(c), c == 0 ? Type::kEpisode : lw.column_types[c - 1], catalog);
+            if (value)
+              row.push_back(std::move(*value));
+            else
+              s = value.status().with_context("`" + result.columns[c] + "`");
+          }
+          if (!s) break;
           held += held_bytes(row);
           result.rows.push_back(std::move(row));
           if (max_bytes > 0 && result.rows.size() % 64 == 0 && held + im.session->memory_used() > max_bytes) {

@@ -75,12 +75,20 @@ const std::string& ValueRenderer::task_text(std::int64_t id) {
   return task_texts_.emplace(id, std::move(text)).first->second;
 }
 
-Value ValueRenderer::render(const SqlStatement& row, int col, Type type, const DatabaseTermCatalog& catalog) {
+Result<Value> ValueRenderer::render(const SqlStatement& row, int col, Type type,
+                                    const DatabaseTermCatalog& catalog) {
   Value v;
   if (row.is_null(col)) return v;
   const bool integer = row.is_integer(col);
   v.number = row.real(col);
-  v.id = integer ? row.integer(col) : static_cast<std::int64_t>(v.number);
+  // 2^63: the first double past int64's range (a cast of a double beyond it is undefined).
+  constexpr double kInt64Limit = 9223372036854775808.0;
+  const bool in_range = v.number >= -kInt64Limit && v.number < kInt64Limit;
+  if (!integer && !in_range && (type == Type::kTime || type == Type::kWallTime)) {
+    return Status::internal("a time beyond the range of 64-bit nanoseconds (" + format_float(v.number) +
+                            " ns): integer overflow in the query's time arithmetic");
+  }
+  v.id = integer ? row.integer(col) : in_range ? static_cast<std::int64_t>(v.number) : 0;
   switch (type) {
     case Type::kEpisode:
       v.kind = ValueKind::kEpisode;
@@ -93,12 +101,12 @@ Value ValueRenderer::render(const SqlStatement& row, int col, Type type, const D
       break;
     case Type::kTime:
       v.kind = ValueKind::kTime;
-      if (!integer) v.id = static_cast<std::int64_t>(std::llround(v.number));
+      if (!integer) v.id = static_cast<std::int64_t>(std::round(v.number));
       v.text = format_time(v.id);
       break;
     case Type::kWallTime:
       v.kind = ValueKind::kWallTime;
-      if (!integer) v.id = static_cast<std::int64_t>(std::llround(v.number));
+      if (!integer) v.id = static_cast<std::int64_t>(std::round(v.number));
       v.text = format_wall_time(v.id);
       break;
     case Type::kNumber:

@@ -26,8 +26,11 @@ class ValueRenderer {
   ValueRenderer& operator=(const ValueRenderer&) = delete;
 
   // Column `col` of the current row of `row`, read as `type`. Program-only terms (ids the catalog
-  // made for this run) are rendered from the catalog.
-  Value render(const SqlStatement& row, int col, Type type, const DatabaseTermCatalog& catalog);
+  // made for this run) are rendered from the catalog. Internal error for a time beyond 64-bit
+  // nanoseconds: SQLite turns an integer overflow (`d = u - t` on extreme times) into a float, where
+  // PostgreSQL stops with "bigint out of range"; such a value is reported, never rounded into
+  // another time.
+  Result<Value> render(const SqlStatement& row, int col, Type type, const DatabaseTermCatalog& catalog);
 
  private:
   const std::string& term_text(std::int64_t id, const DatabaseTermCatalog& catalog);

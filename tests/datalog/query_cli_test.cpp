@@ -75,6 +75,27 @@ TEST_F(QueryCliTest, ADiagnosticOnAVeryLongLineShowsTheTextAroundTheError) {
   EXPECT_LT(r.err.size(), 1000u) << r.err.size();
 }
 
+// SQLite turns an integer overflow into a float; a time that no longer fits 64-bit nanoseconds is an
+// error (exit 3, as PostgreSQL's "bigint out of range"), in every format, not a rounded other time.
+TEST_F(QueryCliTest, TimeArithmeticBeyondSixtyFourBitsIsAnErrorNotAnInventedTime) {
+  const std::string q = "?- t = 9000000000s, u = 0s - 9000000000s, d = t - u.";
+  for (const char* format : {"table", "csv", "json", "jsonl"}) {
+    ProcessResult r = cramq::testing::run_cramq({"query", db(), "--no-lib", "--format", format, "-e", q});
+    EXPECT_EQ(r.exit_code, 3) << format << ": " << r.describe();
+    EXPECT_EQ(r.out, "") << format;
+    EXPECT_EQ(
+        r.err,
+        "cramq query: `d`: a time beyond the range of 64-bit nanoseconds (1.8e+19 ns): integer overflow in "
+        "the query's time arithmetic\n")
+        << format;
+  }
+  // The same times within range answer.
+  ProcessResult ok = cramq::testing::run_cramq({"query", db(), "--no-lib", "--format", "csv", "-e",
+                                                "?- t = 4000000000s, u = 0s - 4000000000s, d = t - u."});
+  EXPECT_EQ(ok.exit_code, 0) << ok.describe();
+  EXPECT_THAT(ok.out, HasSubstr(",8000000000000000000\n"));
+}
+
 TEST_F(QueryCliTest, CsvJsonAndJsonlFormats) {
   std::string q = " --no-lib -e '?- TaskName(t, Navigate), TaskEnd(t, e).'";
   std::string task = "Task#" + std::to_string(kitchen_.navigate);
