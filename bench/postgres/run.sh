@@ -36,7 +36,7 @@ now() { date +%s.%N; }
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 
 "$cramq" record --scenario set-table --seed 1 --episodes "$episodes" -o "$work/logs" >/dev/null
-events=$("$cramq" import "$work/logs" -d "$work/count.db" | awk '/^imported/ {sub(",", "", $(NF-1)); n += $(NF-1)} END {print n}')
+events=$("$cramq" import -v "$work/logs" -d "$work/count.db" | awk '/^imported/ {sub(",", "", $(NF-1)); n += $(NF-1)} END {print n}')
 
 sqlite_times=() pg_times=()
 for ((r = 0; r < runs; ++r)); do
