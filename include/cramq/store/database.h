@@ -113,11 +113,11 @@ class Database {
 
   // Refreshes the statistics SQLite's query planner reads (sqlite_stat1): exact for every table but
   // the pose samples (sampled); and column_values, each value's share of the rows in the indexed
-  // columns of at most 64 values (src/store/planner_statistics.cpp says why). About a second for
-  // 1,000 episodes. Without them the
-  // planner cannot tell that tasks_by_goal matches thousands of rows per goal and task_closure's
-  // primary key one, and picks quadratic join orders for the compiled queries. The importers call it
-  // after each batch. PostgreSQL: ANALYZE (the server's own statistics, pg_stats).
+  // columns of at most 64 values (src/store/planner_statistics.cpp says why); term_shapes and
+  // goal_closure_shapes, for cramq's own planner. Without them the planner cannot tell that
+  // tasks_by_goal matches thousands of rows per goal and task_closure's primary key one, and picks
+  // quadratic join orders for the compiled queries. The importers call it after each batch.
+  // PostgreSQL: ANALYZE (the server's own statistics, pg_stats, copied into index_statistics).
   Status update_planner_statistics();
 
   // Rewrites the file (VACUUM) so that each table's and index's pages are contiguous. An import writes
