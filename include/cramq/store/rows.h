@@ -31,10 +31,11 @@ class Row {
 
 // Runs `sql` with `?` placeholders bound to `params` in order, and calls `each` for every row, as
 // the database returns it (nothing is held whole), until one returns an error (that error is
-// returned; on PostgreSQL the remaining rows are read and dropped). The SQL must be valid in both dialects:
-// write integers for booleans (CASE WHEN ... THEN 1 ELSE 0 END, not `x IS NULL` as a column), and sort text
-// in C++ where the order must not depend on PostgreSQL's collation. Never for text built from input. Errors
-// carry the database's message.
+// returned; on PostgreSQL the remaining rows are read and dropped). `each` must not query `db`
+// itself: PostgreSQL streams one result per connection at a time (collect, then query again).
+// The SQL must be valid in both dialects: write integers for booleans (CASE WHEN ... THEN 1 ELSE 0
+// END, not `x IS NULL` as a column), and sort text in C++ where the order must not depend on
+// PostgreSQL's collation. Never for text built from input. Errors carry the database's message.
 Status for_each_row(Database& db, std::string_view sql, std::initializer_list<std::int64_t> params,
                     const std::function<Status(const Row&)>& each);
 
