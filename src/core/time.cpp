@@ -219,17 +219,26 @@ class LiteralScanner {
 
 std::string format_wall_time(WallTimeNs unix_ns) {
   using namespace std::chrono;
-  const sys_time<nanoseconds> t{nanoseconds{unix_ns}};
+  // Whole seconds and the nanoseconds past them (floored, so that the fraction is never negative):
+  // the day of the earliest times (1677) is before int64 nanoseconds' range, so the calendar works in
+  // seconds.
+  std::int64_t whole = unix_ns / kNanosPerSecond;
+  std::int64_t fraction = unix_ns % kNanosPerSecond;
+  if (fraction < 0) {
+    whole -= 1;
+    fraction += kNanosPerSecond;
+  }
+  const sys_seconds t{seconds{whole}};
   const sys_days date = floor<days>(t);
   const year_month_day ymd{date};
-  const hh_mm_ss<nanoseconds> clock{t - date};
+  const hh_mm_ss<seconds> clock{t - date};
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%04d-%02u-%02uT%02d:%02d:%02d", static_cast<int>(ymd.year()),
                 static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()),
                 static_cast<int>(clock.hours().count()), static_cast<int>(clock.minutes().count()),
                 static_cast<int>(clock.seconds().count()));
   std::string s = buffer;
-  if (const auto fraction = clock.subseconds().count(); fraction != 0) {
+  if (fraction != 0) {
     std::snprintf(buffer, sizeof buffer, ".%09lld", static_cast<long long>(fraction));
     std::string digits = buffer;
     while (digits.back() == '0') digits.pop_back();
