@@ -47,36 +47,32 @@ Status StatsBuilder::add(store::Database& db, const std::string& source) {
         if (r.text(3) == "Failed") n.failed += 1;
         return Status::ok();
       }));
-  std::vector<std::pair<EpisodeFailures, std::int64_t>> listed;  // with the episode's row id
-  CRAMQ_RETURN_IF_ERROR(
-      store::for_each_row(db,
-                          "SELECT e.episode, e.name, e.uuid, (SELECT count(*) FROM tasks k WHERE k.episode = "
-                          "e.episode), COALESCE((SELECT o.functor FROM tasks k JOIN terms o ON o.term = "
-                          "k.outcome WHERE k.episode = e.episode AND k.parent IS NULL ORDER BY k.t_start, "
-                          "k.log_id LIMIT 1), '') FROM episodes e ORDER BY e.episode",
-                          {}, [&](const store::Row& r) {
-                            EpisodeFailures ep;
-                            ep.episode = r.text(1);
-                            ep.uuid = r.text(2);
-                            ep.source = source;
-                            ep.tasks = static_cast<std::size_t>(r.integer(3));
-                            ep.outcome = r.text(4);
-                            listed.emplace_back(std::move(ep), r.integer(0));
-                            return Status::ok();
-                          }));
-  for (auto& [ep, id] : listed) {
-    std::vector<std::pair<std::string, std::size_t>> counts;
-    CRAMQ_RETURN_IF_ERROR(store::for_each_row(db,
-                                              "SELECT c.text, count(*) FROM failures f JOIN terms c ON "
-                                              "c.term = f.class WHERE f.episode = ? GROUP BY c.text",
-                                              {id}, [&](const store::Row& r) {
-                                                counts.emplace_back(r.text(0),
-                                                                    static_cast<std::size_t>(r.integer(1)));
-                                                return Status::ok();
-                                              }));
-    episodes_.emplace_back(std::move(ep), std::move(counts));
-  }
-  return Status::ok();
+  // Failure counts per episode and class, in one query for all episodes.
+  std::map<std::int64_t, std::vector<std::pair<std::string, std::size_t>>> counts;  // by episode id
+  CRAMQ_RETURN_IF_ERROR(store::for_each_row(
+      db,
+      "SELECT f.episode, c.text, count(*) FROM failures f JOIN terms c ON "
+      "c.term = f.class GROUP BY f.episode, c.text",
+      {}, [&](const store::Row& r) {
+        counts[r.integer(0)].emplace_back(r.text(1), static_cast<std::size_t>(r.integer(2)));
+        return Status::ok();
+      }));
+  return store::for_each_row(
+      db,
+      "SELECT e.episode, e.name, e.uuid, (SELECT count(*) FROM tasks k WHERE k.episode = "
+      "e.episode), COALESCE((SELECT o.functor FROM tasks k JOIN terms o ON o.term = "
+      "k.outcome WHERE k.episode = e.episode AND k.parent IS NULL ORDER BY k.t_start, "
+      "k.log_id LIMIT 1), '') FROM episodes e ORDER BY e.episode",
+      {}, [&](const store::Row& r) {
+        EpisodeFailures ep;
+        ep.episode = r.text(1);
+        ep.uuid = r.text(2);
+        ep.source = source;
+        ep.tasks = static_cast<std::size_t>(r.integer(3));
+        ep.outcome = r.text(4);
+        episodes_.emplace_back(std::move(ep), std::move(counts[r.integer(0)]));
+        return Status::ok();
+      });
 }
 
 StatsReport StatsBuilder::finish() {
