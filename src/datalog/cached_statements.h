@@ -1,7 +1,7 @@
 // CachedStatements: the fixed SELECTs of the explanation readers (provenance_terms.h,
 // provenance_evidence.h), prepared once per session on either backend. Their SQL is written with
-// SQLite's numbered parameters (?1, ?2, a number used as often as needed) and turned into the
-// session's dialect ($1 for PostgreSQL) when first prepared.
+// SQLite's numbered parameters (?1, ?2, a number used as often as needed), written as $1, $2 for a
+// PostgreSQL session when first prepared (store::with_postgres_placeholders).
 #pragma once
 
 #include <cstdint>
@@ -27,8 +27,5 @@ class CachedStatements {
   SqlSession& session_;
   std::map<const char*, std::unique_ptr<SqlStatement>> statements_;  // by the literal's address
 };
-
-// `sql` with each ?N written as the dialect's N-th parameter.
-std::string with_dialect_params(const std::string& sql, const SqlDialect& dialect);
 
 }  // namespace cramq::datalog

@@ -93,30 +93,31 @@ Status for_each_postgres_row(postgres::Connection& pg, const std::string& sql,
   return status;
 }
 
-// `?` placeholders as PostgreSQL's $1, $2, ... (none of cramq's own SQL has a `?` inside a literal;
-// quoted text is skipped all the same).
-std::string numbered_placeholders(std::string_view sql) {
+}  // namespace
+
+std::string with_postgres_placeholders(std::string_view sql) {
   std::string out;
   out.reserve(sql.size() + 8);
   int next = 1;
   bool quoted = false;
-  for (char c : sql) {
+  for (std::size_t i = 0; i < sql.size(); ++i) {
+    const char c = sql[i];
     if (c == '\'') quoted = !quoted;
-    if (c == '?' && !quoted) {
-      out += '$' + std::to_string(next++);
-    } else {
+    if (c != '?' || quoted) {
       out += c;
+      continue;
     }
+    int n = 0;
+    while (i + 1 < sql.size() && sql[i + 1] >= '0' && sql[i + 1] <= '9') n = n * 10 + (sql[++i] - '0');
+    out += '$' + std::to_string(n > 0 ? n : next++);
   }
   return out;
 }
 
-}  // namespace
-
 Status for_each_row(Database& db, std::string_view sql, std::initializer_list<std::int64_t> params,
                     const std::function<Status(const Row&)>& each) {
   if (postgres::Connection* pg = db.postgres())
-    return for_each_postgres_row(*pg, numbered_placeholders(sql), params, each);
+    return for_each_postgres_row(*pg, with_postgres_placeholders(sql), params, each);
   Result<Statement> stmt = db.prepare(sql);
   if (!stmt) return stmt.status();
   int i = 1;

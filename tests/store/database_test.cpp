@@ -1,5 +1,6 @@
 // Database::open: schema creation, version checks, WAL, temporary databases.
 #include "cramq/store/database.h"
+#include "cramq/store/rows.h"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -75,6 +76,14 @@ TEST_F(DatabaseTest, OpeningWaitsForAWriteLockBeforeSwitchingToWal) {
   sqlite3_close(holder);
   ASSERT_TRUE(db) << db.status().to_string();
   EXPECT_EQ(query_text((*db)->handle(), "PRAGMA journal_mode"), "wal");
+}
+
+TEST(PostgresPlaceholders, BareAndNumberedPlaceholdersBecomeDollarNumbersOutsideQuotes) {
+  EXPECT_EQ(with_postgres_placeholders("SELECT a FROM t WHERE x = ? AND y = ?"),
+            "SELECT a FROM t WHERE x = $1 AND y = $2");
+  EXPECT_EQ(with_postgres_placeholders("WHERE a = ?2 AND b <= ?1 AND c >= ?2"),
+            "WHERE a = $2 AND b <= $1 AND c >= $2");
+  EXPECT_EQ(with_postgres_placeholders("WHERE f = 'why?' AND t = ?1"), "WHERE f = 'why?' AND t = $1");
 }
 
 TEST_F(DatabaseTest, ReopeningKeepsData) {

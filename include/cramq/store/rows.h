@@ -39,4 +39,8 @@ class Row {
 Status for_each_row(Database& db, std::string_view sql, std::initializer_list<std::int64_t> params,
                     const std::function<Status(const Row&)>& each);
 
+// `sql` written with SQLite's placeholders (`?` in order, or `?N`) in PostgreSQL's ($1, $N); quoted
+// text is left alone. For SQL written in cramq's code that runs on both backends.
+std::string with_postgres_placeholders(std::string_view sql);
+
 }  // namespace cramq::store
