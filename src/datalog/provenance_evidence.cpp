@@ -1,6 +1,7 @@
 #include "provenance_evidence.h"
 
 #include <initializer_list>
+#include <set>
 
 namespace cramq::datalog {
 
@@ -21,6 +22,9 @@ class Query {
   bool null(int col) const { return st_->is_null(col); }
   std::int64_t integer(int col) const { return st_->integer(col); }
   std::string text(int col) const { return st_->text(col); }
+  std::optional<std::int64_t> optional(int col) const {
+    return null(col) ? std::nullopt : std::optional<std::int64_t>(integer(col));
+  }
 
  private:
   SqlStatement* st_;
@@ -39,25 +43,46 @@ std::string EvidenceReader::term_text(std::int64_t term) {
   return texts_[term] = q.next() ? q.text(0) : "Term#" + std::to_string(term);
 }
 
-std::string EvidenceReader::task_path(std::int64_t task) {
-  auto it = paths_.find(task);
-  if (it != paths_.end()) return it->second;
+// The TaskRow columns path, goal, t_start, t_end, outcome, log_id, parent from column `first` on.
+EvidenceReader::TaskRow read_task_row(const Query& q, int first) {
+  EvidenceReader::TaskRow row;
+  row.found = true;
+  row.path = q.text(first);
+  row.goal = q.optional(first + 1);
+  row.t_start = q.integer(first + 2);
+  row.t_end = q.optional(first + 3);
+  row.outcome = q.optional(first + 4);
+  row.log_id = q.integer(first + 5);
+  row.parent = q.optional(first + 6);
+  return row;
+}
+
+const EvidenceReader::TaskRow& EvidenceReader::remember(std::int64_t task, TaskRow row) {
   // The path the importer stored (tasks.path), as answers, diff and timeline name the task.
-  Query q(statements_, "SELECT path FROM tasks WHERE task = ?1", {task});
-  std::string path = q.next() ? q.text(0) : "";
-  if (path.empty()) path = "Task#" + std::to_string(task);
-  paths_[task] = path;
-  return path;
+  if (row.path.empty()) row.path = "Task#" + std::to_string(task);
+  return tasks_.emplace(task, std::move(row)).first->second;
+}
+
+const EvidenceReader::TaskRow& EvidenceReader::task_row(std::int64_t task) {
+  auto it = tasks_.find(task);
+  if (it != tasks_.end()) return it->second;
+  Query q(statements_,
+          "SELECT path, goal, t_start, t_end, outcome, log_id, parent FROM tasks WHERE task = ?1", {task});
+  return remember(task, q.next() ? read_task_row(q, 0) : TaskRow{});
+}
+
+std::string EvidenceReader::task_path(std::int64_t task) {
+  return task_row(task).path;
 }
 
 Evidence EvidenceReader::task(std::int64_t task) {
-  Query q(statements_, "SELECT goal, t_start, t_end, outcome, log_id FROM tasks WHERE task = ?1", {task});
-  Evidence e{"task", task_path(task)};
-  if (!q.next()) return e;
-  if (!q.null(0)) e.value += "  goal " + term_text(q.integer(0));
-  e.value += "  " + interval(q.integer(1), q.null(2) ? kOpenEnd : q.integer(2));
-  if (!q.null(3)) e.value += "  " + term_text(q.integer(3));
-  e.value += "  (log task " + std::to_string(q.integer(4)) + ")";
+  const TaskRow& row = task_row(task);
+  Evidence e{"task", row.path};
+  if (!row.found) return e;
+  if (row.goal) e.value += "  goal " + term_text(*row.goal);
+  e.value += "  " + interval(row.t_start, row.t_end.value_or(kOpenEnd));
+  if (row.outcome) e.value += "  " + term_text(*row.outcome);
+  e.value += "  (log task " + std::to_string(row.log_id) + ")";
   return e;
 }
 
@@ -80,16 +105,19 @@ std::vector<Evidence> EvidenceReader::episode(std::int64_t episode) {
 }
 
 std::int64_t EvidenceReader::occasion_of(std::int64_t term) {
+  auto it = occasions_.find(term);
+  if (it != occasions_.end()) return it->second;
   std::int64_t inner = 0;
   {
     Query q(statements_,
             "SELECT a.arg FROM terms t JOIN term_args a ON a.term = t.term AND a.pos = 0 "
             "WHERE t.term = ?1 AND t.kind = 5 AND t.functor = 'Achieve' AND t.arity = 1",
             {term});
-    if (!q.next()) return term;
+    if (!q.next()) return occasions_[term] = term;
     inner = q.integer(0);
   }  // the statement is reset before it is used again for the inner term
-  return occasion_of(inner);
+  const std::int64_t occasion = occasion_of(inner);
+  return occasions_[term] = occasion;
 }
 
 std::vector<Evidence> EvidenceReader::held(std::int64_t occasion, std::int64_t episode, TimeNs from,
@@ -104,26 +132,30 @@ std::vector<Evidence> EvidenceReader::held(std::int64_t occasion, std::int64_t e
 }
 
 std::int64_t EvidenceReader::innermost_task_at(std::int64_t episode, TimeNs t) {
-  // The latest-started task running (or ending) at t: the innermost one, whose step it was.
+  // The latest-started task running (or ending) at t: the innermost one, whose step it was. Its row
+  // comes along: its path is shown next, and the walk to its goal starts from its parent.
   Query q(statements_,
-          "SELECT task FROM tasks WHERE episode = ?1 AND t_start <= ?2 AND coalesce(t_end, ?3) >= ?2 "
-          "ORDER BY t_start DESC, log_id DESC LIMIT 1",
+          "SELECT task, path, goal, t_start, t_end, outcome, log_id, parent FROM tasks WHERE episode = ?1 "
+          "AND t_start <= ?2 AND coalesce(t_end, ?3) >= ?2 ORDER BY t_start DESC, log_id DESC LIMIT 1",
           {episode, t, kOpenEnd});
-  return q.next() ? q.integer(0) : 0;
+  if (!q.next()) return 0;
+  const std::int64_t task = q.integer(0);
+  if (!tasks_.count(task)) remember(task, read_task_row(q, 1));
+  return task;
 }
 
 std::int64_t EvidenceReader::nearest_goal_task(std::int64_t task) {
-  Query q(statements_,
-          "SELECT t.task FROM tasks t WHERE t.task = ?1 AND t.goal IS NOT NULL UNION ALL "
-          "SELECT * FROM (SELECT c.ancestor FROM task_closure c JOIN tasks a ON a.task = c.ancestor "
-          "WHERE c.descendant = ?1 AND a.goal IS NOT NULL ORDER BY c.depth) AS nearest LIMIT 1",
-          {task});
-  return q.next() ? q.integer(0) : 0;
-}
-
-std::int64_t EvidenceReader::one_goal(std::int64_t task) {
-  Query q(statements_, "SELECT goal FROM tasks WHERE task = ?1", {task});
-  return q.next() ? q.integer(0) : 0;
+  // Up the parent links, one row each (mostly already read), instead of the closure joined with its
+  // ancestors' rows and sorted by depth. task_closure is derived from these links, its depth the
+  // number of links, and a cycle (a broken log) is cut where the walk first comes back.
+  std::set<std::int64_t> seen{task};
+  for (const TaskRow* row = &task_row(task); row->found;) {
+    if (row->goal) return task;
+    if (!row->parent || !seen.insert(*row->parent).second) return 0;
+    task = *row->parent;
+    row = &task_row(task);
+  }
+  return 0;
 }
 
 std::vector<Evidence> EvidenceReader::not_held(std::int64_t occasion, std::int64_t episode, TimeNs t) {
@@ -154,7 +186,7 @@ std::vector<Evidence> EvidenceReader::not_held(std::int64_t occasion, std::int64
       out.push_back({"ended during", task_path(task) + " at " + format_time(*ended)});
       // The goal the robot was pursuing when it ended the occasion.
       if (const std::int64_t goal = nearest_goal_task(task))
-        out.push_back({"pursuing", task_path(goal) + ": " + term_text(one_goal(goal))});
+        out.push_back({"pursuing", task_path(goal) + ": " + term_text(task_row(goal).goal.value_or(0))});
     }
     Query q(statements_,
             "SELECT term FROM occasions WHERE episode = ?1 AND t_begin = ?2 AND term != ?3 "

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,15 +47,28 @@ class EvidenceReader {
   // The occasion an argument of Holds denotes: Achieve(s) is s.
   std::int64_t occasion_of(std::int64_t term);
 
+  // The columns of a tasks row that the evidence shows. Read once per task: its path (of every task
+  // an answer binds), its line (task()) and the walk to the nearest goal use the same row.
+  struct TaskRow {
+    bool found = false;
+    std::string path;  // as task_path() shows it
+    std::int64_t t_start = 0;
+    std::int64_t log_id = 0;
+    std::optional<std::int64_t> goal, t_end, outcome, parent;
+  };
+
  private:
+  const TaskRow& task_row(std::int64_t task);
+  const TaskRow& remember(std::int64_t task, TaskRow row);
   std::int64_t innermost_task_at(std::int64_t episode, TimeNs t);  // 0: none
   std::int64_t nearest_goal_task(std::int64_t task);  // the task or its nearest ancestor with a goal; 0: none
-  std::int64_t one_goal(std::int64_t task);
 
   CachedStatements statements_;
   TermReader& terms_;
-  std::map<std::int64_t, std::string> paths_;
-  std::map<std::int64_t, std::string> texts_;  // a term's text never changes in a read-only snapshot
+  // A snapshot is read-only: a task's row, a term's text and the occasion a term denotes never change.
+  std::map<std::int64_t, TaskRow> tasks_;
+  std::map<std::int64_t, std::string> texts_;
+  std::map<std::int64_t, std::int64_t> occasions_;
 };
 
 }  // namespace cramq::datalog
