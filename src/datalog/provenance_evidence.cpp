@@ -132,15 +132,22 @@ std::vector<Evidence> EvidenceReader::held(std::int64_t occasion, std::int64_t e
 }
 
 std::int64_t EvidenceReader::innermost_task_at(std::int64_t episode, TimeNs t) {
-  // The latest-started task running (or ending) at t: the innermost one, whose step it was. Its row
-  // comes along: its path is shown next, and the walk to its goal starts from its parent.
+  // The latest-started task running (or ending) at t: the innermost one, whose step it was. The
+  // latest is picked here rather than by ORDER BY t_start DESC, log_id DESC LIMIT 1: the same row
+  // ((episode, log_id) is unique), without a sorter for the few tasks running at t.
   Query q(statements_,
-          "SELECT task, path, goal, t_start, t_end, outcome, log_id, parent FROM tasks WHERE episode = ?1 "
-          "AND t_start <= ?2 AND coalesce(t_end, ?3) >= ?2 ORDER BY t_start DESC, log_id DESC LIMIT 1",
+          "SELECT task, t_start, log_id FROM tasks WHERE episode = ?1 AND t_start <= ?2 "
+          "AND coalesce(t_end, ?3) >= ?2",
           {episode, t, kOpenEnd});
-  if (!q.next()) return 0;
-  const std::int64_t task = q.integer(0);
-  if (!tasks_.count(task)) remember(task, read_task_row(q, 1));
+  std::int64_t task = 0;
+  std::optional<std::pair<TimeNs, std::int64_t>> latest;
+  while (q.next()) {
+    const std::pair<TimeNs, std::int64_t> key{q.integer(1), q.integer(2)};
+    if (!latest || key > *latest) {
+      task = q.integer(0);
+      latest = key;
+    }
+  }
   return task;
 }
 
