@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "cramq/core/term.h"
@@ -286,14 +287,25 @@ class Explainer {
 
   void cite_rule(ProofNode& node, const PredicateDef& def, std::size_t index) {
     const Clause& c = *def.clauses[index];
-    node.rule = clause_to_string(c);
+    // Printed and located once per clause: many answers cite the same rule.
+    auto cited = cited_.find(&c);
+    if (cited == cited_.end()) {
+      Citation citation;
+      citation.rule = clause_to_string(c);
+      const std::string where = sink_.location(c.span);  // file:line:col, or <builtin> when synthesized
+      const std::size_t col = where.rfind(':');
+      const std::size_t line = col == std::string::npos ? std::string::npos : where.rfind(':', col - 1);
+      if (line != std::string::npos) {
+        citation.file = where.substr(0, line);
+        citation.line = std::atoi(where.c_str() + line + 1);
+      }
+      cited = cited_.emplace(&c, std::move(citation)).first;
+    }
+    node.rule = cited->second.rule;
     node.rule_index = static_cast<int>(index);
-    const std::string where = sink_.location(c.span);  // file:line:col, or <builtin> when synthesized
-    const std::size_t col = where.rfind(':');
-    const std::size_t line = col == std::string::npos ? std::string::npos : where.rfind(':', col - 1);
-    if (line != std::string::npos) {
-      node.rule_file = where.substr(0, line);
-      node.rule_line = std::atoi(where.c_str() + line + 1);
+    if (cited->second.line) {
+      node.rule_file = cited->second.file;
+      node.rule_line = *cited->second.line;
     }
   }
 
@@ -587,6 +599,12 @@ class Explainer {
   std::set<std::string> on_branch_;
   std::set<std::pair<ValueKind, std::int64_t>> described_;
   std::map<const Clause*, Clause> normalized_;
+  struct Citation {
+    std::string rule;
+    std::string file;
+    std::optional<int> line;  // none: the location has no line (a synthesized clause)
+  };
+  std::map<const Clause*, Citation> cited_;
   bool unproven_ = false;  // set by prove(): the literal it was asked about has no proof
   Status status_;
 };
