@@ -415,6 +415,11 @@ std::vector<std::string> QueryEngine::include_dirs() const {
   return impl_->library_dirs;
 }
 
+std::shared_ptr<const ParsedRules> QueryEngine::parsed_rules() const {
+  if (!impl_->parsed_rules) impl_->parsed_rules = parse_rules(impl_->rules, impl_->library_dirs);
+  return impl_->parsed_rules;
+}
+
 Status QueryEngine::load_rules(std::string_view text, std::string_view source_name,
                                std::vector<Diagnostic>* diagnostics) {
   NamedText t{std::string(source_name), std::string(text)};

@@ -627,6 +627,9 @@ Result<std::vector<Explanation>> explain(QueryEngine& engine, store::Database& d
   if (asked.empty()) return out;
   // The program checked again (no database needed) to read its rules, types and episodes.
   CompileInput in;
+  // The rules as the engine parsed them (when they parsed cleanly): parsing the library again was a
+  // fixed cost of every explanation run.
+  in.parsed_rules = engine.parsed_rules();
   for (const QueryEngine::RuleText& r : engine.rule_texts())
     in.rules.push_back(NamedText{r.name, r.text, r.library});
   in.main = NamedText{std::string(source_name.empty() ? "<query>" : source_name), std::string(program)};

@@ -33,6 +33,8 @@
 
 namespace cramq::datalog {
 
+struct ParsedRules;  // src/datalog/compiler.h: opaque outside the library
+
 // One compiler message. line and col are 1-based; col counts bytes. `length` is the span's width
 // in bytes (>= 1), used for the caret line.
 struct Diagnostic {
@@ -198,6 +200,9 @@ class QueryEngine {
   };
   std::vector<RuleText> rule_texts() const;
   std::vector<std::string> include_dirs() const;
+  // The same rules as run() uses them, parsed once (shared; valid until rules are loaded), so that
+  // explain() need not parse them again.
+  std::shared_ptr<const ParsedRules> parsed_rules() const;
 
   // Every predicate visible to `program` (built-ins, library, loaded rules, the program's own),
   // sorted by name. `cramq check` runs those whose name ends in "Error".
