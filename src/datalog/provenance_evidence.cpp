@@ -132,19 +132,22 @@ std::vector<Evidence> EvidenceReader::held(std::int64_t occasion, std::int64_t e
 }
 
 std::int64_t EvidenceReader::innermost_task_at(std::int64_t episode, TimeNs t) {
-  // The latest-started task running (or ending) at t: the innermost one, whose step it was. The
-  // latest is picked here rather than by ORDER BY t_start DESC, log_id DESC LIMIT 1: the same row
-  // ((episode, log_id) is unique), without a sorter for the few tasks running at t.
+  // The latest-started task running (or ending) at t: the innermost one, whose step it was. It is
+  // picked here rather than by ORDER BY t_start DESC, log_id DESC LIMIT 1 (the same row: (episode,
+  // log_id) is unique), and every running task's row is kept: the walk from the innermost task to
+  // its goal goes through its ancestors, which are running too.
   Query q(statements_,
-          "SELECT task, t_start, log_id FROM tasks WHERE episode = ?1 AND t_start <= ?2 "
-          "AND coalesce(t_end, ?3) >= ?2",
+          "SELECT task, path, goal, t_start, t_end, outcome, log_id, parent FROM tasks WHERE episode = ?1 "
+          "AND t_start <= ?2 AND coalesce(t_end, ?3) >= ?2",
           {episode, t, kOpenEnd});
   std::int64_t task = 0;
   std::optional<std::pair<TimeNs, std::int64_t>> latest;
   while (q.next()) {
-    const std::pair<TimeNs, std::int64_t> key{q.integer(1), q.integer(2)};
+    const std::int64_t id = q.integer(0);
+    const TaskRow& row = tasks_.count(id) ? tasks_.at(id) : remember(id, read_task_row(q, 1));
+    const std::pair<TimeNs, std::int64_t> key{row.t_start, row.log_id};
     if (!latest || key > *latest) {
-      task = q.integer(0);
+      task = id;
       latest = key;
     }
   }
@@ -171,21 +174,23 @@ std::vector<Evidence> EvidenceReader::not_held(std::int64_t occasion, std::int64
   std::vector<Evidence> out;
   std::optional<TimeNs> ended;
   {
+    // The last interval ended by t (the latest end; of equal ends the first begun, as SQLite's
+    // ORDER BY t_end DESC LIMIT 1 over this scan kept it) and the first begun after t, from one pass
+    // over the intervals in begin order instead of two statements.
     Query q(statements_,
-            "SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_end <= ?3 "
-            "ORDER BY t_end DESC LIMIT 1",
-            {occ, episode, t});
-    if (q.next()) {
-      ended = q.integer(1);
-      out.push_back({"last held", name + " " + interval(q.integer(0), q.integer(1))});
+            "SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 ORDER BY t_begin",
+            {occ, episode});
+    std::optional<std::pair<TimeNs, TimeNs>> last, next;
+    while (q.next()) {
+      const std::pair<TimeNs, TimeNs> held{q.integer(0), q.integer(1)};
+      if (held.second <= t && (!last || held.second > last->second)) last = held;
+      if (held.first > t && !next) next = held;
     }
-  }
-  {
-    Query q(statements_,
-            "SELECT t_begin, t_end FROM occasions WHERE term = ?1 AND episode = ?2 AND t_begin > ?3 "
-            "ORDER BY t_begin LIMIT 1",
-            {occ, episode, t});
-    if (q.next()) out.push_back({"next held", name + " " + interval(q.integer(0), q.integer(1))});
+    if (last) {
+      ended = last->second;
+      out.push_back({"last held", name + " " + interval(last->first, last->second)});
+    }
+    if (next) out.push_back({"next held", name + " " + interval(next->first, next->second)});
   }
   if (out.empty()) out.push_back({"never held", name + " has no interval in this episode"});
   if (ended) {
