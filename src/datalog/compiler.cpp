@@ -232,7 +232,7 @@ std::unique_ptr<Compilation> compile(const CompileInput& input, TermCatalog* cat
                                      const SqlDialect* dialect) {
   // A run compiles only the library rules its program reaches: checking and lowering all of them was
   // a fixed cost of every query. Pass dumps and predicate listings see the whole library.
-  const bool prune = catalog && dialect && input.stop_after.empty();
+  const bool prune = ((catalog && dialect) || input.prune_library) && input.stop_after.empty();
   auto c = compile_units(input, catalog, dialect, prune);
   // With an error, compile again with everything, so that the diagnostics are those of the whole
   // program ("did you mean" names library predicates the program does not reach).

@@ -52,6 +52,9 @@ struct CompileInput {
   std::optional<std::chrono::steady_clock::time_point> deadline;
   // Lower also the statements that count each rule prefix's bindings (--explain).
   bool count_prefixes = false;
+  // Compile only the library rules the program reaches also without a database (a run always does):
+  // explain() reads only those.
+  bool prune_library = false;
 };
 
 struct Compilation {

@@ -635,6 +635,7 @@ Result<std::vector<Explanation>> explain(QueryEngine& engine, store::Database& d
   in.main = NamedText{std::string(source_name.empty() ? "<query>" : source_name), std::string(program)};
   in.print_predicate = run_options.predicate.value_or("");
   in.include_dirs = engine.include_dirs();
+  in.prune_library = true;  // as the run that found the answers compiled it
   std::unique_ptr<Compilation> comp = compile(in, nullptr, nullptr);
   if (!comp->ok) return Status::invalid_argument("cannot explain: " + render_diagnostics(comp->diagnostics));
   // The evidence is read beside the engine's own session, on the same connection.
