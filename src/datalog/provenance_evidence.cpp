@@ -34,15 +34,6 @@ std::string interval(TimeNs begin, TimeNs end) {
   return "[" + format_time(begin) + ", " + (end == kOpenEnd ? std::string("end") : format_time(end)) + ")";
 }
 
-}  // namespace
-
-std::string EvidenceReader::term_text(std::int64_t term) {
-  auto it = texts_.find(term);
-  if (it != texts_.end()) return it->second;
-  Query q(statements_, "SELECT text FROM terms WHERE term = ?1", {term});
-  return texts_[term] = q.next() ? q.text(0) : "Term#" + std::to_string(term);
-}
-
 // The TaskRow columns path, goal, t_start, t_end, outcome, log_id, parent from column `first` on.
 EvidenceReader::TaskRow read_task_row(const Query& q, int first) {
   EvidenceReader::TaskRow row;
@@ -55,6 +46,15 @@ EvidenceReader::TaskRow read_task_row(const Query& q, int first) {
   row.log_id = q.integer(first + 5);
   row.parent = q.optional(first + 6);
   return row;
+}
+
+}  // namespace
+
+std::string EvidenceReader::term_text(std::int64_t term) {
+  auto it = texts_.find(term);
+  if (it != texts_.end()) return it->second;
+  Query q(statements_, "SELECT text FROM terms WHERE term = ?1", {term});
+  return texts_[term] = q.next() ? q.text(0) : "Term#" + std::to_string(term);
 }
 
 const EvidenceReader::TaskRow& EvidenceReader::remember(std::int64_t task, TaskRow row) {
@@ -144,7 +144,8 @@ std::int64_t EvidenceReader::innermost_task_at(std::int64_t episode, TimeNs t) {
   std::optional<std::pair<TimeNs, std::int64_t>> latest;
   while (q.next()) {
     const std::int64_t id = q.integer(0);
-    const TaskRow& row = tasks_.count(id) ? tasks_.at(id) : remember(id, read_task_row(q, 1));
+    auto known = tasks_.find(id);
+    const TaskRow& row = known != tasks_.end() ? known->second : remember(id, read_task_row(q, 1));
     const std::pair<TimeNs, std::int64_t> key{row.t_start, row.log_id};
     if (!latest || key > *latest) {
       task = id;
