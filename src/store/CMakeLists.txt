@@ -14,6 +14,8 @@ add_library(cramq_store
   database.cpp
   derived.cpp
   planner_statistics.cpp
+  pose_block.cpp
+  pose_table.cpp
   rows.cpp
   postgres/connection.cpp
   postgres/copy_writer.cpp
@@ -27,6 +29,6 @@ target_link_libraries(cramq_store PUBLIC cramq_core SQLite::SQLite3
   PRIVATE nlohmann_json::nlohmann_json cramq_warnings PkgConfig::LIBPQ)
 # The importer reads logs; until the log library exists in the tree only the database part builds.
 if(TARGET cramq_log)
-  target_sources(cramq_store PRIVATE importer.cpp inputs.cpp term_interner.cpp postgres/import.cpp)
+  target_sources(cramq_store PRIVATE importer.cpp inputs.cpp pose_block_writer.cpp term_interner.cpp postgres/import.cpp)
   target_link_libraries(cramq_store PUBLIC cramq_log cramq_source)
 endif()

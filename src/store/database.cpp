@@ -1,5 +1,6 @@
 #include "cramq/store/database.h"
 
+#include "cramq/store/pose_samples.h"
 #include "cramq/store/statement.h"
 #include "postgres/connection.h"
 #include "postgres/schema.h"
@@ -159,8 +160,8 @@ std::set<std::string> columns_of(sqlite3* db, const std::string& table) {
   return out;
 }
 
-// Every table of schema_sql() with its columns, read once from the schema itself (in a private
-// in-memory database), so that this check and the schema cannot drift apart.
+// Every table of schema_sql() with its columns, and the poses virtual table's, read once from the
+// schema itself (in a private in-memory database), so that this check and the schema cannot drift apart.
 const std::map<std::string, std::set<std::string>>& schema_tables() {
   static const std::map<std::string, std::set<std::string>> kTables = [] {
     std::map<std::string, std::set<std::string>> tables;
@@ -172,6 +173,8 @@ const std::map<std::string, std::set<std::string>>& schema_tables() {
         while (st.next()) tables[st.column_text(0)];
       }
       for (auto& [name, columns] : tables) columns = columns_of(mem, name);
+      // The table the readers read, over pose_blocks.
+      if (attach_pose_samples(mem)) tables["poses"] = columns_of(mem, "poses");
     }
     sqlite3_close(mem);
     return tables;
@@ -184,8 +187,8 @@ const std::map<std::string, std::set<std::string>>& schema_tables() {
 // (#14 item 20). The tables every command reads must exist; any table of the schema that exists must
 // have all of the schema's columns (tables added later, like the planner's statistics, may be absent).
 Status check_tables(sqlite3* db, const std::string& path) {
-  static const char* const kRequired[] = {"episodes", "tasks",     "terms",       "term_args",
-                                          "poses",    "occasions", "task_closure"};
+  static const char* const kRequired[] = {"episodes",    "tasks",     "terms",       "term_args",
+                                          "pose_blocks", "occasions", "task_closure"};
   const auto& expected = schema_tables();
   for (const char* table : kRequired) {
     if (expected.count(table) && columns_of(db, table).empty()) {
@@ -219,7 +222,13 @@ Result<std::unique_ptr<Database>> Database::open_postgres(const std::string& url
   CRAMQ_RETURN_IF_ERROR(postgres::check_url(url));
   auto connection = postgres::Connection::connect(url, url);
   if (!connection) return connection.status();
-  CRAMQ_RETURN_IF_ERROR(postgres::ensure_schema(**connection, mode == OpenMode::kCreate, schema_tables()));
+  // PostgreSQL keeps one row per pose sample in a `poses` table: the blocks are SQLite's storage.
+  static const postgres::TableColumns kPostgresTables = [] {
+    postgres::TableColumns tables = schema_tables();
+    tables.erase("pose_blocks");
+    return tables;
+  }();
+  CRAMQ_RETURN_IF_ERROR(postgres::ensure_schema(**connection, mode == OpenMode::kCreate, kPostgresTables));
   // Read-only: the session's transactions are (the query engine's session says so again, and keeps
   // its temp tables in pg_temp).
   if (mode == OpenMode::kReadOnly)
@@ -271,6 +280,7 @@ Result<std::unique_ptr<Database>> Database::open(const std::string& path, OpenMo
   }
   CRAMQ_RETURN_IF_ERROR(check_version(raw, *version, path));
   CRAMQ_RETURN_IF_ERROR(check_tables(raw, path));
+  CRAMQ_RETURN_IF_ERROR(attach_pose_samples(raw));
   if (!read_only) {
     // WAL: queries keep reading while an import writes; NORMAL sync is durable at checkpoints and
     // never corrupts in WAL mode, which is right for a database rebuildable from its logs.
@@ -317,6 +327,8 @@ Database::Database(sqlite3* db, std::string path, bool read_only, bool delete_on
 std::unique_ptr<Database> Database::borrow(sqlite3* connection, std::string path) {
   std::unique_ptr<Database> db(new Database(connection, std::move(path), false, false));
   db->borrowed_ = true;
+  // A connection attached already is left as it is; a failure shows at the first read of poses.
+  (void)attach_pose_samples(connection);
   return db;
 }
 

@@ -15,6 +15,7 @@
 
 #include "cramq/store/statement.h"
 #include "derived.h"
+#include "pose_block_writer.h"
 #include "postgres/import.h"
 #include "term_interner.h"
 
@@ -26,20 +27,6 @@ namespace {
 constexpr std::uint64_t kProgressEvery = 1 << 18;
 // Keep the first few damage reports verbatim; the rest are counted.
 constexpr std::size_t kMaxReportLines = 5;
-// Pose rows per multi-row INSERT (11 parameters each, far below SQLite's parameter limit).
-constexpr std::size_t kPoseBatch = 32;
-
-std::string pose_batch_sql() {
-  // ?1 is the episode, shared by every row; row i uses ?(2 + 10 i) .. ?(11 + 10 i).
-  std::string sql = "INSERT INTO poses (episode, frame, t, t_end, x, y, z, qw, qx, qy, qz) VALUES ";
-  for (std::size_t i = 0; i < kPoseBatch; ++i) {
-    sql += i ? ", (?1" : "(?1";
-    for (std::size_t c = 0; c < 10; ++c) sql += ", ?" + std::to_string(2 + 10 * i + c);
-    sql += ")";
-  }
-  return sql;
-}
-
 class CollectingReporter : public log::Reporter {
  public:
   void corruption(std::uint64_t offset, std::uint64_t bytes, const std::string& reason) override {
@@ -120,14 +107,6 @@ struct DesignatorEvent {
   TimeNs t = 0;
 };
 
-struct FrameState {
-  std::int64_t frame_term = 0;
-  bool has_pending = false;
-  bool unsorted = false;
-  TimeNs t = 0;
-  Pose pose;
-};
-
 // Counted problems of one kind, reported as one warning line.
 struct Problem {
   std::uint64_t count = 0;
@@ -197,21 +176,11 @@ class EpisodeImport {
   TimeNs last_time_ = 0;
 
   TermInterner terms_;
-  Statement insert_pose_;        // one row
-  Statement insert_pose_batch_;  // kPoseBatch rows: a third less SQLite work per row than one at a time
-  struct PoseRow {
-    std::int64_t frame;
-    TimeNs t;
-    TimeNs t_end;
-    Pose pose;
-  };
-  std::vector<PoseRow> pose_rows_;
-  Status add_pose_row(std::int64_t frame, TimeNs t, TimeNs t_end, const Pose& pose);
-  Status flush_pose_rows();
+  PoseBlockWriter poses_;
   Statement insert_event_;
   Statement insert_annotation_;
 
-  std::vector<FrameState> frames_;  // by SymbolId
+  std::vector<std::int64_t> frame_terms_;  // by SymbolId; 0: not interned yet
   std::vector<TaskRecord> tasks_;
   std::unordered_map<std::uint64_t, std::size_t> task_index_;  // log id -> tasks_ index
   std::vector<std::pair<std::uint64_t, log::TaskStatusChange>> status_changes_;
@@ -274,7 +243,7 @@ Status EpisodeImport::delete_episode(std::int64_t episode) {
       "DELETE FROM designators WHERE episode = ?1",
       "DELETE FROM occasions WHERE episode = ?1",
       "DELETE FROM events WHERE episode = ?1",
-      "DELETE FROM poses WHERE episode = ?1",
+      "DELETE FROM pose_blocks WHERE episode = ?1",
       "DELETE FROM annotations WHERE episode = ?1",
       "DELETE FROM episodes WHERE episode = ?1",
   };
@@ -289,18 +258,11 @@ Status EpisodeImport::delete_episode(std::int64_t episode) {
 
 Status EpisodeImport::prepare_statements() {
   CRAMQ_RETURN_IF_ERROR(terms_.prepare(db_.handle()));
-  CRAMQ_RETURN_IF_ERROR(
-      insert_pose_.prepare(db_.handle(),
-                           "INSERT INTO poses (episode, frame, t, t_end, x, y, z, qw, qx, qy, qz) "
-                           "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)"));
+  CRAMQ_RETURN_IF_ERROR(poses_.prepare(db_.handle(), episode_));
   CRAMQ_RETURN_IF_ERROR(
       insert_event_.prepare(db_.handle(), "INSERT INTO events (episode, term, t) VALUES (?1, ?2, ?3)"));
   CRAMQ_RETURN_IF_ERROR(insert_annotation_.prepare(
       db_.handle(), "INSERT INTO annotations (episode, key, text, t) VALUES (?1, ?2, ?3, ?4)"));
-  CRAMQ_RETURN_IF_ERROR(insert_pose_batch_.prepare(db_.handle(), pose_batch_sql()));
-  insert_pose_.bind(1, episode_);
-  insert_pose_batch_.bind(1, episode_);
-  pose_rows_.reserve(kPoseBatch);
   insert_event_.bind(1, episode_);
   insert_annotation_.bind(1, episode_);
   return Status::ok();
@@ -574,93 +536,32 @@ Status EpisodeImport::handle(const log::Annotation& r) {
   return insert_annotation_.run();
 }
 
-// Sample i of a frame holds until sample i+1, so each sample is written when the next one of its frame
-// arrives. Samples of one frame come from one producer and so are in time order in the log; should
-// they not be, the frame is marked and its t_end column recomputed in SQL at the end.
 Status EpisodeImport::handle(const log::PoseSample& r) {
   seen(r.t);
-  if (r.frame >= frames_.size()) {
-    if (r.frame > frames_.size() + (1u << 20)) return Status::corruption("implausible frame symbol id");
-    frames_.resize(static_cast<std::size_t>(r.frame) + 1);
+  if (r.frame >= frame_terms_.size()) {
+    if (r.frame > frame_terms_.size() + (1u << 20)) return Status::corruption("implausible frame symbol id");
+    frame_terms_.resize(static_cast<std::size_t>(r.frame) + 1);
   }
-  FrameState& frame = frames_[r.frame];
-  if (frame.frame_term == 0) {
+  std::int64_t& frame_term = frame_terms_[r.frame];
+  if (frame_term == 0) {
     Result<std::int64_t> atom = symbol_atom(r.frame);
     if (!atom) return atom.status();
-    frame.frame_term = *atom;
+    frame_term = *atom;
   }
-  if (frame.has_pending) {
-    if (r.t < frame.t) frame.unsorted = true;
-    CRAMQ_RETURN_IF_ERROR(add_pose_row(frame.frame_term, frame.t, r.t, frame.pose));
-  }
-  frame.has_pending = true;
-  frame.t = r.t;
-  frame.pose = r.pose;
-  return Status::ok();
-}
-
-Status EpisodeImport::add_pose_row(std::int64_t frame, TimeNs t, TimeNs t_end, const Pose& pose) {
-  pose_rows_.push_back(PoseRow{frame, t, t_end, pose});
-  if (pose_rows_.size() < kPoseBatch) return Status::ok();
-  for (std::size_t i = 0; i < kPoseBatch; ++i) {
-    const PoseRow& row = pose_rows_[i];
-    const int base = static_cast<int>(2 + 10 * i);
-    insert_pose_batch_.bind(base, row.frame);
-    insert_pose_batch_.bind(base + 1, row.t);
-    insert_pose_batch_.bind(base + 2, row.t_end);
-    insert_pose_batch_.bind(base + 3, row.pose.position.x());
-    insert_pose_batch_.bind(base + 4, row.pose.position.y());
-    insert_pose_batch_.bind(base + 5, row.pose.position.z());
-    insert_pose_batch_.bind(base + 6, row.pose.orientation.w());
-    insert_pose_batch_.bind(base + 7, row.pose.orientation.x());
-    insert_pose_batch_.bind(base + 8, row.pose.orientation.y());
-    insert_pose_batch_.bind(base + 9, row.pose.orientation.z());
-  }
-  pose_rows_.clear();
-  return insert_pose_batch_.run();
-}
-
-// Rows are written in file order (batches, then the rest one by one), so pose ids grow in file order.
-Status EpisodeImport::flush_pose_rows() {
-  for (const PoseRow& row : pose_rows_) {
-    insert_pose_.bind(2, row.frame);
-    insert_pose_.bind(3, row.t);
-    insert_pose_.bind(4, row.t_end);
-    insert_pose_.bind(5, row.pose.position.x());
-    insert_pose_.bind(6, row.pose.position.y());
-    insert_pose_.bind(7, row.pose.position.z());
-    insert_pose_.bind(8, row.pose.orientation.w());
-    insert_pose_.bind(9, row.pose.orientation.x());
-    insert_pose_.bind(10, row.pose.orientation.y());
-    insert_pose_.bind(11, row.pose.orientation.z());
-    CRAMQ_RETURN_IF_ERROR(insert_pose_.run());
-  }
-  pose_rows_.clear();
-  return Status::ok();
+  PoseBlockSample sample;
+  sample.t = r.t;
+  sample.value = {r.pose.position.x(),    r.pose.position.y(),    r.pose.position.z(),
+                  r.pose.orientation.w(), r.pose.orientation.x(), r.pose.orientation.y(),
+                  r.pose.orientation.z()};
+  return poses_.add(r.frame, frame_term, sample);
 }
 
 Status EpisodeImport::write_pending_poses() {
-  for (FrameState& frame : frames_) {
-    if (!frame.has_pending) continue;
-    CRAMQ_RETURN_IF_ERROR(add_pose_row(frame.frame_term, frame.t, kOpenEnd, frame.pose));
-    frame.has_pending = false;
-  }
-  CRAMQ_RETURN_IF_ERROR(flush_pose_rows());
-  for (FrameState& frame : frames_) {
-    if (!frame.unsorted) continue;
-    // Samples at the same instant keep file order (pose ids grow in file order): the earlier gets an
-    // empty interval, the later one holds.
-    Statement fix;
-    CRAMQ_RETURN_IF_ERROR(
-        fix.prepare(db_.handle(),
-                    "UPDATE poses SET t_end = n.next FROM (SELECT pose, lead(t, 1, 9223372036854775807) OVER "
-                    "(ORDER BY t, pose) AS next FROM poses WHERE episode = ?1 AND frame = ?2) AS n "
-                    "WHERE poses.pose = n.pose"));
-    fix.bind(1, episode_);
-    fix.bind(2, frame.frame_term);
-    CRAMQ_RETURN_IF_ERROR(fix.run());
+  std::vector<std::size_t> unsorted;
+  CRAMQ_RETURN_IF_ERROR(poses_.finish(unsorted));
+  for (std::size_t slot : unsorted) {
     problem("pose frames out of time order in the log (intervals recomputed)",
-            "frame " + std::string(reader_->symbol(static_cast<log::SymbolId>(&frame - frames_.data()))));
+            "frame " + std::string(reader_->symbol(static_cast<log::SymbolId>(slot))));
   }
   return Status::ok();
 }

@@ -1,4 +1,4 @@
-// Database::update_planner_statistics: exact sqlite_stat1 rows for every table but the pose samples,
+// Database::update_planner_statistics: exact sqlite_stat1 rows for every table,
 // the share of rows of each value of the few-valued indexed columns (column_values) and the counts per
 // term shape (term_shapes); and
 // Database::compact, the other step that readies a database for queries.
@@ -17,9 +17,6 @@ namespace cramq::store {
 
 namespace {
 
-// The table whose statistics are sampled: the pose samples are most of a database's rows (15 M in
-// 1,000 episodes), and their one index is keyed by (episode, frame, t), which sampling estimates well.
-constexpr const char* kSampledTable = "poses";
 // Columns with at most this many values get their per-value shares recorded.
 constexpr std::size_t kFewValues = 64;
 
@@ -166,7 +163,8 @@ LEFT JOIN pg_stats s ON s.schemaname = current_schema() AND s.tablename = t.reln
 // (pg_stats of the table; inherited = true for a partitioned one), in index column order: what the
 // query engine rebuilds sqlite_stat1's numbers from. Copied here after ANALYZE because the engine
 // opens a new session for every query, and pg_stats checks privileges column by column over that
-// session's cold catalog: slower than the rest of a small query. Created here, not by the schema, as goal_closure_shapes.
+// session's cold catalog: slower than the rest of a small query. Created here, not by the schema, as
+// goal_closure_shapes.
 Status record_index_statistics(Database& database) {
   CRAMQ_RETURN_IF_ERROR(
       database.exec("CREATE TABLE IF NOT EXISTS index_statistics (tbl TEXT NOT NULL, idx TEXT NOT NULL, "
@@ -178,19 +176,15 @@ Status record_index_statistics(Database& database) {
 
 // sqlite_stat1, column_values and term_shapes of a SQLite database, in the caller's transaction.
 Status refresh_sqlite_statistics(Database& database) {
-  // Exact counts everywhere but the pose samples: sampled statistics read a prefix of each index, and
-  // a prefix is not a sample (the NULL parents of the top-level tasks sort first in tasks_by_parent,
-  // and made every task look like it had 500 children). Reading the other tables takes about a second
-  // for 1,000 episodes.
+  // Exact counts everywhere: sampled statistics read a prefix of each index, and a prefix is not a
+  // sample (the NULL parents of the top-level tasks sort first in tasks_by_parent, and made every task
+  // look like it had 500 children). The pose samples, most of the facts, are a 64th as many blocks.
   Result<std::vector<std::string>> tables =
       column_strings(database.handle(),
                      "SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE 'sqlite_%'", 0);
   if (!tables) return tables.status();
   CRAMQ_RETURN_IF_ERROR(database.exec("PRAGMA analysis_limit = 0"));
-  for (const std::string& t : *tables)
-    if (t != kSampledTable) CRAMQ_RETURN_IF_ERROR(database.exec("ANALYZE " + quoted(t)));
-  CRAMQ_RETURN_IF_ERROR(database.exec(std::string("PRAGMA analysis_limit = 1000; ANALYZE ") + kSampledTable +
-                                      "; PRAGMA analysis_limit = 0"));
+  for (const std::string& t : *tables) CRAMQ_RETURN_IF_ERROR(database.exec("ANALYZE " + quoted(t)));
   CRAMQ_RETURN_IF_ERROR(record_value_shares(database));
   CRAMQ_RETURN_IF_ERROR(record_term_shapes(database));
   return record_goal_closure_shapes(database);

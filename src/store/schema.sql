@@ -231,18 +231,23 @@ CREATE TABLE events (
 CREATE INDEX events_by_term ON events (term, episode, t);
 CREATE INDEX events_by_episode ON events (episode, t);
 
--- Pose samples; sample i of a frame holds during [t, t_end) where t_end is the next sample's time
--- (kOpenEnd for the last). `Holds(Loc(Robot, p), t)` is one seek on poses_by_frame_time.
-CREATE TABLE poses (
-  pose    INTEGER PRIMARY KEY,
+-- Pose samples, in blocks of up to 64 consecutive samples of one frame (src/store/pose_block.h has
+-- the encoding of `data`). Sample i of a frame holds during [t_i, t_{i+1}); a block's last sample until
+-- `t_end` (the next block's first time, or kOpenEnd for the frame's last sample). Blocks of one frame
+-- do not overlap in time. Queries read the samples one row each through the `poses` virtual table
+-- (include/cramq/store/pose_samples.h): pose, episode, frame, t, t_end, x, y, z, qw, qx, qy, qz, where
+-- pose = block * 64 + index. `Holds(Loc(Robot, p), t)` is one seek on pose_blocks_by_frame_time.
+CREATE TABLE pose_blocks (
+  block   INTEGER PRIMARY KEY,
   episode INTEGER NOT NULL,
   frame   INTEGER NOT NULL,          -- term (atom): Robot, Cup1, ...
-  t       INTEGER NOT NULL,
-  t_end   INTEGER NOT NULL,
-  x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
-  qw REAL NOT NULL, qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL
+  t_first INTEGER NOT NULL,          -- the first sample's time
+  t_last  INTEGER NOT NULL,          -- the last sample's time
+  t_end   INTEGER NOT NULL,          -- when the last sample stops holding
+  samples INTEGER NOT NULL,          -- 1..64
+  data    BLOB NOT NULL
 );
-CREATE INDEX poses_by_frame_time ON poses (episode, frame, t);
+CREATE INDEX pose_blocks_by_frame_time ON pose_blocks (episode, frame, t_first);
 
 CREATE TABLE annotations (
   episode INTEGER NOT NULL,

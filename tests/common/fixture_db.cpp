@@ -9,6 +9,7 @@
 
 #include "cramq/core/term_key.h"
 #include "cramq/store/database.h"
+#include "cramq/store/pose_samples.h"
 
 namespace cramq::testing {
 namespace {
@@ -90,6 +91,7 @@ FixtureDb::FixtureDb(const std::string& path) : path_(path) {
     if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path(), ec);
   }
   if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) ADD_FAILURE() << "cannot create " << path;
+  if (!store::attach_pose_samples(db_)) ADD_FAILURE() << "cannot attach the poses table";
   // Fixture files need no durability; the rows go in as one transaction (see the class comment).
   exec("PRAGMA journal_mode = MEMORY; PRAGMA synchronous = OFF");
   std::ifstream in(std::string(CRAMQ_SOURCE_DIR) + "/src/store/schema.sql");

@@ -35,6 +35,7 @@ function(cramq_add_postgres_test name)
 endfunction()
 
 cramq_add_postgres_test(postgres_import_tests import_test.cpp)
+target_link_libraries(postgres_import_tests PRIVATE cramq_store)
 # The query engine on PostgreSQL against SQLite: the answer suite on the sample logs, and the CLI.
 cramq_add_postgres_test(postgres_query_tests query_test.cpp)
 target_link_libraries(postgres_query_tests PRIVATE cramq_datalog cramq_store cramq_datalog_testing)

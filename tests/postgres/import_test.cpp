@@ -13,6 +13,7 @@
 #include "btcpp/btcpp_util.h"
 #include "common/cli_runner.h"
 #include "common/temp_dir.h"
+#include "cramq/store/pose_samples.h"
 #include "pg_test_util.h"
 
 namespace cramq::testing {
@@ -44,6 +45,7 @@ std::vector<std::string> lines_of(const std::string& text) {
 pg::Dump sqlite_dump(const std::string& path) {
   sqlite3* db = nullptr;
   EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  EXPECT_TRUE(store::attach_pose_samples(db));
   pg::Dump out = pg::dump(db);
   sqlite3_close(db);
   return out;
@@ -248,6 +250,7 @@ TEST(PostgresImport, EightConcurrentImportersLoseNothingAndReadersSeeWholeEpisod
   ASSERT_EQ(reference.exit_code, 0) << reference.describe();
   sqlite3* lite = nullptr;
   ASSERT_EQ(sqlite3_open_v2(db.c_str(), &lite, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  ASSERT_TRUE(store::attach_pose_samples(lite));
   const char* kPerEpisode =
       "SELECT e.uuid, (SELECT count(*) FROM tasks k WHERE k.episode = e.episode), (SELECT count(*) FROM "
       "events "

@@ -22,6 +22,7 @@
 #include "common/cli_runner.h"
 #include "cramq/datalog/engine.h"
 #include "cramq/store/database.h"
+#include "cramq/store/pose_samples.h"
 #include "datalog/docs_examples.h"
 #include "pg_test_util.h"
 
@@ -139,6 +140,7 @@ class PostgresQueryTest : public ::testing::Test {
     }
     sqlite3* file = nullptr;
     EXPECT_EQ(sqlite3_open_v2(where.c_str(), &file, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+    EXPECT_TRUE(store::attach_pose_samples(file));
     auto names = designator_names(pg::rows(file, by_log_id));
     sqlite3_close(file);
     return names;

@@ -1,6 +1,7 @@
 // cramq export --prolog on a real SQLite database of schema version 2, loaded back into SWI-Prolog.
 #include "cramq/prolog/export.h"
 #include "cramq/store/database.h"
+#include "cramq/store/pose_samples.h"
 
 #include <sqlite3.h>
 
@@ -44,6 +45,7 @@ class PrologExport : public ::testing::Test {
     fs::create_directories(dir_);
     db_path_ = (dir_ / "episodes.db").string();
     ASSERT_EQ(sqlite3_open(db_path_.c_str(), &db_), SQLITE_OK);
+    ASSERT_TRUE(cramq::store::attach_pose_samples(db_));
     exec(read_text(fs::path(CRAMQ_SOURCE_DIR) / "src/store/schema.sql"));
     exec("PRAGMA user_version = " + std::to_string(cramq::store::kSchemaVersion));
     exec(R"sql(

@@ -50,8 +50,9 @@ TEST_F(DatabaseTest, CreateWritesSchemaAndVersionInWalMode) {
   ASSERT_TRUE(db) << db.status().to_string();
   EXPECT_EQ(query_int((*db)->handle(), "PRAGMA user_version"), kSchemaVersion);
   EXPECT_EQ(query_text((*db)->handle(), "PRAGMA journal_mode"), "wal");
-  EXPECT_EQ(
-      query_int((*db)->handle(), "SELECT count(*) FROM sqlite_master WHERE name = 'poses_by_frame_time'"), 1);
+  EXPECT_EQ(query_int((*db)->handle(),
+                      "SELECT count(*) FROM sqlite_master WHERE name = 'pose_blocks_by_frame_time'"),
+            1);
   EXPECT_EQ((*db)->path(), path("a.db"));
 }
 

@@ -143,17 +143,18 @@ TEST_F(ImporterTest, EveryEventTypeLandsInItsTableWithTheValuesWritten) {
                    R"({"name":"demo","scenario":"set-table","seed":7})", "complete", "36", "0", "0", "1"}}));
 
   // tasks: parent by log id, terms by text (an atom that is not Capitalized quoted, #15); t4 never ended.
-  EXPECT_EQ(q("SELECT t.log_id, coalesce(p.log_id, 'top'), n.text, coalesce(g.text, '-'), t.t_start, "
-              "coalesce(t.t_end, 'open'), coalesce(o.text, '?'), coalesce(r.text, '-') FROM tasks t "
-              "LEFT JOIN tasks p ON p.task = t.parent JOIN terms n ON n.term = t.name "
-              "LEFT JOIN terms g ON g.term = t.goal LEFT JOIN terms o ON o.term = t.outcome "
-              "LEFT JOIN terms r ON r.term = t.result WHERE t.episode = " +
-              e + " ORDER BY t.log_id"),
-            (Rows{{"1", "top", "'achieve'", "Achieve(ObjectInHand(Cup1))", "0", "100000000", "Done",
-                   "\"said \\\"done\\\"\""},
-                  {"2", "1", "'navigate'", "Achieve(Loc(Robot, Table))", "10000000", "30000000", "Done", "Ok"},
-                  {"3", "1", "'grasp'", "Achieve(ObjectInHand(Cup1))", "20000000", "40000000", "Failed", "-"},
-                  {"4", "3", "'open-gripper'", "-", "25000000", "open", "?", "-"}}));
+  EXPECT_EQ(
+      q("SELECT t.log_id, coalesce(p.log_id, 'top'), n.text, coalesce(g.text, '-'), t.t_start, "
+        "coalesce(t.t_end, 'open'), coalesce(o.text, '?'), coalesce(r.text, '-') FROM tasks t "
+        "LEFT JOIN tasks p ON p.task = t.parent JOIN terms n ON n.term = t.name "
+        "LEFT JOIN terms g ON g.term = t.goal LEFT JOIN terms o ON o.term = t.outcome "
+        "LEFT JOIN terms r ON r.term = t.result WHERE t.episode = " +
+        e + " ORDER BY t.log_id"),
+      (Rows{{"1", "top", "'achieve'", "Achieve(ObjectInHand(Cup1))", "0", "100000000", "Done",
+             "\"said \\\"done\\\"\""},
+            {"2", "1", "'navigate'", "Achieve(Loc(Robot, Table))", "10000000", "30000000", "Done", "Ok"},
+            {"3", "1", "'grasp'", "Achieve(ObjectInHand(Cup1))", "20000000", "40000000", "Failed", "-"},
+            {"4", "3", "'open-gripper'", "-", "25000000", "open", "?", "-"}}));
   // The same goal term is stored once.
   EXPECT_EQ(count(h(), "SELECT count(DISTINCT goal) FROM tasks WHERE goal IS NOT NULL"), 2);
 
@@ -349,10 +350,11 @@ TEST_F(ImporterTest, FailureMidEpisodeLeavesNoTraceOfIt) {
   testing::write_pose_log(big, 2, 20, 5000);
   ASSERT_TRUE(import_log(*db_, good));
   const auto before = table_counts(h());
-  // The 3000th pose row of the episode makes SQLite abort the statement, deep inside the import.
+  // The 41st pose block of the episode (samples 2,561..2,624 of 5,000) makes SQLite abort the
+  // statement, deep inside the import.
   ASSERT_TRUE(
-      db_->exec("CREATE TRIGGER inject_failure BEFORE INSERT ON poses "
-                "WHEN (SELECT count(*) FROM poses WHERE episode = NEW.episode) >= 3000 "
+      db_->exec("CREATE TRIGGER inject_failure BEFORE INSERT ON pose_blocks "
+                "WHEN (SELECT count(*) FROM pose_blocks WHERE episode = NEW.episode) >= 40 "
                 "BEGIN SELECT RAISE(ABORT, 'injected failure'); END"));
   auto failed = import_log(*db_, big);
   ASSERT_FALSE(failed);

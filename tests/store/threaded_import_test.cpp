@@ -23,9 +23,10 @@ testing::Rows everything(const std::string& db_path) {
   if (!db.is_ok()) return {};
   sqlite3* h = (*db)->handle();
   testing::Rows out;
+  // The stored tables, and the pose samples as every reader sees them.
   for (const auto& table : testing::rows(h,
                                          "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT "
-                                         "LIKE 'sqlite_%' ORDER BY name")) {
+                                         "LIKE 'sqlite_%' UNION ALL SELECT 'poses' ORDER BY 1")) {
     testing::Rows body = testing::rows(h, "SELECT * FROM \"" + table[0] + "\"");
     if (table[0] == "episodes") {
       for (auto& row : body) row.pop_back();  // imported_at

@@ -33,7 +33,7 @@ enum class Backend { kSqlite, kPostgres };
 bool is_postgres_url(std::string_view name);
 
 // The schema version this cramq writes and reads (PRAGMA user_version).
-inline constexpr int kSchemaVersion = 4;
+inline constexpr int kSchemaVersion = 5;
 // The database file the CLI uses when -d is not given.
 inline constexpr const char* kDefaultDatabaseName = "episodes.db";
 
