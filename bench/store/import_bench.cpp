@@ -10,11 +10,12 @@
 //   read only      Reader::next over every log, no SQLite (the decode share of the import)
 //   cramq import   import_log for every log into a fresh database (one transaction per episode, every
 //                  index of the schema maintained during the insert)
-//   floor          the same rows (read back from the imported database beforehand, not timed) inserted
+//   floor, rows    the same facts (read back from the imported database beforehand, not timed) inserted
 //                  by a minimal loop of prepared INSERTs, one transaction per episode, same schema and
-//                  indexes
-//   floor, late ix the floor with every secondary index dropped first and built after the last episode
-//                  (does dropping and recreating indexes pay for a big batch?)
+//                  indexes, but one row per pose sample in a plain table with an (episode, frame, t)
+//                  index: SQLite's floor for storing a sample as a row
+//   floor, blocks  exactly the rows the import stored (pose samples as pose_blocks rows), inserted the
+//                  same way: SQLite's floor for cramq's storage
 // Each row is the median of --runs runs, each into a new database file.
 #include <sqlite3.h>
 
@@ -145,7 +146,15 @@ struct PoseRow {
 struct EpisodeRows {
   std::vector<TableRows> tables;
   std::vector<PoseRow> poses;  // the bulk, kept typed so that the floor loop is as tight as it gets
+  TableRows pose_blocks;       // the same samples as the import stored them
 };
+
+// The pose samples one row each, as a plain table (the floor's "rows" storage).
+constexpr const char* kPoseRowsTable =
+    "CREATE TABLE pose_rows (pose INTEGER PRIMARY KEY, episode INTEGER NOT NULL, frame INTEGER NOT NULL, "
+    "t INTEGER NOT NULL, t_end INTEGER NOT NULL, x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL, "
+    "qw REAL NOT NULL, qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL); "
+    "CREATE INDEX pose_rows_by_frame_time ON pose_rows (episode, frame, t)";
 
 TableRows load(sqlite3* db, const std::string& table, const std::string& where) {
   TableRows rows;
@@ -219,6 +228,7 @@ EpisodeRows load_episode(sqlite3* db, std::int64_t episode, bool with_terms) {
     rows.poses.push_back(p);
   }
   sqlite3_finalize(stmt);
+  rows.pose_blocks = load(db, "pose_blocks", "WHERE episode = " + e);
   return rows;
 }
 
@@ -227,11 +237,9 @@ void exec(sqlite3* db, const std::string& sql) {
   if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) die(error ? error : sql);
 }
 
-// Inserts one episode's rows with plain prepared statements in one transaction.
-void floor_insert(sqlite3* db, const EpisodeRows& rows) {
-  exec(db, "BEGIN IMMEDIATE");
-  for (const TableRows& table : rows.tables) {
-    if (table.values.empty()) continue;
+void insert_rows(sqlite3* db, const TableRows& table) {
+  if (table.values.empty()) return;
+  {  // one prepared statement per table
     sqlite3_stmt* stmt = nullptr;
     sqlite3_prepare_v2(db, table.insert_sql.c_str(), -1, &stmt, nullptr);
     for (std::size_t r = 0; r < table.values.size(); r += static_cast<std::size_t>(table.columns)) {
@@ -254,9 +262,21 @@ void floor_insert(sqlite3* db, const EpisodeRows& rows) {
     }
     sqlite3_finalize(stmt);
   }
+}
+
+// Inserts one episode's rows with plain prepared statements in one transaction; the pose samples one
+// row each into pose_rows, or as the import's pose_blocks rows.
+void floor_insert(sqlite3* db, const EpisodeRows& rows, bool sample_rows) {
+  exec(db, "BEGIN IMMEDIATE");
+  for (const TableRows& table : rows.tables) insert_rows(db, table);
+  if (!sample_rows) {
+    insert_rows(db, rows.pose_blocks);
+    exec(db, "COMMIT");
+    return;
+  }
   sqlite3_stmt* stmt = nullptr;
   sqlite3_prepare_v2(db,
-                     "INSERT INTO poses (episode, frame, t, t_end, x, y, z, qw, qx, qy, qz) "
+                     "INSERT INTO pose_rows (episode, frame, t, t_end, x, y, z, qw, qx, qy, qz) "
                      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                      -1, &stmt, nullptr);
   for (const PoseRow& p : rows.poses) {
@@ -286,23 +306,6 @@ std::uint64_t db_bytes(store::Database& db) {
   std::uint64_t bytes = std::filesystem::file_size(db.path(), ec);
   const std::uint64_t wal = std::filesystem::file_size(db.path() + "-wal", ec);
   return bytes + (ec ? 0 : wal);
-}
-
-std::vector<std::string> secondary_indexes(sqlite3* db) {
-  std::vector<std::string> sql;
-  sqlite3_stmt* stmt = nullptr;
-  sqlite3_prepare_v2(db, "SELECT sql FROM sqlite_master WHERE type = 'index' AND sql IS NOT NULL", -1, &stmt,
-                     nullptr);
-  while (sqlite3_step(stmt) == SQLITE_ROW)
-    sql.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0)));
-  sqlite3_finalize(stmt);
-  return sql;
-}
-
-std::string index_name(const std::string& create) {
-  // "CREATE INDEX name ON ..."
-  const std::size_t start = create.find("INDEX ") + 6;
-  return create.substr(start, create.find(' ', start) - start);
 }
 
 }  // namespace
@@ -404,34 +407,35 @@ int main(int argc, char** argv) {
         row_count += t.values.size() / static_cast<std::size_t>(t.columns);
     }
   }
-  std::vector<double> floor_times, late_times, floor_cpu, late_cpu;
+  std::vector<double> floor_times, blocks_times, floor_cpu, blocks_cpu;
+  std::uint64_t floor_bytes = 0;
   const std::string floor_path = dir + "/floor.db";
   for (int r = 0; r < runs; ++r) {
     {
       auto db = fresh_db(floor_path);
+      exec(db->handle(), "DROP TABLE pose_blocks");
+      exec(db->handle(), kPoseRowsTable);
       start = Clock::now();
       cpu = cpu_now();
-      for (const EpisodeRows& episode : rows) floor_insert(db->handle(), episode);
+      for (const EpisodeRows& episode : rows) floor_insert(db->handle(), episode, true);
       floor_times.push_back(seconds_since(start));
       floor_cpu.push_back(cpu_now() - cpu);
+      floor_bytes = db_bytes(*db);
     }
     {
       auto db = fresh_db(floor_path);
-      const std::vector<std::string> indexes = secondary_indexes(db->handle());
       start = Clock::now();
       cpu = cpu_now();
-      for (const std::string& create : indexes) exec(db->handle(), "DROP INDEX " + index_name(create));
-      for (const EpisodeRows& episode : rows) floor_insert(db->handle(), episode);
-      for (const std::string& create : indexes) exec(db->handle(), create);
-      late_times.push_back(seconds_since(start));
-      late_cpu.push_back(cpu_now() - cpu);
+      for (const EpisodeRows& episode : rows) floor_insert(db->handle(), episode, false);
+      blocks_times.push_back(seconds_since(start));
+      blocks_cpu.push_back(cpu_now() - cpu);
     }
   }
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(floor_path + suffix, ec);
 
   const double t_read = median(read_times), t_import = median(import_times), t_floor = median(floor_times),
-               t_late = median(late_times);
+               t_blocks = median(blocks_times);
   const double ev = static_cast<double>(events);
   std::printf("cramq import benchmark: %d episodes, %llu events (%.0f%% poses), %.1f MB of logs, %llu rows; "
               "median of %d runs\n\n",
@@ -442,8 +446,8 @@ int main(int argc, char** argv) {
                 return p;
               }()) / ev,
               log_bytes / 1e6, static_cast<unsigned long long>(row_count), runs);
-  std::printf("| %-54s | %7s | %12s | %8s | %7s | %12s | %8s |\n", "run", "wall s", "events/s", "vs floor",
-              "CPU s", "events/CPU-s", "vs floor");
+  std::printf("| %-54s | %7s | %12s | %8s | %7s | %12s | %8s |\n", "run", "wall s", "events/s", "vs rows",
+              "CPU s", "events/CPU-s", "vs rows");
   std::printf("|%s|%s|%s|%s|%s|%s|%s|\n", std::string(56, '-').c_str(), std::string(9, '-').c_str(),
               std::string(14, '-').c_str(), std::string(10, '-').c_str(), std::string(9, '-').c_str(),
               std::string(14, '-').c_str(), std::string(10, '-').c_str());
@@ -454,10 +458,11 @@ int main(int argc, char** argv) {
   };
   line("read only (Reader::next, no SQLite)", t_read, median(read_cpu));
   line("cramq import (Reader + importer, all indexes)", t_import, median(import_cpu));
-  line("floor: prepared INSERT loop, same rows, same indexes", t_floor, c_floor);
-  line("floor, secondary indexes dropped and rebuilt after", t_late, median(late_cpu));
-  std::printf("\ndatabase: %.1f MB, %.1f bytes/event (log: %.1f bytes/event)\n", bytes / 1e6,
-              static_cast<double>(bytes) / ev, static_cast<double>(log_bytes) / ev);
+  line("floor, rows: prepared INSERTs, a row per pose sample", t_floor, c_floor);
+  line("floor, blocks: prepared INSERTs of the stored rows", t_blocks, median(blocks_cpu));
+  std::printf(
+      "\ndatabase: %.1f MB, %.1f bytes/event (log: %.1f bytes/event; a row per pose sample: %.1f MB)\n",
+      bytes / 1e6, static_cast<double>(bytes) / ev, static_cast<double>(log_bytes) / ev, floor_bytes / 1e6);
   (void)read_events;
   return 0;
 }
