@@ -224,7 +224,7 @@ int load_block(PoseCursor& c) {
   if (!decoded) {
     c.table().fail(decoded.message() + " (pose_blocks row " + std::to_string(c.block) + ")");
     c.eof = true;
-    return SQLITE_CORRUPT;
+    return SQLITE_CORRUPT_VTAB;
   }
   c.have_block = true;
   c.index = c.descending ? static_cast<std::int64_t>(c.samples.size()) - 1 : 0;

@@ -5,7 +5,7 @@ cramq_add_test(NAME store_unit_tests
   LABELS store)
 target_include_directories(store_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/store)
 cramq_add_test(NAME store_import_tests
-  SOURCES importer_test.cpp
+  SOURCES importer_test.cpp pose_samples_test.cpp
   LIBS cramq_store cramq_log SQLite::SQLite3
   LABELS store)
 cramq_add_test(NAME store_cli_tests
