@@ -32,10 +32,13 @@ constexpr const char* kBlockColumns =
 constexpr int kOrdered = 1;     // rows in (episode, frame, t) order
 constexpr int kDescending = 2;  // rows of one episode and frame, latest first
 
-// idxStr holds one role per xFilter argument.
+// idxStr holds one role per xFilter argument: the id, episode, frame, a comparison of t (time_role),
+// or a lower bound on t_end.
 constexpr char kRoleId = 'i';
 constexpr char kRoleEpisode = 'e';
 constexpr char kRoleFrame = 'f';
+constexpr char kRoleEndAfter = 'n';    // t_end > v
+constexpr char kRoleEndAtLeast = 'm';  // t_end >= v
 
 char time_role(unsigned char op) {
   switch (op) {
@@ -109,6 +112,7 @@ struct PoseCursor : sqlite3_vtab_cursor {
   std::int64_t wanted = 0;  // by_id: the sample's index in its block
   bool descending = false;
   std::int64_t lo = kMin, hi = kMax;
+  std::int64_t end_lo = kMin;  // t_end >= end_lo
   bool eof = true;
   bool have_block = false;
   std::int64_t block = 0, episode = 0, frame = 0, block_t_end = 0;
@@ -236,10 +240,13 @@ int settle(PoseCursor& c) {
   while (!c.eof) {
     const auto n = static_cast<std::int64_t>(c.samples.size());
     while (c.index >= 0 && c.index < n) {
-      const std::int64_t t = c.samples[static_cast<std::size_t>(c.index)].t;
-      if (t >= c.lo && t <= c.hi) return SQLITE_OK;
-      // Samples of a block are in time order: past the range in the direction of travel, none follows.
-      if (c.descending ? t < c.lo : t > c.hi) break;
+      const auto i = static_cast<std::size_t>(c.index);
+      const std::int64_t t = c.samples[i].t;
+      const std::int64_t t_end = i + 1 < c.samples.size() ? c.samples[i + 1].t : c.block_t_end;
+      if (t >= c.lo && t <= c.hi && t_end >= c.end_lo) return SQLITE_OK;
+      // Samples of a block are in time order, and so are their ends: past the range in the direction
+      // of travel, none follows.
+      if (c.descending ? t < c.lo || t_end < c.end_lo : t > c.hi) break;
       c.index += c.descending ? -1 : 1;
     }
     const int rc = load_block(c);
@@ -309,7 +316,7 @@ int order_plan(const sqlite3_index_info* info, bool episode_fixed, bool frame_fi
 int x_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
   const auto& table = *static_cast<PoseTable*>(vtab);
   int id = -1, episode = -1, frame = -1;
-  std::vector<int> times;
+  std::vector<int> times, ends;
   for (int i = 0; i < info->nConstraint; ++i) {
     const auto& c = info->aConstraint[i];
     if (!c.usable) continue;
@@ -322,6 +329,9 @@ int x_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
       if (frame < 0) frame = i;
     } else if (c.iColumn == kT && time_role(c.op) != 0) {
       times.push_back(i);
+    } else if (c.iColumn == kTEnd &&
+               (c.op == SQLITE_INDEX_CONSTRAINT_GT || c.op == SQLITE_INDEX_CONSTRAINT_GE)) {
+      ends.push_back(i);
     }
   }
   std::string roles;
@@ -354,11 +364,16 @@ int x_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
       upper |= role == '<' || role == 'l';
       exact |= role == '=';
     }
+    for (int i : ends)
+      use(i, info->aConstraint[i].op == SQLITE_INDEX_CONSTRAINT_GT ? kRoleEndAfter : kRoleEndAtLeast);
     double rows = table.samples;
     if (episode >= 0) rows = table.samples_per_episode;
     if (frame >= 0) rows = episode >= 0 ? table.samples_per_frame : rows / 4;
     if (exact) {
       rows = std::min(rows, 2.0);
+    } else if (upper && !ends.empty()) {
+      // The sample holding a time, in each frame.
+      rows = std::max(1.0, rows / std::max(1.0, table.samples_per_frame));
     } else if (lower && upper) {
       rows = std::max(1.0, rows / 16);
     } else if (lower || upper) {
@@ -397,6 +412,7 @@ int x_filter(sqlite3_vtab_cursor* cursor, int plan, const char* roles, int argc,
   c.descending = (plan & kDescending) != 0;
   c.lo = kMin;
   c.hi = kMax;
+  c.end_lo = kMin;
   std::int64_t id = 0, episode = 0, frame = 0;
   bool has_episode = false, has_frame = false;
   const std::string role_text = roles != nullptr ? roles : "";
@@ -411,6 +427,9 @@ int x_filter(sqlite3_vtab_cursor* cursor, int plan, const char* roles, int argc,
     } else if (role == kRoleFrame) {
       if (!exact_integer(argv[i], frame)) return SQLITE_OK;
       has_frame = true;
+    } else if (role == kRoleEndAfter || role == kRoleEndAtLeast) {
+      std::int64_t unbounded = kMax;
+      if (!narrow(role == kRoleEndAfter ? '>' : 'g', argv[i], c.end_lo, unbounded)) return SQLITE_OK;
     } else if (!narrow(role, argv[i], c.lo, c.hi)) {
       return SQLITE_OK;
     }
@@ -423,6 +442,8 @@ int x_filter(sqlite3_vtab_cursor* cursor, int plan, const char* roles, int argc,
     if (has_episode) sql += " AND episode = ?1";
     if (has_frame) sql += " AND frame = ?2";
     if (c.hi != kMax) sql += " AND t_first <= ?4";
+    // A block's t_end is its last sample's, the latest of its samples' ends.
+    if (c.end_lo != kMin) sql += " AND t_end >= ?5";
     if (c.lo != kMin) {
       // Blocks of one frame do not overlap in time: the block holding lo is the last one starting at
       // or before it, and every block after it starts later.
@@ -448,6 +469,7 @@ int x_filter(sqlite3_vtab_cursor* cursor, int plan, const char* roles, int argc,
     if (has_frame) sqlite3_bind_int64(c.blocks, 2, frame);
     if (c.lo != kMin) sqlite3_bind_int64(c.blocks, 3, c.lo);
     if (c.hi != kMax) sqlite3_bind_int64(c.blocks, 4, c.hi);
+    if (c.end_lo != kMin) sqlite3_bind_int64(c.blocks, 5, c.end_lo);
   }
   c.eof = false;
   rc = load_block(c);

@@ -242,6 +242,24 @@ TEST_F(PoseSamplesTest, ConstraintsOfOtherKindsAnswerAsSqliteComparesThem) {
   expected.insert(expected.end(), robot_rows.begin(), robot_rows.end());
   EXPECT_EQ(in_order, expected);
   expect_count("episode = 1", [](const Row& r) { return r.episode == 1; });
+  // The sample holding a time in every frame of every episode (`Holds(Loc(f, p), t)` with f unbound),
+  // and bounds on t_end alone.
+  for (std::size_t i = 0; i < expected_.size(); i += 97) {
+    const std::int64_t at = expected_[i].sample.t + 1;
+    const std::string a = std::to_string(at);
+    expect_count("t <= " + a + " AND " + a + " < t_end",
+                 [&](const Row& r) { return r.sample.t <= at && at < r.t_end; });
+    expect_count("t <= " + a + " AND t_end >= " + a,
+                 [&](const Row& r) { return r.sample.t <= at && at <= r.t_end; });
+    expect_count("t_end > " + a, [&](const Row& r) { return r.t_end > at; });
+    Rows latest =
+        rows(h(), "SELECT t, t_end, x FROM poses WHERE episode = 2 AND frame = " + std::to_string(cup) +
+                      " AND t <= " + a + " AND t_end > " + a + " ORDER BY t DESC");
+    EXPECT_EQ(latest, want([&](const Row& r) {
+                return r.episode == 2 && r.sample.frame == "Cup1" && r.sample.t <= at && at < r.t_end;
+              }));
+  }
+  EXPECT_EQ(n("t_end > NULL"), 0);
   expect_count("episode = 1.0 AND frame = " + std::to_string(cup) + ".0",
                [](const Row& r) { return r.episode == 1 && r.sample.frame == "Cup1"; });
 }
