@@ -2,5 +2,5 @@
 # the Datalog engine (a build of some components only has none).
 if(TARGET cramq_datalog)
   add_executable(race_sql race_sql.cpp permutations.cpp)
-  target_link_libraries(race_sql PRIVATE SQLite::SQLite3 cramq_datalog cramq_warnings)
+  target_link_libraries(race_sql PRIVATE SQLite::SQLite3 cramq_datalog cramq_store cramq_warnings)
 endif()

@@ -36,6 +36,7 @@
 
 #include "cramq/core/process_memory.h"
 #include "cramq/datalog/engine.h"
+#include "cramq/store/pose_samples.h"
 #include "permutations.h"
 
 namespace {
@@ -310,7 +311,7 @@ int main(int argc, char** argv) {
 
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK ||
-      !load_query_times(db, query_times)) {
+      !cramq::store::attach_pose_samples(db) || !load_query_times(db, query_times)) {
     std::cerr << "race_sql: " << db_path << ": " << sqlite3_errmsg(db) << "\n";
     return 2;
   }

@@ -106,7 +106,7 @@ prepare_corpus() {  # $1 = label (record-* or deep-*), $2 = episodes
   {
     echo "corpus $label episodes $(sqlite3 "$dir/episodes.db" 'SELECT count(*) FROM episodes')"
     echo "corpus $label tasks $(sqlite3 "$dir/episodes.db" 'SELECT count(*) FROM tasks')"
-    echo "corpus $label poses $(sqlite3 "$dir/episodes.db" 'SELECT count(*) FROM poses')"
+    echo "corpus $label poses $(sqlite3 "$dir/episodes.db" 'SELECT sum(samples) FROM pose_blocks')"
     echo "corpus $label depth $(sqlite3 "$dir/episodes.db" 'SELECT 1 + max(n) FROM (SELECT count(*) AS n FROM task_closure GROUP BY descendant)')"
     echo "corpus $label objects $(sqlite3 "$dir/episodes.db" "SELECT count(DISTINCT a.arg) FROM terms h JOIN term_args a ON a.term = h.term WHERE h.functor = 'ObjectPlacedAt' AND a.pos = 0")"
     echo "corpus $label db_mib $(( $(stat -c %s "$dir/episodes.db") / 1048576 ))"
