@@ -286,6 +286,10 @@ Result<std::unique_ptr<Database>> Database::open(const std::string& path, OpenMo
     // never corrupts in WAL mode, which is right for a database rebuildable from its logs.
     CRAMQ_RETURN_IF_ERROR(switch_to_wal(raw, path));
     CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA synchronous = NORMAL"));
+    // Checkpoints every 40 MB of WAL rather than SQLite's 4 MB: an episode's transaction dirties index
+    // pages all over the shared indexes (paths, goals, terms), and a page written by several
+    // episodes between two checkpoints is copied into the file once.
+    CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA wal_autocheckpoint = 10000"));
     // An import's index builds and sorts are bounded by one episode: they stay in memory.
     CRAMQ_RETURN_IF_ERROR(db->exec("PRAGMA temp_store = MEMORY"));
   }

@@ -219,7 +219,12 @@ Status Database::update_planner_statistics() {
 
 Status Database::compact() {
   if (backend() == Backend::kPostgres) return exec("VACUUM ANALYZE");
-  return exec("VACUUM");
+  // VACUUM builds the new file in a temporary database: in a file, not in memory as an import's
+  // other temporary data (Database::open), so that its memory stays the page cache's whatever the size.
+  CRAMQ_RETURN_IF_ERROR(exec("PRAGMA temp_store = FILE"));
+  Status vacuumed = exec("VACUUM");
+  Status restored = exec(read_only() ? "PRAGMA temp_store = DEFAULT" : "PRAGMA temp_store = MEMORY");
+  return vacuumed ? restored : vacuumed;
 }
 
 }  // namespace cramq::store

@@ -31,12 +31,17 @@ Status PoseBlockWriter::add(std::size_t slot, std::int64_t frame_term, const Pos
   if (frame.any && sample.t < frame.last_t) frame.unsorted = true;
   frame.any = true;
   frame.last_t = sample.t;
-  if (frame.pending.size() == static_cast<std::size_t>(kPoseBlockSamples)) {
+  std::size_t bytes = encoded_pose_size(frame.pending.empty() ? nullptr : &frame.pending.back(), sample);
+  if (!frame.pending.empty() && (frame.pending.size() == static_cast<std::size_t>(kPoseBlockSamples) ||
+                                 frame.pending_bytes + bytes > kPoseBlockBytes)) {
     CRAMQ_RETURN_IF_ERROR(write_block(frame.term, frame.pending.data(), frame.pending.size(), sample.t));
     pending_ -= frame.pending.size();
     frame.pending.clear();
+    bytes = encoded_pose_size(nullptr, sample);
+    frame.pending_bytes = 0;
   }
   frame.pending.push_back(sample);
+  frame.pending_bytes += bytes;
   if (++pending_ > kMaxPending) return flush_all_but_last();
   return Status::ok();
 }
@@ -61,6 +66,7 @@ Status PoseBlockWriter::flush_all_but_last() {
       const std::size_t n = frame.pending.size() - 1;
       CRAMQ_RETURN_IF_ERROR(write_block(frame.term, frame.pending.data(), n, frame.pending[n].t));
       frame.pending.erase(frame.pending.begin(), frame.pending.begin() + static_cast<std::ptrdiff_t>(n));
+      frame.pending_bytes = encoded_pose_size(nullptr, frame.pending.front());
     }
     pending_ += frame.pending.size();
   }
@@ -68,12 +74,20 @@ Status PoseBlockWriter::flush_all_but_last() {
 }
 
 Status PoseBlockWriter::write_sorted(std::int64_t frame_term, const std::vector<PoseBlockSample>& samples) {
-  const auto step = static_cast<std::size_t>(kPoseBlockSamples);
-  for (std::size_t at = 0; at < samples.size(); at += step) {
-    const std::size_t n = std::min(step, samples.size() - at);
-    const std::int64_t t_end = at + n < samples.size() ? samples[at + n].t : kOpenEnd;
-    CRAMQ_RETURN_IF_ERROR(write_block(frame_term, samples.data() + at, n, t_end));
+  std::size_t begin = 0, bytes = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const std::size_t size = encoded_pose_size(i > begin ? &samples[i - 1] : nullptr, samples[i]);
+    if (i > begin &&
+        (i - begin == static_cast<std::size_t>(kPoseBlockSamples) || bytes + size > kPoseBlockBytes)) {
+      CRAMQ_RETURN_IF_ERROR(write_block(frame_term, samples.data() + begin, i - begin, samples[i].t));
+      begin = i;
+      bytes = encoded_pose_size(nullptr, samples[i]);
+    } else {
+      bytes += size;
+    }
   }
+  if (begin < samples.size())
+    CRAMQ_RETURN_IF_ERROR(write_block(frame_term, samples.data() + begin, samples.size() - begin, kOpenEnd));
   return Status::ok();
 }
 

@@ -1,6 +1,7 @@
 // Writes one episode's pose samples into pose_blocks (src/store/pose_block.h), as the importer reads
-// them: each frame's samples are kept until 64 are there and the next one says when the last stops
-// holding, then written as one row. Samples of a frame come from one producer and so are in time order
+// them: each frame's samples are kept until a block is full (64 samples, or the next would take its
+// encoding past kPoseBlockBytes), and written as one row when the next sample says when the last
+// stops holding. Samples of a frame come from one producer and so are in time order
 // in a log; a frame whose samples are not is rewritten at finish(), sorted (samples at one instant keep
 // file order: the earlier holds for no time, the later one holds).
 #pragma once
@@ -30,6 +31,7 @@ class PoseBlockWriter {
   struct Frame {
     std::int64_t term = 0;
     std::vector<PoseBlockSample> pending;
+    std::size_t pending_bytes = 0;  // their encoding
     std::int64_t last_t = 0;
     bool any = false;
     bool unsorted = false;

@@ -125,8 +125,11 @@ TEST_F(PoseSamplesTest, EverySampleReadsBackInEpisodeFrameAndTimeOrder) {
   Rows got = rows(h(), "SELECT t, t_end, x FROM poses ORDER BY episode, frame, t");
   EXPECT_EQ(got, want([](const Row&) { return true; }));
   EXPECT_EQ(count(h(), "SELECT count(*) FROM poses"), 2 * 3 * 300);
-  // A block row holds up to 64 samples: far fewer rows than samples.
-  EXPECT_EQ(count(h(), "SELECT count(*) FROM pose_blocks"), 2 * 3 * 5);
+  // A block row holds up to 64 samples in at most 960 bytes (and a format byte): far fewer rows than
+  // samples, four to a page.
+  EXPECT_LT(count(h(), "SELECT count(*) FROM pose_blocks"), 2 * 3 * 300 / 20);
+  EXPECT_LE(count(h(), "SELECT max(length(data)) FROM pose_blocks"), 961);
+  EXPECT_LE(count(h(), "SELECT max(samples) FROM pose_blocks"), 64);
   EXPECT_EQ(count(h(), "SELECT count(*) FROM poses WHERE z != 0 OR qx != 0 OR qy != 0"), 0);
   EXPECT_EQ(rows(h(), "SELECT DISTINCT quote(z) FROM poses"), Rows{{"0.0"}});
 }
