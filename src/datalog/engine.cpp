@@ -1,6 +1,7 @@
 #include "cramq/datalog/engine.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -70,6 +71,10 @@ std::int64_t held_bytes(const std::vector<Value>& row) {
   for (const Value& v : row)
     if (v.text.capacity() > std::string().capacity()) bytes += v.text.capacity() + 1;
   return static_cast<std::int64_t>(bytes);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace
@@ -566,6 +571,7 @@ Result<std::string> QueryEngine::explain(std::string_view program, std::string_v
 Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view source_name,
                                      const RunOptions& options, std::vector<Diagnostic>* diagnostics) {
   Impl& im = *impl_;
+  const auto run_start = std::chrono::steady_clock::now();
   // The run's transactions (sql_session.h): on SQLite one read transaction from the constants'
   // lookups to the answers' texts.
   (void)im.session->begin_run();
@@ -591,46 +597,87 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
   if (s) s = im.checked(im.session->begin_reads(im.options.timeout_seconds));
   if (s) s = im.setup_rows(catalog, lw, &result.vm_steps);
   if (s) {
+    result.columns.push_back("episode");
+    for (const std::string& c : lw.columns) result.columns.push_back(c);
+  }
+  // Rows are taken as the database produces them; with a limit the statement stops after one more
+  // row than is printed (which says that rows were cut off), so the work and the memory are those of
+  // the printed rows, not of the whole answer.
+  std::int64_t held = 0;  // bytes of the rows held, counted against the memory ceiling
+  auto read_rows = [&](SqlStatement& st) -> Status {
+    const std::int64_t max_bytes = im.options.memory_limit_bytes;
+    while (st.step()) {
+      if (options.limit > 0 && result.rows.size() == options.limit) {
+        result.truncated = true;
+        st.reset();
+        return Status::ok();
+      }
+      std::vector<Value> row;
+      row.reserve(1 + lw.column_types.size());
+      for (std::size_t c = 0; c <= lw.column_types.size(); ++c) {
+        Result<Value> value = im.renderer->render(st, static_cast<int>(c),
+                                                  c == 0 ? Type::kEpisode : lw.column_types[c - 1], catalog);
+        if (!value) return value.status().with_context("`" + result.columns[c] + "`");
+        row.push_back(std::move(*value));
+      }
+      held += held_bytes(row);
+      result.rows.push_back(std::move(row));
+      if (max_bytes > 0 && result.rows.size() % 64 == 0 && held + im.session->memory_used() > max_bytes)
+        return im.memory_exhausted();
+    }
+    return im.checked(st.status());
+  };
+  if (s && !options.per_episode) {
     auto prepared = im.session->prepare(lw.query);
     if (!prepared) {
       s = im.checked(prepared.status());
     } else {
-      SqlStatement& st = **prepared;
-      s = im.checked(st.start(lw.params));
-      if (s) {
-        result.columns.push_back("episode");
-        for (const std::string& c : lw.columns) result.columns.push_back(c);
-        // Rows are taken as the database produces them; with a limit the statement stops after one more
-        // row than is printed (which says that rows were cut off), so the work and the memory are those
-        // of the printed rows, not of the whole answer.
-        std::int64_t held = 0;  // bytes of the rows held, counted against the memory ceiling
-        const std::int64_t max_bytes = im.options.memory_limit_bytes;
-        while (st.step()) {
-          if (options.limit > 0 && result.rows.size() == options.limit) {
-            result.truncated = true;
-            break;
-          }
-          std::vector<Value> row;
-          row.reserve(1 + lw.column_types.size());
-          for (std::size_t c = 0; s && c <= lw.column_types.size(); ++c) {
-            Result<Value> value = im.renderer->render(
-                st, static_cast<int>(c), c == 0 ? Type::kEpisode : lw.column_types[c - 1], catalog);
-            if (value)
-              row.push_back(std::move(*value));
-            else
-              s = value.status().with_context("`" + result.columns[c] + "`");
-          }
-          if (!s) break;
-          held += held_bytes(row);
-          result.rows.push_back(std::move(row));
-          if (max_bytes > 0 && result.rows.size() % 64 == 0 && held + im.session->memory_used() > max_bytes) {
-            s = im.memory_exhausted();
-            break;
-          }
-        }
-        if (s && !result.truncated) s = im.checked(st.status());
-        result.vm_steps += st.work();
-      }
+      s = im.checked((*prepared)->start(lw.params));
+      if (s) s = read_rows(**prepared);
+      result.vm_steps += (*prepared)->work();
+    }
+  } else if (s) {
+    // Every relation of the lowered query names its episode column `ep` (lower.cpp), so the filter
+    // needs no knowledge of the query's shape; the planners push it into the rules' subqueries.
+    std::string query = lw.query;
+    while (!query.empty() && (query.back() == ';' || std::isspace(static_cast<unsigned char>(query.back()))))
+      query.pop_back();
+    const std::string filtered = "SELECT * FROM (" + query +
+                                 ") AS cramq_episode_run WHERE cramq_episode_run.ep = " +
+                                 im.dialect().param(static_cast<int>(lw.params.size()) + 1);
+    std::vector<std::int64_t> episodes;
+    auto listed = im.session->prepare("SELECT episode FROM episodes ORDER BY episode");
+    if (!listed) {
+      s = im.checked(listed.status());
+    } else {
+      s = im.checked((*listed)->start({}));
+      while (s && (*listed)->step()) episodes.push_back((*listed)->integer(0));
+      if (s) s = im.checked((*listed)->status());
+    }
+    std::unique_ptr<SqlStatement> statement;
+    if (s) {
+      auto prepared = im.session->prepare(filtered);
+      if (prepared)
+        statement = std::move(*prepared);
+      else
+        s = im.checked(prepared.status());
+    }
+    result.shared_seconds = seconds_since(run_start);
+    std::vector<SqlParam> params = lw.params;
+    params.emplace_back();
+    for (std::size_t e = 0; s && e < episodes.size() && !result.truncated; ++e) {
+      SqlStatement& st = *statement;
+      const auto episode_start = std::chrono::steady_clock::now();
+      const std::size_t rows_before = result.rows.size();
+      const std::int64_t work_before = st.work();
+      params.back().i = episodes[e];
+      s = im.checked(st.start(params));
+      if (s) s = read_rows(st);
+      // SQLite counts a statement's steps from its preparation on.
+      const std::int64_t work = st.work() - work_before;
+      result.vm_steps += work;
+      result.episode_runs.push_back(
+          EpisodeRun{episodes[e], seconds_since(episode_start), work, result.rows.size() - rows_before});
     }
   }
   im.session->end_reads();

@@ -1,5 +1,6 @@
 // run_check: one QueryEngine per database (on the connection the caller opened), one engine run per error
-// rule (the engine answers across all episodes at once), findings distributed to (episode, rule) cases.
+// rule, compiled once and evaluated once per episode (RunOptions::per_episode) so that each (episode,
+// rule) case gets the time of its own evaluation; findings distributed to the cases.
 #include <algorithm>
 #include <chrono>
 #include <map>
@@ -145,15 +146,27 @@ Result<CheckReport> run_check(const std::vector<store::Database*>& databases,
       const std::string& rule = o.rules[r];
       datalog::RunOptions run;
       run.predicate = rule;
+      run.per_episode = true;
       const auto query_start = Clock::now();
       auto result = o.engine->run("", "<check " + rule + ">", run);
       const double spent = seconds_since(query_start);
       if (!result) return result.status().with_context(rule);
       report.query_seconds += spent;
       report.rule_seconds[rule] += spent;
+      // Compiling and the shared part of the evaluation belong to no one episode's case.
+      double in_cases = 0.0;
+      for (const datalog::EpisodeRun& e : result->episode_runs) {
+        auto it = first_case.find(e.episode);
+        if (it == first_case.end()) continue;
+        report.cases[it->second + r].seconds = e.seconds;
+        in_cases += e.seconds;
+      }
+      report.rule_shared_seconds[rule] += std::max(0.0, spent - in_cases);
       std::vector<datalog::Explanation> explained;
       if (options.explain && !result->rows.empty()) {
-        auto why = datalog::explain(*o.engine, *databases[d], "", "<check " + rule + ">", run, *result, {});
+        datalog::RunOptions whole = run;
+        whole.per_episode = false;
+        auto why = datalog::explain(*o.engine, *databases[d], "", "<check " + rule + ">", whole, *result, {});
         if (!why) return why.status().with_context(rule);
         explained = std::move(*why);
       }
@@ -171,11 +184,6 @@ Result<CheckReport> run_check(const std::vector<store::Database*>& databases,
         }
         f.accepted = baseline.count({c.episode_name, f.answer}) > 0;
         c.findings.push_back(std::move(f));
-      }
-      // The query answers every episode at once; its time is shared evenly among the cases.
-      for (const auto& [id, index] : first_case) {
-        report.cases[index + r].seconds =
-            o.episodes.empty() ? 0.0 : spent / static_cast<double>(o.episodes.size());
       }
       if (options.progress) options.progress(++done, total);
     }

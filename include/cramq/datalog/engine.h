@@ -73,6 +73,14 @@ struct Value {
   double number = 0.0;  // kNumber (also set for kTime and kWallTime, in ns)
 };
 
+// One episode's evaluation of a query (RunOptions::per_episode).
+struct EpisodeRun {
+  std::int64_t episode = 0;   // episodes.episode
+  double seconds = 0.0;       // running the query with this episode bound and reading its rows
+  std::int64_t vm_steps = 0;  // SQLite's VM steps of that evaluation (0 on PostgreSQL)
+  std::size_t rows = 0;       // answers of this episode
+};
+
 struct QueryResult {
   // The first column is always "episode" (every answer row names its episode); then the query's
   // variables in order of first appearance, or the printed predicate's columns.
@@ -87,6 +95,12 @@ struct QueryResult {
   // SQLite virtual-machine steps of the run's statements (the query and any iteration driver): a
   // measure of the work done that, unlike time, the machine's load does not change.
   std::int64_t vm_steps = 0;
+  // RunOptions::per_episode: one entry per episode of the database, by episodes.episode.
+  std::vector<EpisodeRun> episode_runs;
+  // RunOptions::per_episode: the seconds of what the episodes' evaluations share and run once, before
+  // them: compiling, the temp tables and the iteration driver of the recursion that SQL's recursive
+  // CTE cannot express. With the episodes' seconds this is the whole run.
+  double shared_seconds = 0.0;
 };
 
 // A predicate visible to a program: built-in, from the library, from load_rules(), or from the
@@ -146,6 +160,12 @@ struct RunOptions {
   std::size_t limit = 0;  // 0 = all rows
   // Warn (W002, in QueryResult::warnings) about each constant of the program that no episode holds.
   bool warn_unknown = true;
+  // Evaluate the query once per episode of the database and time each evaluation
+  // (QueryResult::episode_runs): one statement, prepared once, filters the answers on their episode
+  // column with the episode as a parameter, which SQLite and PostgreSQL push down into the rules'
+  // SQL, so that each evaluation reads that episode's rows. The answers are the same as without it;
+  // `limit` counts the answers of all episodes together.
+  bool per_episode = false;
 };
 
 class QueryEngine {

@@ -54,7 +54,7 @@ struct CheckCase {
   std::string source;  // the input (database or log) the episode was read through
   std::string rule;
   std::vector<Finding> findings;
-  double seconds = 0.0;  // this case's share of its rule's query time
+  double seconds = 0.0;  // evaluating this rule on this episode alone (RunOptions::per_episode)
   std::string log_file;  // the log the episode was imported from (episodes.source_file), or ""
 
   std::size_t new_findings() const;  // findings not accepted by the baseline
@@ -82,9 +82,12 @@ struct CheckReport {
   std::vector<CheckCase> cases;         // by episode (in input order, then id), then rule
   std::vector<DamagedEpisode> damaged;  // in the order of the cases' episodes
   std::size_t episodes = 0;
-  double total_seconds = 0.0;                  // the whole run, including opening and loading rules
-  double query_seconds = 0.0;                  // inside QueryEngine::run
-  std::map<std::string, double> rule_seconds;  // per rule, summed over databases
+  double total_seconds = 0.0;  // the whole run, including opening and loading rules
+  double query_seconds = 0.0;  // inside QueryEngine::run
+  // Per rule, summed over databases: its whole run (rule_shared_seconds plus its cases' seconds).
+  std::map<std::string, double> rule_seconds;
+  // Per rule: compiling it and preparing its evaluations, which no one case's time includes.
+  std::map<std::string, double> rule_shared_seconds;
 
   std::size_t new_findings() const;
   std::size_t accepted_findings() const;
