@@ -146,6 +146,46 @@ TEST_F(EngineTest, ARunCountsTheVirtualMachineStepsOfItsStatements) {
   EXPECT_EQ(again->vm_steps, all->vm_steps);  // the same work, whatever the machine's load
 }
 
+// `cramq check` times each (rule, episode) on its own (#15 item 4): a per-episode run evaluates the
+// query once per episode and measures each evaluation. The answers are those of the one whole run;
+// the episode with more tasks does more work, counted in VM steps, which the machine's load does not
+// change.
+TEST_F(EngineTest, APerEpisodeRunEvaluatesAndMeasuresEachEpisodeOnItsOwn) {
+  auto engine = open_engine(path());
+  ASSERT_NE(engine, nullptr);
+  RunOptions per_episode;
+  per_episode.per_episode = true;
+  const std::string program =
+      "Below(a, b) :- Subtask(a, b). Below(a, c) :- Below(a, b), Subtask(b, c).\n"
+      "?- Task(t), TaskName(t, n), not Below(t, t).";
+  auto whole = engine->run(program, "q", {});
+  auto each = engine->run(program, "q", per_episode);
+  ASSERT_TRUE(whole && each) << (whole ? each.status().message() : whole.status().message());
+  EXPECT_TRUE(whole->episode_runs.empty());
+  EXPECT_EQ(answers(*engine, program, per_episode), answers(*engine, program));
+  ASSERT_EQ(each->episode_runs.size(), 2u);
+  const EpisodeRun& ep1 = each->episode_runs[0];
+  const EpisodeRun& ep2 = each->episode_runs[1];
+  EXPECT_EQ(ep1.episode, kitchen_.ep1);
+  EXPECT_EQ(ep2.episode, kitchen_.ep2);
+  std::size_t rows1 = 0;
+  for (const auto& row : whole->rows) rows1 += row[0].id == kitchen_.ep1 ? 1 : 0;
+  EXPECT_EQ(ep1.rows, rows1);
+  EXPECT_EQ(ep2.rows, whole->rows.size() - rows1);
+  EXPECT_GT(ep1.rows, ep2.rows);
+  EXPECT_GT(ep1.vm_steps, ep2.vm_steps);
+  EXPECT_GT(ep2.vm_steps, 0);
+  EXPECT_GE(ep1.seconds, 0.0);
+  EXPECT_GE(ep2.seconds, 0.0);
+  EXPECT_GE(each->shared_seconds, 0.0);
+  // A limit counts the answers of all episodes together.
+  per_episode.limit = 1;
+  auto limited = engine->run(program, "q", per_episode);
+  ASSERT_TRUE(limited);
+  EXPECT_EQ(limited->rows.size(), 1u);
+  EXPECT_TRUE(limited->truncated);
+}
+
 // A query compiles only the library rules it reaches (QueryEngine::open checked them all); through
 // them it reaches rules of the library it does not name, and its errors are those of the whole
 // program: "did you mean" names library predicates it does not reach.
