@@ -662,9 +662,20 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
       else
         s = im.checked(prepared.status());
     }
-    result.shared_seconds = seconds_since(run_start);
     std::vector<SqlParam> params = lw.params;
     params.emplace_back();
+    // A statement's first evaluation reads the pages every evaluation needs (the schema, the indexes'
+    // upper levels) into the cache: a dry run on no episode (ids are positive) puts that into the
+    // shared part, instead of into the first episode's time.
+    if (s) {
+      params.back().i = -1;
+      s = im.checked(statement->start(params));
+      while (s && statement->step()) {
+      }
+      if (s) s = im.checked(statement->status());
+      result.vm_steps += statement->work();
+    }
+    result.shared_seconds = seconds_since(run_start);
     for (std::size_t e = 0; s && e < episodes.size() && !result.truncated; ++e) {
       SqlStatement& st = *statement;
       const auto episode_start = std::chrono::steady_clock::now();
