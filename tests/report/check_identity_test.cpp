@@ -1,10 +1,12 @@
 // `cramq check` on episodes that `cramq record` wrote and `cramq import` imported, through the real CLI:
 // findings name tasks by their paths, so baseline keys do not move when other episodes are added,
 // removed or re-imported (#15 item 3), and a truncated log is a JUnit <error> that says where the log
-// broke and what was salvaged, in every report format (#15 item 4).
+// broke and what was salvaged, in every report format, and each test case's time is its own (#15
+// item 4).
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -35,6 +37,15 @@ std::set<std::string> lines_of(const std::string& baseline, const std::set<std::
     if (names.count(line.substr(0, line.find('\t')))) out.insert(line);
   }
   return out;
+}
+
+// The value of attribute `name` in the XML element that starts `line`, or "".
+std::string attribute(const std::string& line, const std::string& name) {
+  const std::string key = " " + name + "=\"";
+  const std::size_t begin = line.find(key);
+  if (begin == std::string::npos) return "";
+  const std::size_t end = line.find('"', begin + key.size());
+  return line.substr(begin + key.size(), end - begin - key.size());
 }
 
 class CheckIdentity : public ::testing::Test {
@@ -177,6 +188,66 @@ TEST_F(CheckIdentity, TruncatedLogIsAJUnitErrorWithWhereItBrokeInEveryReport) {
   const std::string md = read(path("check.md"));
   EXPECT_NE(md.find("not read whole"), std::string::npos) << md;
   EXPECT_NE(md.find("| set-table-2 |"), std::string::npos) << md;
+}
+
+// #15 item 4: each test case's time is its own: the time spent evaluating that rule on that episode,
+// not a share of the rule's run over every episode. One long episode (50 objects) among short ones
+// (one object each) takes the rules far longer than any short one, so its suite is the slowest; with
+// shares every suite had the same time. A suite's time is the sum of its cases', and a rule's time in
+// the JSON is its cases' times plus what its evaluations share.
+TEST_F(CheckIdentity, EachTestCaseIsTimedOnItsOwnEpisodeAndSuitesSumTheirCases) {
+  std::vector<std::string> shorts;
+  for (int seed = 1; seed <= 4; ++seed)
+    shorts.push_back(record("short-" + std::to_string(seed), seed, {"--objects", "1"}));
+  const std::string db = path("runs.db");
+  import(db, shorts);
+  import(db, {record("long", 9, {"--objects", "50"})});  // imported last: evaluated last
+  ProcessResult r =
+      run_cramq({"check", db, "--junit", path("junit.xml"), "--json", path("check.json"), "-q"});
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.describe();
+  ProcessResult valid = run_shell("xmllint --noout --schema " + std::string(CRAMQ_SOURCE_DIR) +
+                                  "/tests/report/jenkins-junit-10.xsd " + path("junit.xml") + " 2>&1");
+  EXPECT_EQ(valid.exit_code, 0) << valid.out;
+
+  std::map<std::string, double> suite_time, case_sum;  // by episode name
+  std::map<std::string, double> rule_sum;              // by rule, over episodes
+  std::map<std::string, std::size_t> cases;
+  std::istringstream xml(read(path("junit.xml")));
+  std::string line, suite;
+  while (std::getline(xml, line)) {
+    const std::size_t open = line.find_first_not_of(' ');
+    if (open == std::string::npos) continue;
+    if (line.compare(open, 11, "<testsuite ") == 0) {
+      suite = attribute(line, "name");
+      suite_time[suite] = std::stod(attribute(line, "time"));
+    } else if (line.compare(open, 10, "<testcase ") == 0) {
+      const double t = std::stod(attribute(line, "time"));
+      EXPECT_GE(t, 0.0) << line;
+      case_sum[suite] += t;
+      rule_sum[attribute(line, "name")] += t;
+      ++cases[suite];
+    }
+  }
+  ASSERT_EQ(suite_time.size(), 5u);
+  ASSERT_TRUE(suite_time.count("set-table-9"));
+  for (const auto& [name, t] : suite_time) {
+    // Each printed time is rounded to the microsecond.
+    EXPECT_NEAR(t, case_sum[name], 1e-6 * static_cast<double>(cases[name] + 1)) << name;
+    EXPECT_GT(cases[name], 0u) << name;
+    if (name != "set-table-9") {
+      EXPECT_GT(suite_time["set-table-9"], t) << name;
+    }
+  }
+
+  const nlohmann::json json = nlohmann::json::parse(read(path("check.json")));
+  const nlohmann::json& timing = json["timing"];
+  ASSERT_EQ(timing["rule_seconds"].size(), rule_sum.size()) << timing.dump(2);
+  for (const auto& [rule, t] : rule_sum) {
+    const double whole = timing["rule_seconds"][rule].get<double>();
+    const double shared = timing["rule_shared_seconds"][rule].get<double>();
+    EXPECT_GE(shared, 0.0) << rule;
+    EXPECT_NEAR(whole, shared + t, 1e-5) << rule;
+  }
 }
 
 }  // namespace
