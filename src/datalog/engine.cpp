@@ -73,6 +73,10 @@ std::int64_t held_bytes(const std::vector<Value>& row) {
   return static_cast<std::int64_t>(bytes);
 }
 
+// RunOptions::per_episode on a backend that does not count its work: the most time an evaluation of a
+// query narrowed to one episode may take to find that no episode matches.
+constexpr double kMaxDryRunSeconds = 0.002;
+
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -627,15 +631,16 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
     }
     return im.checked(st.status());
   };
-  if (s && !options.per_episode) {
+  auto run_whole = [&]() -> Status {
     auto prepared = im.session->prepare(lw.query);
-    if (!prepared) {
-      s = im.checked(prepared.status());
-    } else {
-      s = im.checked((*prepared)->start(lw.params));
-      if (s) s = read_rows(**prepared);
-      result.vm_steps += (*prepared)->work();
-    }
+    if (!prepared) return im.checked(prepared.status());
+    Status ran = im.checked((*prepared)->start(lw.params));
+    if (ran) ran = read_rows(**prepared);
+    result.vm_steps += (*prepared)->work();
+    return ran;
+  };
+  if (s && !options.per_episode) {
+    s = run_whole();
   } else if (s) {
     // Every relation of the lowered query names its episode column `ep` (lower.cpp), so the filter
     // needs no knowledge of the query's shape; the planners push it into the rules' subqueries.
@@ -666,14 +671,27 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
     params.emplace_back();
     // A statement's first evaluation reads the pages every evaluation needs (the schema, the indexes'
     // upper levels) into the cache: a dry run on no episode (ids are positive) puts that into the
-    // shared part, instead of into the first episode's time.
+    // shared part, instead of into the first episode's time. It also shows whether the planner
+    // narrowed the query to the episode: then finding that no episode matches takes a few index
+    // seeks; else (SQLite does not push the filter into a UNION of rules, for one) each evaluation
+    // computes every episode's answers and keeps one's, and the query is evaluated once instead.
     if (s) {
+      const auto dry_start = std::chrono::steady_clock::now();
       params.back().i = -1;
       s = im.checked(statement->start(params));
       while (s && statement->step()) {
       }
       if (s) s = im.checked(statement->status());
-      result.vm_steps += statement->work();
+      const std::int64_t dry_work = statement->work();
+      result.vm_steps += dry_work;
+      const bool narrowed =
+          dry_work > 0 ? dry_work <= options.max_dry_run_work : seconds_since(dry_start) <= kMaxDryRunSeconds;
+      if (s && !narrowed) {
+        statement.reset();
+        result.evaluated_whole = true;
+        s = run_whole();
+        episodes.clear();
+      }
     }
     result.shared_seconds = seconds_since(run_start);
     for (std::size_t e = 0; s && e < episodes.size() && !result.truncated; ++e) {

@@ -220,6 +220,7 @@ std::string format_check_json(const CheckReport& report) {
   nlohmann::json timing = {{"total_seconds", report.total_seconds}, {"query_seconds", report.query_seconds}};
   timing["rule_seconds"] = report.rule_seconds;
   timing["rule_shared_seconds"] = report.rule_shared_seconds;
+  timing["rules_evaluated_whole"] = report.rules_evaluated_whole;
   j["timing"] = timing;
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

@@ -162,6 +162,7 @@ Result<CheckReport> run_check(const std::vector<store::Database*>& databases,
         in_cases += e.seconds;
       }
       report.rule_shared_seconds[rule] += std::max(0.0, spent - in_cases);
+      if (result->evaluated_whole) report.rules_evaluated_whole.insert(rule);
       std::vector<datalog::Explanation> explained;
       if (options.explain && !result->rows.empty()) {
         datalog::RunOptions whole = run;

@@ -178,6 +178,15 @@ TEST_F(EngineTest, APerEpisodeRunEvaluatesAndMeasuresEachEpisodeOnItsOwn) {
   EXPECT_GE(ep1.seconds, 0.0);
   EXPECT_GE(ep2.seconds, 0.0);
   EXPECT_GE(each->shared_seconds, 0.0);
+  EXPECT_FALSE(each->evaluated_whole);
+  // A query that is not narrowed to one episode is evaluated once, with the same answers.
+  RunOptions not_narrowed = per_episode;
+  not_narrowed.max_dry_run_work = 1;
+  auto once = engine->run(program, "q", not_narrowed);
+  ASSERT_TRUE(once);
+  EXPECT_TRUE(once->evaluated_whole);
+  EXPECT_TRUE(once->episode_runs.empty());
+  EXPECT_EQ(answers(*engine, program, not_narrowed), answers(*engine, program));
   // A limit counts the answers of all episodes together.
   per_episode.limit = 1;
   auto limited = engine->run(program, "q", per_episode);

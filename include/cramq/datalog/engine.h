@@ -95,8 +95,13 @@ struct QueryResult {
   // SQLite virtual-machine steps of the run's statements (the query and any iteration driver): a
   // measure of the work done that, unlike time, the machine's load does not change.
   std::int64_t vm_steps = 0;
-  // RunOptions::per_episode: one entry per episode of the database, by episodes.episode.
+  // RunOptions::per_episode: one entry per episode of the database, by episodes.episode; empty when
+  // evaluated_whole.
   std::vector<EpisodeRun> episode_runs;
+  // RunOptions::per_episode, but the database's planner could not narrow the query to one episode
+  // (an evaluation on no episode did the work of all of them), so it was evaluated once over all
+  // episodes, as without per_episode, instead of once per episode at the cost of all of them each.
+  bool evaluated_whole = false;
   // RunOptions::per_episode: the seconds of what the episodes' evaluations share and run once, before
   // them: compiling, the temp tables and the iteration driver of the recursion that SQL's recursive
   // CTE cannot express. With the episodes' seconds this is the whole run.
@@ -164,8 +169,13 @@ struct RunOptions {
   // (QueryResult::episode_runs): one statement, prepared once, filters the answers on their episode
   // column with the episode as a parameter, which SQLite and PostgreSQL push down into the rules'
   // SQL, so that each evaluation reads that episode's rows. The answers are the same as without it;
-  // `limit` counts the answers of all episodes together.
+  // `limit` counts the answers of all episodes together. A query the planner cannot narrow so is
+  // evaluated once (QueryResult::evaluated_whole).
   bool per_episode = false;
+  // per_episode: the most SQLite VM steps an evaluation on no episode may take for the query to count
+  // as narrowed to one episode. Narrowed queries take a few hundred (index seeks); one that is not
+  // computes every episode's answers first.
+  std::int64_t max_dry_run_work = 10000;
 };
 
 class QueryEngine {

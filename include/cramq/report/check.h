@@ -54,7 +54,9 @@ struct CheckCase {
   std::string source;  // the input (database or log) the episode was read through
   std::string rule;
   std::vector<Finding> findings;
-  double seconds = 0.0;  // evaluating this rule on this episode alone (RunOptions::per_episode)
+  // Evaluating this rule on this episode alone (datalog::RunOptions::per_episode); 0 for a rule in
+  // CheckReport::rules_evaluated_whole.
+  double seconds = 0.0;
   std::string log_file;  // the log the episode was imported from (episodes.source_file), or ""
 
   std::size_t new_findings() const;  // findings not accepted by the baseline
@@ -88,6 +90,10 @@ struct CheckReport {
   std::map<std::string, double> rule_seconds;
   // Per rule: compiling it and preparing its evaluations, which no one case's time includes.
   std::map<std::string, double> rule_shared_seconds;
+  // Rules that the database could not evaluate one episode at a time at the cost of that episode
+  // (datalog::QueryResult::evaluated_whole): evaluated once over all episodes, their cases' seconds
+  // are 0 and their whole time is in rule_shared_seconds.
+  std::set<std::string> rules_evaluated_whole;
 
   std::size_t new_findings() const;
   std::size_t accepted_findings() const;
@@ -111,7 +117,8 @@ Result<CheckReport> run_check(const std::vector<store::Database*>& databases,
                               const Baseline& baseline = {});
 
 // JUnit XML (Jenkins/Surefire style, tests/report/junit.xsd): a <testsuite> per episode, a <testcase>
-// per rule, failing with the new findings (and their times) in the failure text.
+// per rule, failing with the new findings (and their times) in the failure text. A case's time= is
+// CheckCase::seconds, a suite's the sum of its cases', <testsuites>' the whole run (total_seconds).
 std::string format_junit(const CheckReport& report);
 std::string format_check_json(const CheckReport& report);
 // A CI job summary: totals, a table per rule, the new findings.
