@@ -702,8 +702,9 @@ Result<QueryResult> QueryEngine::run(std::string_view program, std::string_view 
       params.back().i = episodes[e];
       s = im.checked(st.start(params));
       if (s) s = read_rows(st);
-      // SQLite counts a statement's steps from its preparation on.
-      const std::int64_t work = st.work() - work_before;
+      // SQLite counts a statement's steps from its preparation on, in 32 bits.
+      std::int64_t work = st.work() - work_before;
+      if (work < 0) work += std::int64_t{1} << 32;
       result.vm_steps += work;
       result.episode_runs.push_back(
           EpisodeRun{episodes[e], seconds_since(episode_start), work, result.rows.size() - rows_before});
