@@ -51,12 +51,34 @@ void Lowerer::lower_holds_task_status(Scope& s, const Atom& a, const Expr& occ, 
 void Lowerer::lower_holds_pose_stream(Scope& s, const Atom& a, const Expr& occ, const TimeSpec& ts) {
   const Binding* ep = s.lookup(episode_var_of(a));
   // The pose stream of frame f: sample i holds during [t_i, t_{i+1}). With the episode and frame
-  // known, the sample at t is one seek: the latest sample starting at or before t.
+  // known, the sample at t is one seek: the one holding t, or the latest starting at or before t.
   const Expr& frame = occ.args[0];
   bool frame_known = frame.kind != ExprKind::kAnon && (frame.kind != ExprKind::kVar || s.lookup(frame.name));
   std::string ps = stored_alias("ps");
   s.from.push_back("poses AS " + ps);
-  if (ep && frame_known) {
+  if (ep && frame_known && dialect().poses_seek_by_interval()) {
+    Type tf;
+    std::string f = expr_sql(s, frame, Type::kTerm, &tf);
+    s.where.push_back(ps + ".episode = " + ep->sql);
+    s.where.push_back(ps + ".frame = " + f);
+    switch (ts.kind) {
+      case TimeSpec::kPoint:
+        s.where.push_back(ps + ".t <= " + ts.t);
+        s.where.push_back(ts.t + " < " + ps + ".t_end");
+        break;
+      case TimeSpec::kThroughout:
+        s.where.push_back(ts.t1 + " <= " + ts.t2);
+        s.where.push_back(ps + ".t <= " + ts.t1);
+        s.where.push_back(ts.t1 + " < " + ps + ".t_end");
+        s.where.push_back(range_end(ts) + " <= " + ps + ".t_end");
+        break;
+      case TimeSpec::kDuring:
+        s.where.push_back(ts.t1 + " <= " + ts.t2);
+        s.where.push_back(ps + ".t < " + range_end(ts));
+        s.where.push_back(ts.t1 + " < " + ps + ".t_end");
+        break;
+    }
+  } else if (ep && frame_known) {
     Type tf;
     std::string f = expr_sql(s, frame, Type::kTerm, &tf);
     auto latest = [&](const std::string& t) {

@@ -37,6 +37,7 @@ class PostgresDialect final : public SqlDialect {
            " (term bigint, pos bigint, arg bigint, PRIMARY KEY (term, pos))";
   }
   bool one_recursive_select() const override { return true; }
+  bool poses_seek_by_interval() const override { return false; }
   std::string with_recursive() const override { return "WITH RECURSIVE"; }
   std::string to_real(const std::string& e) const override { return "CAST(" + e + " AS double precision)"; }
   // The mean of the two middle values for an even count, as SQLite's cramq_median.

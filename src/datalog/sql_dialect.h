@@ -45,6 +45,11 @@ class SqlDialect {
   virtual std::string with_share(const std::string& condition, double share) const = 0;
   // The most tables one SELECT may join (SQLite: 64); 0 when the server sets no limit.
   virtual std::size_t max_join_tables() const = 0;
+  // Whether `poses` finds the samples of one episode and frame that hold during a time range from
+  // `t <= end AND begin < t_end` in one seek (SQLite's poses virtual table, over blocks of samples);
+  // else the sample holding a time is the latest at or before it, a correlated
+  // `ORDER BY t DESC LIMIT 1` on the (episode, frame, t) index (PostgreSQL's plain table).
+  virtual bool poses_seek_by_interval() const = 0;
 };
 
 std::unique_ptr<SqlDialect> make_sqlite_dialect();

@@ -32,6 +32,7 @@ class SqliteDialect final : public SqlDialect {
            " (term, pos, arg, PRIMARY KEY (term, pos))";
   }
   bool one_recursive_select() const override { return false; }
+  bool poses_seek_by_interval() const override { return true; }
   std::string with_recursive() const override { return "WITH RECURSIVE"; }
   std::string to_real(const std::string& e) const override { return "CAST(" + e + " AS REAL)"; }
   std::string median(const std::string& e) const override { return "cramq_median(" + e + ")"; }

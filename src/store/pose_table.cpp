@@ -435,6 +435,7 @@ int x_filter(sqlite3_vtab_cursor* cursor, int plan, const char* roles, int argc,
     }
   }
   std::string sql = kBlockColumns;
+  std::int64_t from = kMin;
   if (c.by_id) {
     sql += " WHERE block = ?1";
   } else {
@@ -444,13 +445,16 @@ int x_filter(sqlite3_vtab_cursor* cursor, int plan, const char* roles, int argc,
     if (c.hi != kMax) sql += " AND t_first <= ?4";
     // A block's t_end is its last sample's, the latest of its samples' ends.
     if (c.end_lo != kMin) sql += " AND t_end >= ?5";
-    if (c.lo != kMin) {
-      // Blocks of one frame do not overlap in time: the block holding lo is the last one starting at
-      // or before it, and every block after it starts later.
-      sql += has_episode && has_frame
-                 ? " AND t_first >= coalesce((SELECT max(t_first) FROM pose_blocks WHERE "
-                   "episode = ?1 AND frame = ?2 AND t_first <= ?3), ?3)"
-                 : " AND t_last >= ?3";
+    // The earliest time a wanted sample may hold at: lo, or just before end_lo.
+    from = std::max(c.lo, c.end_lo == kMin ? kMin : c.end_lo - 1);
+    if (from != kMin && has_episode && has_frame) {
+      // Blocks of one frame do not overlap in time: the block holding `from` is the last one starting
+      // at or before it, and every block after it starts later.
+      sql +=
+          " AND t_first >= coalesce((SELECT max(t_first) FROM pose_blocks WHERE episode = ?1 AND frame = ?2 "
+          "AND t_first <= ?3), ?3)";
+    } else if (c.lo != kMin) {
+      sql += " AND t_last >= ?6";
     }
     if (c.descending) {
       sql += " ORDER BY t_first DESC";
@@ -467,7 +471,8 @@ int x_filter(sqlite3_vtab_cursor* cursor, int plan, const char* roles, int argc,
   } else {
     if (has_episode) sqlite3_bind_int64(c.blocks, 1, episode);
     if (has_frame) sqlite3_bind_int64(c.blocks, 2, frame);
-    if (c.lo != kMin) sqlite3_bind_int64(c.blocks, 3, c.lo);
+    if (from != kMin) sqlite3_bind_int64(c.blocks, 3, from);
+    if (c.lo != kMin) sqlite3_bind_int64(c.blocks, 6, c.lo);
     if (c.hi != kMax) sqlite3_bind_int64(c.blocks, 4, c.hi);
     if (c.end_lo != kMin) sqlite3_bind_int64(c.blocks, 5, c.end_lo);
   }

@@ -35,9 +35,9 @@ PlanCounts count_scans(const std::string& plan) {
     while (!name.empty() && std::isdigit(static_cast<unsigned char>(name.back()))) name.pop_back();
     const std::string& t = name;
     // The poses virtual table names its access after the index number: `INDEX 0:i` is a sample by
-    // id, `INDEX 2:efl` the latest sample of one episode and frame at or before a time (roles:
-    // src/store/pose_table.cpp). Only an access without an id or without both episode and frame reads
-    // every sample.
+    // id, `INDEX 0:efln` the sample of one episode and frame that holds at a time (t <= T, t_end > T;
+    // roles: src/store/pose_table.cpp). Only an access without an id or without both episode and
+    // frame reads every sample.
     const std::size_t roles = line.find("VIRTUAL TABLE INDEX ");
     if (roles != std::string::npos) {
       const std::string r = line.substr(line.find(':', roles) + 1);
@@ -111,7 +111,7 @@ TEST_F(PlanTest, Q4RobotAtFailureSeeksThePoseStream) {
   EXPECT_LE(c.task_scans, 1) << p;
   EXPECT_EQ(c.occasion_scans, 0) << p;
   EXPECT_EQ(c.pose_scans, 0) << p;
-  EXPECT_NE(p.find("VIRTUAL TABLE INDEX 2:efl"), std::string::npos) << p;
+  EXPECT_NE(p.find("VIRTUAL TABLE INDEX 0:efln"), std::string::npos) << p;
 }
 
 TEST_F(PlanTest, RobotLocationAtGivenTimesIsOneSeekPerTime) {

@@ -19,6 +19,10 @@ cramq_add_fuzzer(fuzz_datalog_parser SOURCES datalog_parser_fuzz.cpp LIBS cramq_
 target_include_directories(fuzz_datalog_parser PRIVATE ${PROJECT_SOURCE_DIR}/src/datalog)
 cramq_add_fuzzer(fuzz_log_reader SOURCES log_reader_fuzz.cpp LIBS cramq_log)
 
+# The pose block decoder on the bytes of a damaged or foreign database's pose_blocks row.
+cramq_add_fuzzer(fuzz_pose_block SOURCES pose_block_fuzz.cpp LIBS cramq_store)
+target_include_directories(fuzz_pose_block PRIVATE ${PROJECT_SOURCE_DIR}/src/store)
+
 add_executable(fuzz_log_reader_seeds log_reader_seeds.cpp)
 target_link_libraries(fuzz_log_reader_seeds PRIVATE cramq_log cramq_warnings)
 
