@@ -191,10 +191,10 @@ TEST_F(CheckIdentity, TruncatedLogIsAJUnitErrorWithWhereItBrokeInEveryReport) {
 }
 
 // #15 item 4: each test case's time is its own: the time spent evaluating that rule on that episode,
-// not a share of the rule's run over every episode. One long episode (50 objects) among short ones
-// (one object each) takes the rules far longer than any short one, so its suite is the slowest; with
-// shares every suite had the same time. A suite's time is the sum of its cases', and a rule's time in
-// the JSON is its cases' times plus what its evaluations share.
+// not a share of the rule's run over every episode. Episodes of different sizes (one long one of 50
+// objects among short ones of one) take the rules different times; with shares every suite had the
+// same time. A suite's time is the sum of its cases', and a rule's time in the JSON is its cases'
+// times plus what its evaluations share.
 TEST_F(CheckIdentity, EachTestCaseIsTimedOnItsOwnEpisodeAndSuitesSumTheirCases) {
   std::vector<std::string> shorts;
   for (int seed = 1; seed <= 4; ++seed)
@@ -230,14 +230,17 @@ TEST_F(CheckIdentity, EachTestCaseIsTimedOnItsOwnEpisodeAndSuitesSumTheirCases) 
   }
   ASSERT_EQ(suite_time.size(), 5u);
   ASSERT_TRUE(suite_time.count("set-table-9"));
+  std::set<double> distinct;
   for (const auto& [name, t] : suite_time) {
     // Each printed time is rounded to the microsecond.
     EXPECT_NEAR(t, case_sum[name], 1e-6 * static_cast<double>(cases[name] + 1)) << name;
     EXPECT_GT(cases[name], 0u) << name;
-    if (name != "set-table-9") {
-      EXPECT_GT(suite_time["set-table-9"], t) << name;
-    }
+    distinct.insert(t);
   }
+  // Shares of each rule's one run over all episodes gave every suite the same time; each episode's
+  // own evaluations do not. (Which episode takes longest is the engine test's, counted in VM steps:
+  // wall-clock order is not stable on a loaded machine or under the sanitizers.)
+  EXPECT_GT(distinct.size(), 1u);
 
   const nlohmann::json json = nlohmann::json::parse(read(path("check.json")));
   const nlohmann::json& timing = json["timing"];
