@@ -113,7 +113,9 @@ Status ensure_schema(Connection& c, bool create, const TableColumns& sqlite_tabl
                                  " is newer than this cramq (" + std::to_string(kSchemaVersion) +
                                  "); use a newer cramq or import the logs into a new database");
   }
-  if (v < kSchemaVersion) {
+  // Version 5 changed SQLite's storage of pose samples only; PostgreSQL's tables are those of version 4.
+  constexpr std::int64_t kOldestSameTables = 4;
+  if (v < kOldestSameTables) {
     return Status::not_supported(c.display() + ": database schema version " + std::to_string(v) +
                                  " is older than this cramq (" + std::to_string(kSchemaVersion) +
                                  ") and cannot be upgraded; import the logs into a new database");
