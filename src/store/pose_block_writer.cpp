@@ -12,6 +12,11 @@ namespace {
 // memory of a log with very many frames.
 constexpr std::size_t kMaxPending = std::size_t{1} << 16;
 
+// Whether a block of `count` samples taking `bytes` is closed rather than take one more of `next` bytes.
+bool block_full(std::size_t count, std::size_t bytes, std::size_t next) {
+  return count == static_cast<std::size_t>(kPoseBlockSamples) || bytes + next > kPoseBlockBytes;
+}
+
 }  // namespace
 
 Status PoseBlockWriter::prepare(sqlite3* db, std::int64_t episode) {
@@ -32,8 +37,7 @@ Status PoseBlockWriter::add(std::size_t slot, std::int64_t frame_term, const Pos
   frame.any = true;
   frame.last_t = sample.t;
   std::size_t bytes = encoded_pose_size(frame.pending.empty() ? nullptr : &frame.pending.back(), sample);
-  if (!frame.pending.empty() && (frame.pending.size() == static_cast<std::size_t>(kPoseBlockSamples) ||
-                                 frame.pending_bytes + bytes > kPoseBlockBytes)) {
+  if (!frame.pending.empty() && block_full(frame.pending.size(), frame.pending_bytes, bytes)) {
     CRAMQ_RETURN_IF_ERROR(write_block(frame.term, frame.pending.data(), frame.pending.size(), sample.t));
     pending_ -= frame.pending.size();
     frame.pending.clear();
@@ -77,8 +81,7 @@ Status PoseBlockWriter::write_sorted(std::int64_t frame_term, const std::vector<
   std::size_t begin = 0, bytes = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const std::size_t size = encoded_pose_size(i > begin ? &samples[i - 1] : nullptr, samples[i]);
-    if (i > begin &&
-        (i - begin == static_cast<std::size_t>(kPoseBlockSamples) || bytes + size > kPoseBlockBytes)) {
+    if (i > begin && block_full(i - begin, bytes, size)) {
       CRAMQ_RETURN_IF_ERROR(write_block(frame_term, samples.data() + begin, i - begin, samples[i].t));
       begin = i;
       bytes = encoded_pose_size(nullptr, samples[i]);
