@@ -56,9 +56,12 @@ void Lowerer::lower_holds_pose_stream(Scope& s, const Atom& a, const Expr& occ, 
   bool frame_known = frame.kind != ExprKind::kAnon && (frame.kind != ExprKind::kVar || s.lookup(frame.name));
   std::string ps = stored_alias("ps");
   s.from.push_back("poses AS " + ps);
-  if (ep && frame_known && dialect().poses_seek_by_interval()) {
+  std::string f;
+  if (ep && frame_known) {
     Type tf;
-    std::string f = expr_sql(s, frame, Type::kTerm, &tf);
+    f = expr_sql(s, frame, Type::kTerm, &tf);
+  }
+  if (ep && frame_known && dialect().poses_seek_by_interval()) {
     s.where.push_back(ps + ".episode = " + ep->sql);
     s.where.push_back(ps + ".frame = " + f);
     switch (ts.kind) {
@@ -79,8 +82,6 @@ void Lowerer::lower_holds_pose_stream(Scope& s, const Atom& a, const Expr& occ, 
         break;
     }
   } else if (ep && frame_known) {
-    Type tf;
-    std::string f = expr_sql(s, frame, Type::kTerm, &tf);
     auto latest = [&](const std::string& t) {
       return "(SELECT pose FROM poses WHERE episode = " + ep->sql + " AND frame = " + f + " AND t <= " + t +
              " ORDER BY t DESC LIMIT 1)";
