@@ -115,14 +115,21 @@ TEST(PostgresSchema, DatabaseWithOtherTablesIsNotACramqDatabase) {
   EXPECT_NE(r.err.find("not a cramq database"), std::string::npos) << r.describe();
 }
 
-TEST(PostgresSchema, NewerSchemaVersionIsRefused) {
-  const std::string url = pg::fresh_database("cramq_newer");
+// The clean sample log imported into a new database `name`, whose schema version is then set to
+// `version`; its URL.
+std::string imported_with_version(const std::string& name, int version) {
+  const std::string url = pg::fresh_database(name);
   ProcessResult first =
       run_cramq({"import", CRAMQ_SOURCE_DIR "/sample_logs/set-table-clean.cramlog", "-d", url});
-  ASSERT_EQ(first.exit_code, 0) << first.describe();
+  EXPECT_EQ(first.exit_code, 0) << first.describe();
   PGconn* conn = pg::connect(url);
-  PQclear(PQexec(conn, "UPDATE cramq_schema_version SET version = 99"));
+  PQclear(PQexec(conn, ("UPDATE cramq_schema_version SET version = " + std::to_string(version)).c_str()));
   PQfinish(conn);
+  return url;
+}
+
+TEST(PostgresSchema, NewerSchemaVersionIsRefused) {
+  const std::string url = imported_with_version("cramq_newer", 99);
   ProcessResult r = run_cramq({"import", CRAMQ_SOURCE_DIR "/sample_logs/set-table-bug.cramlog", "-d", url});
   EXPECT_EQ(r.exit_code, 2) << r.describe();
   EXPECT_NE(r.err.find("schema version 99 is newer than this cramq"), std::string::npos) << r.describe();
@@ -131,21 +138,15 @@ TEST(PostgresSchema, NewerSchemaVersionIsRefused) {
 // Version 5 changed only SQLite's pose storage: a PostgreSQL database of version 4 has the same tables
 // and is read and imported into as it is; version 3 is refused.
 TEST(PostgresSchema, AVersionFourDatabaseIsUsedAndVersionThreeRefused) {
-  const std::string url = pg::fresh_database("cramq_v4");
-  ProcessResult first =
-      run_cramq({"import", CRAMQ_SOURCE_DIR "/sample_logs/set-table-clean.cramlog", "-d", url});
-  ASSERT_EQ(first.exit_code, 0) << first.describe();
-  PGconn* conn = pg::connect(url);
-  PQclear(PQexec(conn, "UPDATE cramq_schema_version SET version = 4"));
+  const std::string url = imported_with_version("cramq_v4", 4);
   ProcessResult more =
       run_cramq({"import", CRAMQ_SOURCE_DIR "/sample_logs/set-table-bug.cramlog", "-d", url});
   EXPECT_EQ(more.exit_code, 0) << more.describe();
   ProcessResult asked = run_cramq({"query", "-d", url, "-e", "Episode(e).", "--format", "csv"});
   EXPECT_EQ(asked.exit_code, 0) << asked.describe();
   EXPECT_NE(asked.out.find("set-table-1-same-object-twice"), std::string::npos) << asked.out;
-  PQclear(PQexec(conn, "UPDATE cramq_schema_version SET version = 3"));
-  PQfinish(conn);
-  ProcessResult refused = run_cramq({"query", "-d", url, "-e", "Episode(e)."});
+  const std::string older = imported_with_version("cramq_v3", 3);
+  ProcessResult refused = run_cramq({"query", "-d", older, "-e", "Episode(e)."});
   EXPECT_EQ(refused.exit_code, 2) << refused.describe();
   EXPECT_NE(refused.err.find("schema version 3 is older than this cramq"), std::string::npos)
       << refused.describe();
