@@ -300,8 +300,8 @@ Result<std::unique_ptr<source::EpisodeSource>> open_btdb(const std::string& path
   {
     Stmt rows;
     // In timestamp order, each row to its session's run: SqliteLogger's timestamp is the table's
-    // INTEGER PRIMARY KEY, so this is a scan in rowid order with no sort, and each run still gets
-    // its transitions in timestamp order.
+    // INTEGER PRIMARY KEY, so this is a scan in rowid order with no sort, and each run gets its
+    // transitions in timestamp order.
     if (sqlite3_prepare_v2(db.handle,
                            "SELECT session_id, timestamp, node_uid, state, extra_data FROM Transitions "
                            "ORDER BY timestamp",
